@@ -1,0 +1,1 @@
+# Benchmarks: see README (filled by the performance work).

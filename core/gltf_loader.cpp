@@ -1,0 +1,152 @@
+#include "gltf_loader.h"
+
+#include "gltf_to_scene.h"
+
+#include <tiny_gltf.h>
+
+#include <fstream>
+#include <system_error>
+
+namespace tessera {
+namespace fs = std::filesystem;
+namespace {
+
+/// What the confined filesystem callbacks may touch.
+struct FsSandbox {
+  bool allow_files = false;
+  fs::path root;  ///< canonical folder; files must lie strictly inside it
+  uint64_t max_bytes = 0;
+  std::string refused;  ///< first refused path, for the error message
+};
+
+bool inside_root(const FsSandbox& box, const std::string& path, fs::path& resolved) {
+  if (!box.allow_files) return false;
+  std::error_code ec;
+  resolved = fs::weakly_canonical(fs::path(path), ec);
+  if (ec) return false;
+  const auto rel = resolved.lexically_relative(box.root);
+  if (rel.empty() || rel.is_absolute()) return false;
+  const auto first = *rel.begin();
+  return first != ".." && first != ".";
+}
+
+bool fs_exists(const std::string& path, void* user) {
+  auto* box = static_cast<FsSandbox*>(user);
+  fs::path resolved;
+  std::error_code ec;
+  return inside_root(*box, path, resolved) && fs::is_regular_file(resolved, ec);
+}
+
+std::string fs_expand(const std::string& path, void*) { return path; }  // no ~ or $VAR expansion
+
+bool fs_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
+  auto* box = static_cast<FsSandbox*>(user);
+  fs::path resolved;
+  if (!inside_root(*box, path, resolved)) {
+    if (box->refused.empty()) box->refused = path;
+    if (err) *err += "refused to read '" + path + "': outside the scene's folder or not allowed\n";
+    return false;
+  }
+  std::error_code ec;
+  const auto size = fs::file_size(resolved, ec);
+  if (ec || !fs::is_regular_file(resolved, ec)) {
+    if (err) *err += "cannot read '" + path + "'\n";
+    return false;
+  }
+  if (size > box->max_bytes) {
+    if (err) *err += "'" + path + "' is larger than the limit of " + std::to_string(box->max_bytes) + " bytes\n";
+    return false;
+  }
+  std::ifstream f(resolved, std::ios::binary);
+  out->resize(size);
+  if (size > 0 && !f.read(reinterpret_cast<char*>(out->data()), std::streamsize(size))) {
+    if (err) *err += "cannot read '" + path + "'\n";
+    return false;
+  }
+  return true;
+}
+
+bool fs_write(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
+  if (err) *err += "writing files is not allowed\n";
+  return false;
+}
+
+/// Images are not decoded (no texture support yet, and no decoder runs on
+/// untrusted bytes); the image keeps its name and URI so the scene can warn.
+bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
+  return true;
+}
+
+bool is_glb(std::span<const uint8_t> bytes) {
+  return bytes.size() >= 4 && bytes[0] == 'g' && bytes[1] == 'l' && bytes[2] == 'T' && bytes[3] == 'F';
+}
+
+std::string first_line(const std::string& s) {
+  std::string out = s.substr(0, s.find('\n'));
+  while (!out.empty() && (out.back() == '\r' || out.back() == ' ')) out.pop_back();
+  return out;
+}
+
+Scene load_model(std::span<const uint8_t> bytes, const std::string& name, const std::string& base_dir,
+                 FsSandbox& box, const LoadOptions& opt) {
+  tinygltf::TinyGLTF loader;
+  tinygltf::FsCallbacks cb{};
+  cb.FileExists = fs_exists;
+  cb.ExpandFilePath = fs_expand;
+  cb.ReadWholeFile = fs_read;
+  cb.WriteWholeFile = fs_write;
+  cb.user_data = &box;
+  loader.SetFsCallbacks(cb);
+  loader.SetImageLoader(skip_image, nullptr);
+
+  tinygltf::Model model;
+  std::string err, warn;
+  bool ok;
+  if (bytes.size() > 0xffffffffull) throw InputError(InputError::Kind::Invalid, name, "file larger than 4 GiB");
+  if (is_glb(bytes)) {
+    ok = loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), unsigned(bytes.size()), base_dir);
+  } else {
+    ok = loader.LoadASCIIFromString(&model, &err, &warn, reinterpret_cast<const char*>(bytes.data()),
+                                    unsigned(bytes.size()), base_dir);
+  }
+  if (!box.refused.empty())
+    throw InputError(InputError::Kind::Forbidden, name,
+                     "external URI '" + box.refused + "' refused: " +
+                         (box.allow_files ? "only files inside the scene's folder may be read"
+                                          : "inline scenes may not reference files (use data: URIs)"));
+  if (!ok) {
+    std::string msg = first_line(err.empty() ? warn : err);
+    if (msg.empty()) msg = "not a valid glTF 2.0 file";
+    throw InputError(InputError::Kind::Malformed, name, "invalid glTF: " + msg);
+  }
+  return gltf_to_scene(model, name, opt);
+}
+
+}  // namespace
+
+Scene load_gltf_file(const fs::path& path, const LoadOptions& opt) {
+  const std::string name = path.string();
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) throw InputError(InputError::Kind::NotFound, name, "no such scene file");
+  const auto size = fs::file_size(path, ec);
+  if (ec) throw InputError(InputError::Kind::NotFound, name, "cannot read the scene file");
+  if (size > opt.max_file_bytes)
+    throw InputError(InputError::Kind::Invalid, name, "scene file larger than " + std::to_string(opt.max_file_bytes) + " bytes");
+  std::vector<uint8_t> bytes(size);
+  std::ifstream f(path, std::ios::binary);
+  if (size > 0 && !f.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size)))
+    throw InputError(InputError::Kind::NotFound, name, "cannot read the scene file");
+  FsSandbox box;
+  box.allow_files = true;
+  box.root = fs::weakly_canonical(fs::absolute(path).parent_path(), ec);
+  box.max_bytes = opt.max_file_bytes;
+  return load_model(bytes, name, box.root.string(), box, opt);
+}
+
+Scene load_gltf_memory(std::span<const uint8_t> bytes, const std::string& name, const LoadOptions& opt) {
+  FsSandbox box;  // no file may be read
+  box.max_bytes = 0;
+  return load_model(bytes, name, "", box, opt);
+}
+
+}  // namespace tessera

@@ -1,0 +1,100 @@
+#include "halton_sampler.h"
+
+#include <cstdint>
+
+namespace tessera {
+
+namespace {
+
+/// x with a*x = 1 (mod n), for coprime a and n (extended Euclid).
+uint64_t multiplicative_inverse(int64_t a, int64_t n) {
+  int64_t old_r = a, r = n, old_s = 1, s = 0;
+  while (r != 0) {
+    const int64_t q = old_r / r;
+    const int64_t next_r = old_r - q * r;
+    old_r = r;
+    r = next_r;
+    const int64_t next_s = old_s - q * s;
+    old_s = s;
+    s = next_s;
+  }
+  const int64_t x = old_s % n;
+  return static_cast<uint64_t>(x < 0 ? x + n : x);
+}
+
+int positive_mod(int a, int n) {
+  const int m = a % n;
+  return m < 0 ? m + n : m;
+}
+
+}  // namespace
+
+int scrambled_digit_count(int base) {
+  const float inv_base = 1.0f / static_cast<float>(base);
+  float inv_base_m = 1.0f;
+  int n_digits = 0;
+  while (1.0f - static_cast<float>(base - 1) * inv_base_m < 1.0f) {
+    ++n_digits;
+    inv_base_m *= inv_base;
+  }
+  return n_digits;
+}
+
+DigitPermutationTable::DigitPermutationTable(uint64_t seed) {
+  size_t total = 0;
+  for (int i = 0; i < kPrimeTableSize; ++i) {
+    offsets_[i] = static_cast<uint32_t>(total);
+    n_digits_[i] = static_cast<uint8_t>(scrambled_digit_count(kPrimes[i]));
+    total += static_cast<size_t>(n_digits_[i]) * static_cast<size_t>(kPrimes[i]);
+  }
+  data_.resize(total);
+
+  // pbrt hashes (int base, int digitIndex, uint32_t seed); seeds that fit in
+  // 32 bits are hashed the same way, so their tables match pbrt-v4's.
+  const bool seed32 = seed <= 0xFFFFFFFFu;
+  for (int i = 0; i < kPrimeTableSize; ++i) {
+    const int base = kPrimes[i];
+    uint16_t* perm = data_.data() + offsets_[i];
+    for (int digit_index = 0; digit_index < n_digits_[i]; ++digit_index) {
+      const uint64_t dseed = seed32 ? hash(base, digit_index, static_cast<uint32_t>(seed))
+                                    : hash(base, digit_index, seed);
+      for (int digit_value = 0; digit_value < base; ++digit_value)
+        perm[digit_index * base + digit_value] = static_cast<uint16_t>(permutation_element(
+            static_cast<uint32_t>(digit_value), static_cast<uint32_t>(base), static_cast<uint32_t>(dseed)));
+    }
+  }
+}
+
+HaltonPixelMapping::HaltonPixelMapping(int width, int height) {
+  const int resolution[2] = {width, height};
+  for (int i = 0; i < 2; ++i) {
+    const int base = (i == 0) ? 2 : 3;
+    int scale = 1, exponent = 0;
+    while (scale < std::min(resolution[i], kMaxResolution)) {
+      scale *= base;
+      ++exponent;
+    }
+    base_scales_[i] = scale;
+    base_exponents_[i] = exponent;
+  }
+  stride_ = static_cast<uint64_t>(base_scales_.x) * static_cast<uint64_t>(base_scales_.y);
+  // 2^j and 3^k are coprime, so each is invertible modulo the other.
+  mult_inverse_[0] = multiplicative_inverse(base_scales_.y, base_scales_.x);
+  mult_inverse_[1] = multiplicative_inverse(base_scales_.x, base_scales_.y);
+}
+
+uint64_t HaltonPixelMapping::pixel_offset(glm::ivec2 pixel) const {
+  if (stride_ <= 1) return 0;
+  // Halton index h lands in tile pixel x iff its low j base-2 digits, reversed,
+  // spell x (h = rev2(x) mod 2^j), and likewise h = rev3(y) mod 3^k; the CRT
+  // combines both congruences into one h mod 2^j*3^k.
+  const int px = positive_mod(pixel.x, kMaxResolution);
+  const int py = positive_mod(pixel.y, kMaxResolution);
+  const uint64_t dim_offset_x = inverse_radical_inverse(static_cast<uint64_t>(px), 2, base_exponents_.x);
+  const uint64_t dim_offset_y = inverse_radical_inverse(static_cast<uint64_t>(py), 3, base_exponents_.y);
+  uint64_t index = dim_offset_x * (stride_ / static_cast<uint64_t>(base_scales_.x)) * mult_inverse_[0];
+  index += dim_offset_y * (stride_ / static_cast<uint64_t>(base_scales_.y)) * mult_inverse_[1];
+  return index % stride_;
+}
+
+}  // namespace tessera

@@ -1,0 +1,144 @@
+#include "render_config.h"
+
+#include <thread>
+
+namespace tessera {
+namespace {
+
+using nlohmann::json;
+
+const char* const kKeys[] = {"width",  "height",     "spp",       "light_samples", "max_depth", "nee_at_max_depth",
+                             "tlas",   "threads",    "sampler",   "seed",          "tile_size", "tile_order",
+                             "rr_depth", "clamp", "scene_index", "half_float"};
+
+std::string allowed_keys() {
+  std::string s;
+  for (const char* k : kKeys) s += (s.empty() ? "" : ", ") + std::string(k);
+  return s;
+}
+
+[[noreturn]] void bad(const std::string& key, const json& v, const std::string& expected) {
+  throw InputError(InputError::Kind::Invalid, "config." + key, "expected " + expected + ", got " + v.dump());
+}
+
+int get_int(const std::string& key, const json& v, int lo, int hi) {
+  const std::string range = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+  if (v.is_number_integer()) {
+    if (v.is_number_unsigned()) {
+      const uint64_t u = v.get<uint64_t>();
+      if (u > uint64_t(hi)) bad(key, v, range);
+      return int(u);
+    }
+    const int64_t x = v.get<int64_t>();
+    if (x < lo || x > hi) bad(key, v, range);
+    return int(x);
+  }
+  if (v.is_number_float()) {
+    const double d = v.get<double>();
+    if (std::isfinite(d) && d == std::floor(d) && d >= lo && d <= hi) return int(d);
+  }
+  bad(key, v, range);
+}
+
+std::array<int, 2> get_pair(const std::string& key, const json& v, int lo, int hi) {
+  if (v.is_number()) return {get_int(key, v, lo, hi), 1};
+  if (!v.is_array() || v.size() != 2) bad(key, v, "[X, Y] with integers in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return {get_int(key + "[0]", v[0], lo, hi), get_int(key + "[1]", v[1], lo, hi)};
+}
+
+bool get_bool(const std::string& key, const json& v) {
+  if (!v.is_boolean()) bad(key, v, "true or false");
+  return v.get<bool>();
+}
+
+}  // namespace
+
+std::string_view tlas_mode_name(TlasMode m) {
+  switch (m) {
+    case TlasMode::Off: return "off";
+    case TlasMode::On: return "on";
+    case TlasMode::Auto: return "auto";
+  }
+  return "?";
+}
+
+std::string_view tile_order_name(TileOrder o) {
+  switch (o) {
+    case TileOrder::RowMajor: return "row-major";
+    case TileOrder::Morton: return "morton";
+    case TileOrder::Spiral: return "spiral";
+  }
+  return "?";
+}
+
+int RenderConfig::resolved_threads() const {
+  if (threads > 0) return threads;
+  return std::max(1, int(std::thread::hardware_concurrency()));
+}
+
+void RenderConfig::set(const std::string& key, const json& v) {
+  if (key == "width") width = get_int(key, v, 1, 65536);
+  else if (key == "height") height = get_int(key, v, 1, 65536);
+  else if (key == "spp") {
+    spp = get_pair(key, v, 1, 1 << 20);
+    if (int64_t(spp[0]) * spp[1] > (1 << 24)) bad(key, v, "at most 2^24 samples per pixel in all");
+  } else if (key == "light_samples") {
+    light_samples = get_pair(key, v, 1, 64);
+  } else if (key == "max_depth") max_depth = get_int(key, v, 0, 100000);
+  else if (key == "nee_at_max_depth") nee_at_max_depth = get_bool(key, v);
+  else if (key == "tlas") {
+    if (v == "off") tlas = TlasMode::Off;
+    else if (v == "on") tlas = TlasMode::On;
+    else if (v == "auto") tlas = TlasMode::Auto;
+    else bad(key, v, "\"off\", \"on\" or \"auto\"");
+  } else if (key == "threads") threads = get_int(key, v, 0, 1024);
+  else if (key == "sampler") {
+    const auto t = v.is_string() ? parse_sampler_type(v.get<std::string>()) : std::nullopt;
+    if (!t) bad(key, v, "\"halton-owen\", \"halton-permute\", \"halton-none\" or \"independent\"");
+    sampler = *t;
+  } else if (key == "seed") {
+    if (!v.is_number_integer() || (!v.is_number_unsigned() && v.get<int64_t>() < 0)) bad(key, v, "a non-negative integer");
+    seed = v.get<uint64_t>();
+  } else if (key == "tile_size") tile_size = get_int(key, v, 1, 4096);
+  else if (key == "tile_order") {
+    if (v == "row-major") tile_order = TileOrder::RowMajor;
+    else if (v == "morton") tile_order = TileOrder::Morton;
+    else if (v == "spiral") tile_order = TileOrder::Spiral;
+    else bad(key, v, "\"row-major\", \"morton\" or \"spiral\"");
+  } else if (key == "rr_depth") rr_depth = get_int(key, v, 0, 100000);
+  else if (key == "clamp") {
+    if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0.0) bad(key, v, "a finite number >= 0 (0 = off)");
+    clamp = v.get<float>();
+  } else if (key == "scene_index") scene_index = get_int(key, v, -1, 1 << 20);
+  else if (key == "half_float") half_float = get_bool(key, v);
+  else
+    throw InputError(InputError::Kind::Invalid, "config." + key, "unknown key (allowed: " + allowed_keys() + ")");
+}
+
+RenderConfig RenderConfig::from_json(const json& j, const RenderConfig& base) {
+  if (!j.is_object()) throw InputError(InputError::Kind::Invalid, "config", "expected a JSON object, got " + std::string(j.type_name()));
+  RenderConfig c = base;
+  for (const auto& [k, v] : j.items()) c.set(k, v);
+  return c;
+}
+
+json RenderConfig::to_json() const {
+  return json{{"width", width},
+              {"height", height},
+              {"spp", {spp[0], spp[1]}},
+              {"light_samples", {light_samples[0], light_samples[1]}},
+              {"max_depth", max_depth},
+              {"nee_at_max_depth", nee_at_max_depth},
+              {"tlas", tlas_mode_name(tlas)},
+              {"threads", threads},
+              {"sampler", sampler_type_name(sampler)},
+              {"seed", seed},
+              {"tile_size", tile_size},
+              {"tile_order", tile_order_name(tile_order)},
+              {"rr_depth", rr_depth},
+              {"clamp", clamp},
+              {"scene_index", scene_index},
+              {"half_float", half_float}};
+}
+
+}  // namespace tessera

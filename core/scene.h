@@ -1,0 +1,37 @@
+#pragma once
+/// A loaded scene: meshes (object space), their instances, materials, the
+/// camera, and what the loader found but could not honour (warnings).
+#include "camera.h"
+#include "instance.h"
+#include "material.h"
+#include "mesh.h"
+
+#include <string>
+#include <vector>
+
+namespace tessera {
+
+struct Scene {
+  std::vector<Mesh> meshes;
+  std::vector<Instance> instances;
+  std::vector<Material> materials;
+  Camera camera;
+  bool has_camera = false;
+  std::vector<std::string> warnings;
+  uint64_t dropped_triangles = 0;  ///< degenerate or non-finite triangles removed at load
+
+  [[nodiscard]] AABB world_bounds() const {
+    AABB b;
+    for (const Instance& i : instances) b.extend(i.world_bounds);
+    return b;
+  }
+  [[nodiscard]] uint64_t instanced_triangle_count() const {
+    uint64_t n = 0;
+    for (const Instance& i : instances) n += meshes[i.mesh].triangle_count();
+    return n;
+  }
+  /// Adds an instance of `mesh` under `to_world`, filling the derived fields.
+  void add_instance(uint32_t mesh, const mat4& to_world, std::string name = {});
+};
+
+}  // namespace tessera

@@ -1,0 +1,41 @@
+#pragma once
+/// Everything a render reports besides its image: timings, ray and test
+/// counts, what the accel chose and why, warnings.
+#include "accel.h"
+#include "tile_scheduler.h"
+#include "trace_counters.h"
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+#include <vector>
+
+namespace tessera {
+
+struct RenderStats {
+  double load_seconds = 0.0;    ///< scene parse and conversion (set by the caller that loaded it)
+  double build_seconds = 0.0;   ///< BLAS/TLAS and light table
+  double render_seconds = 0.0;  ///< the tile loop only
+  TraceCounters counters;
+  AccelInfo accel;
+  int threads = 0;
+  int threads_used = 0;
+  size_t tiles = 0;
+  size_t lights = 0;
+  uint64_t triangles = 0;            ///< unique, over all meshes
+  uint64_t instanced_triangles = 0;  ///< counting each instance
+  size_t instances = 0;
+  uint64_t samples_per_pixel = 0;
+  bool cancelled = false;
+  std::vector<std::string> warnings;
+  std::vector<std::string> features_left_out;  ///< what this scene did not need, and why
+  std::vector<double> thread_busy_seconds;
+  std::vector<size_t> thread_tiles;
+
+  [[nodiscard]] double mrays_per_second() const {
+    return render_seconds > 0.0 ? double(counters.rays()) / render_seconds * 1e-6 : 0.0;
+  }
+  [[nodiscard]] nlohmann::json to_json() const;
+};
+
+}  // namespace tessera

@@ -1,0 +1,74 @@
+#include "tile_scheduler.h"
+
+#include <tbb/parallel_for.h>
+#include <tbb/task_group.h>
+
+#include <chrono>
+
+namespace tessera {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// One per arena slot, on its own cache lines so threads never share one.
+struct alignas(128) ThreadSlot {
+  TraceCounters counters;
+  double busy = 0.0;
+  size_t tiles = 0;
+};
+
+}  // namespace
+
+ScheduleResult TileScheduler::run(size_t tile_count, int threads, const TileFn& render_tile, const ProgressFn& progress,
+                                  const CancelToken* cancel) {
+  ScheduleResult res;
+  res.tiles.resize(tile_count);
+  std::vector<ThreadSlot> slots(static_cast<size_t>(threads));
+  std::atomic<size_t> next{0};
+  std::atomic<size_t> done{0};
+  tbb::task_group_context ctx;
+  tbb::task_arena& arena = pool_.get(threads);
+
+  const auto t0 = Clock::now();
+  arena.execute([&] {
+    // One task per slot; each drains the shared tile counter. A task that
+    // starts late (or on a thread that already ran one) finds less or no work,
+    // which is exactly dynamic scheduling.
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, threads, 1),
+        [&](const tbb::blocked_range<int>&) {
+          const int slot = tbb::this_task_arena::current_thread_index();
+          ThreadSlot& ts = slots[size_t(slot)];
+          for (;;) {
+            if ((cancel && cancel->is_cancelled()) || ctx.is_group_execution_cancelled()) {
+              ctx.cancel_group_execution();
+              return;
+            }
+            const size_t i = next.fetch_add(1, std::memory_order_relaxed);
+            if (i >= tile_count) return;
+            const auto s = Clock::now();
+            TraceCounters tc;
+            render_tile(i, tc);
+            const double dt = std::chrono::duration<double>(Clock::now() - s).count();
+            res.tiles[i] = {slot, dt, tc.rays()};
+            ts.counters += tc;
+            ts.busy += dt;
+            ts.tiles++;
+            const size_t d = done.fetch_add(1, std::memory_order_relaxed) + 1;
+            if (progress) progress(d, tile_count);
+          }
+        },
+        tbb::simple_partitioner(), ctx);
+  });
+  res.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  res.cancelled = (cancel && cancel->is_cancelled()) || ctx.is_group_execution_cancelled();
+  for (const ThreadSlot& ts : slots) {
+    res.counters += ts.counters;
+    res.thread_busy_seconds.push_back(ts.busy);
+    res.thread_tiles.push_back(ts.tiles);
+    res.threads_used += ts.tiles > 0;
+  }
+  return res;
+}
+
+}  // namespace tessera

@@ -1,0 +1,97 @@
+/// `tessera render`: one scene, one config, one EXR.
+#include "arena_pool.h"
+#include "cli_common.h"
+#include "gltf_loader.h"
+#include "renderer.h"
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+
+namespace tessera::cli {
+namespace {
+
+constexpr const char* kRenderHelp = R"(usage: tessera render SCENE.gltf|SCENE.glb -o OUT.exr [options]
+
+Renders a glTF 2.0 scene with the path tracer and writes a linear-RGB OpenEXR
+image whose header carries the stats and the effective config.
+
+options:
+  -o, --output FILE     the EXR to write (required)
+  --config FILE         a JSON object of config keys (see README)
+  --set KEY=JSON        override one config key, e.g. --set spp=[4,4]
+                        --set sampler=independent (repeatable, applied in order)
+  --stats FILE          also write the stats as JSON
+  --quiet               no summary on stdout, no progress bar
+  -h, --help            this text
+)";
+
+void print_summary(const RenderStats& st, const std::string& out) {
+  std::printf("wrote %s\n", out.c_str());
+  std::printf("render   %.3f s  (load %.3f s, build %.3f s), %d thread%s, %zu tiles\n", st.render_seconds,
+              st.load_seconds, st.build_seconds, st.threads, st.threads == 1 ? "" : "s", st.tiles);
+  std::printf("rays     %llu  (camera %llu, bounce %llu, shadow %llu), %.2f Mrays/s\n",
+              (unsigned long long)st.counters.rays(), (unsigned long long)st.counters.camera_rays,
+              (unsigned long long)st.counters.bounce_rays, (unsigned long long)st.counters.shadow_rays,
+              st.mrays_per_second());
+  std::printf("tests    %llu triangle, %llu box; hits %llu\n", (unsigned long long)st.counters.triangle_tests,
+              (unsigned long long)st.counters.box_tests, (unsigned long long)st.counters.hits);
+  std::printf("accel    tlas %s (%s)\n", st.accel.tlas_used ? "on" : "off", st.accel.tlas_reason.c_str());
+  if (st.counters.nonfinite_samples) std::printf("dropped  %llu non-finite samples\n", (unsigned long long)st.counters.nonfinite_samples);
+  for (const std::string& w : st.warnings) std::printf("warning  %s\n", w.c_str());
+}
+
+}  // namespace
+
+int run_render(int argc, char** argv) {
+  std::string scene_path, out_path, config_path, stats_path;
+  std::vector<std::string> sets;
+  bool quiet = false;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](const char* name) -> std::string {
+      if (i + 1 >= argc) throw UsageError(std::string(name) + " needs a value");
+      return argv[++i];
+    };
+    if (a == "-h" || a == "--help") {
+      std::fputs(kRenderHelp, stdout);
+      return 0;
+    } else if (a == "-o" || a == "--output") out_path = value("-o");
+    else if (a == "--config") config_path = value("--config");
+    else if (a == "--set") sets.push_back(value("--set"));
+    else if (a == "--stats") stats_path = value("--stats");
+    else if (a == "--quiet") quiet = true;
+    else if (!a.empty() && a[0] == '-') throw UsageError("unknown option '" + a + "' (see tessera render --help)");
+    else if (scene_path.empty()) scene_path = a;
+    else throw UsageError("unexpected argument '" + a + "' (one scene per render)");
+  }
+  if (scene_path.empty()) throw UsageError("missing the scene file (see tessera render --help)");
+  if (out_path.empty()) throw UsageError("missing -o OUT.exr (see tessera render --help)");
+
+  const RenderConfig cfg = load_config(config_path, sets);
+  const auto t0 = std::chrono::steady_clock::now();
+  LoadOptions lo;
+  lo.scene_index = cfg.scene_index;
+  const Scene scene = load_gltf_file(scene_path, lo);
+  const double load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  ArenaPool pool;
+  ProgressBar bar(!quiet);
+  RenderCallbacks cb;
+  cb.progress = [&](size_t d, size_t t) { bar.update(d, t); };
+  RenderResult r = render_scene(pool, scene, cfg, cb);
+  bar.finish();
+  r.stats.load_seconds = load_seconds;
+
+  write_film_exr(out_path, r.film, r.stats, cfg);
+  if (!stats_path.empty()) {
+    std::ofstream f(stats_path);
+    f << stats_document(r.stats, cfg).dump(2) << "\n";
+    if (!f) throw std::runtime_error(stats_path + ": cannot write the stats file");
+  }
+  if (!quiet) print_summary(r.stats, out_path);
+  return 0;
+}
+
+}  // namespace tessera::cli
