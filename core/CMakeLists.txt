@@ -8,7 +8,6 @@ add_library(tessera_core
   gltf_loader.cpp
   gltf_to_scene.cpp
   halton_sampler.cpp
-  primes.cpp
   path_integrator.cpp
   render_config.cpp
   scene.cpp

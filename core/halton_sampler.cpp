@@ -1,6 +1,8 @@
 #include "halton_sampler.h"
 
 #include <cstdint>
+#include <mutex>
+#include <utility>
 
 namespace tessera {
 
@@ -40,30 +42,101 @@ int scrambled_digit_count(int base) {
   return n_digits;
 }
 
-DigitPermutationTable::DigitPermutationTable(uint64_t seed) {
-  size_t total = 0;
-  for (int i = 0; i < kPrimeTableSize; ++i) {
-    offsets_[i] = static_cast<uint32_t>(total);
-    n_digits_[i] = static_cast<uint8_t>(scrambled_digit_count(kPrimes[i]));
-    total += static_cast<size_t>(n_digits_[i]) * static_cast<size_t>(kPrimes[i]);
-  }
-  data_.resize(total);
+// --- DigitPermutationTable --------------------------------------------------
 
+DigitPermutationTable::DigitPermutationTable(uint64_t seed) : seed_(seed) {
+  for (int i = 0; i < kPrimeTableSize; ++i)
+    n_digits_[i] = static_cast<uint8_t>(scrambled_digit_count(kPrimes[i]));
+}
+
+const uint16_t* DigitPermutationTable::build(int base_index) const {
+  std::lock_guard lock(mutex_);
+  if (const uint16_t* p = slices_[base_index].load(std::memory_order_relaxed)) return p;  // lost the race
+
+  const int base = kPrimes[base_index];
+  const int n_digits = n_digits_[base_index];
+  auto perm = std::make_unique<uint16_t[]>(static_cast<size_t>(n_digits) * static_cast<size_t>(base));
   // pbrt hashes (int base, int digitIndex, uint32_t seed); seeds that fit in
-  // 32 bits are hashed the same way, so their tables match pbrt-v4's.
-  const bool seed32 = seed <= 0xFFFFFFFFu;
-  for (int i = 0; i < kPrimeTableSize; ++i) {
-    const int base = kPrimes[i];
-    uint16_t* perm = data_.data() + offsets_[i];
-    for (int digit_index = 0; digit_index < n_digits_[i]; ++digit_index) {
-      const uint64_t dseed = seed32 ? hash(base, digit_index, static_cast<uint32_t>(seed))
-                                    : hash(base, digit_index, seed);
-      for (int digit_value = 0; digit_value < base; ++digit_value)
-        perm[digit_index * base + digit_value] = static_cast<uint16_t>(permutation_element(
-            static_cast<uint32_t>(digit_value), static_cast<uint32_t>(base), static_cast<uint32_t>(dseed)));
+  // 32 bits are hashed the same way, so their permutations match pbrt-v4's.
+  const bool seed32 = seed_ <= 0xFFFFFFFFu;
+  for (int digit_index = 0; digit_index < n_digits; ++digit_index) {
+    const uint64_t dseed = seed32 ? hash(base, digit_index, static_cast<uint32_t>(seed_))
+                                  : hash(base, digit_index, seed_);
+    for (int digit_value = 0; digit_value < base; ++digit_value)
+      perm[digit_index * base + digit_value] = static_cast<uint16_t>(permutation_element(
+          static_cast<uint32_t>(digit_value), static_cast<uint32_t>(base), static_cast<uint32_t>(dseed)));
+  }
+  const uint16_t* p = perm.get();
+  storage_[base_index] = std::move(perm);
+  slices_[base_index].store(p, std::memory_order_release);
+  return p;
+}
+
+// --- OwenPrefixTable --------------------------------------------------------
+
+namespace {
+
+/// Iterations of owen_scrambled_radical_inverse's loop for `base`.
+int owen_digit_count(int base) {
+  const float inv_base = 1.0f / static_cast<float>(base);
+  float inv_base_m = 1.0f;
+  int n = 0;
+  while (1.0f - inv_base_m < 1.0f) {
+    ++n;
+    inv_base_m *= inv_base;
+  }
+  return n;
+}
+
+/// Fills table[x] for every x whose low `level` digits are fixed (x_low, with
+/// `place` = base^level) by walking the remaining levels of the scramble tree:
+/// exactly the loop of owen_scrambled_radical_inverse, one node per prefix.
+void fill_owen_prefix(uint16_t* table, uint32_t base, int level, int levels, uint32_t x_low,
+                      uint32_t place, uint64_t reversed, uint32_t hash) {
+  if (level == levels) {
+    table[x_low] = static_cast<uint16_t>(reversed);
+    return;
+  }
+  const auto digit_hash = static_cast<uint32_t>(mix_bits(hash ^ reversed));
+  for (uint32_t digit = 0; digit < base; ++digit)
+    fill_owen_prefix(table, base, level + 1, levels, x_low + digit * place, place * base,
+                     reversed * base + permutation_element(digit, base, digit_hash), hash);
+}
+
+}  // namespace
+
+OwenPrefixTable::OwenPrefixTable(uint64_t seed_mix) {
+  // Plan the levels per dimension, then fill one contiguous allocation.
+  size_t total = 0;
+  std::array<size_t, kDims> offsets{};
+  for (int dim = 2; dim < kDims; ++dim) {
+    const auto base = static_cast<uint32_t>(kPrimes[dim]);
+    const int max_levels = owen_digit_count(kPrimes[dim]);
+    Prefix& prefix = prefixes_[dim];
+    uint32_t size = 1;
+    while (prefix.levels < max_levels && size * base <= kMaxEntries) {
+      size *= base;
+      ++prefix.levels;
     }
+    if (prefix.levels == 0) continue;
+    prefix.size = FastDivisor(size);
+    const float inv_base = 1.0f / static_cast<float>(base);
+    for (int i = 0; i < prefix.levels; ++i) prefix.inv_base_m *= inv_base;
+    offsets[dim] = total;
+    total += size;
+  }
+  storage_ = std::make_unique<uint16_t[]>(total);
+  for (int dim = 2; dim < kDims; ++dim) {
+    Prefix& prefix = prefixes_[dim];
+    if (prefix.levels == 0) continue;
+    uint16_t* table = storage_.get() + offsets[dim];
+    fill_owen_prefix(table, static_cast<uint32_t>(kPrimes[dim]), 0, prefix.levels, 0, 1, 0,
+                     owen_dimension_hash(dim, seed_mix));
+    prefix.reversed = table;
   }
 }
+
+// --- HaltonPixelMapping -----------------------------------------------------
 
 HaltonPixelMapping::HaltonPixelMapping(int width, int height) {
   const int resolution[2] = {width, height};

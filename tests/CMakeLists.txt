@@ -1,0 +1,20 @@
+# One GoogleTest executable per *_test.cpp file, discovered by ctest. A new
+# test file needs no edit here.
+include(GoogleTest)
+file(GLOB TESSERA_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+add_library(tessera_test_support STATIC test_scenes.cpp)
+target_include_directories(tessera_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(tessera_test_support PUBLIC tessera_scheduler GTest::gtest)
+target_compile_definitions(tessera_test_support PUBLIC
+  TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  TESSERA_BINARY="$<TARGET_FILE:tessera>")
+foreach(src ${TESSERA_TEST_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE tessera_test_support tessera_cli GTest::gtest_main)
+  if(TARGET tessera_server)
+    target_link_libraries(${name} PRIVATE tessera_server)
+  endif()
+  add_dependencies(${name} tessera)
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+endforeach()

@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# Tessera's one entry point for a fresh Debian 12 machine (run as root):
+#   tools/bootstrap.sh render   install packages, build, render the default scene
+#   tools/bootstrap.sh test     install packages, build, run the whole test suite
+# .ci/run calls the `test` mode, so CI proves the install steps too.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+mode="${1:-render}"
+
+PACKAGES=(cmake ninja-build g++ pkg-config
+  libtbb-dev libglm-dev libtinygltf-dev libopenimageio-dev openimageio-tools
+  libcpp-httplib-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
+  python3 python3-matplotlib python3-numpy curl)
+
+install_packages() {
+  local missing=()
+  for p in "${PACKAGES[@]}"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+  done
+  if ((${#missing[@]})); then
+    echo "bootstrap: installing ${missing[*]}"
+    export DEBIAN_FRONTEND=noninteractive
+    apt-get update -qq
+    apt-get install -y -qq --no-install-recommends "${missing[@]}"
+  fi
+}
+
+build() {  # build DIR [cmake args...]
+  local dir="$1"; shift
+  cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+  cmake --build "$dir" --parallel "$(nproc)"
+}
+
+install_packages
+case "$mode" in
+  render)
+    build build
+    ./build/tools/tessera render scenes/cornell-bunny.gltf -o cornell-bunny.exr --stats cornell-bunny.json
+    ;;
+  test)
+    build build -DTESSERA_BUILD_TESTS=ON
+    ctest --test-dir build --output-on-failure --parallel "$(nproc)" --timeout 900
+    ;;
+  *)
+    echo "usage: tools/bootstrap.sh render|test" >&2
+    exit 2
+    ;;
+esac
