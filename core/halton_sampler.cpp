@@ -1,8 +1,10 @@
 #include "halton_sampler.h"
 
+#include <algorithm>
 #include <cstdint>
 #include <mutex>
 #include <utility>
+#include <vector>
 
 namespace tessera {
 
@@ -29,7 +31,34 @@ int positive_mod(int a, int n) {
   return m < 0 ? m + n : m;
 }
 
+/// Keeps the tables of the few most recently requested keys alive (a render
+/// uses one seed; tests cycle through several). Building under the lock is
+/// deliberate: concurrent first requests for a key wait for one build.
+template <typename Table>
+std::shared_ptr<const Table> cached_table(uint64_t key) {
+  constexpr size_t kCapacity = 4;
+  static std::mutex mutex;
+  static std::vector<std::pair<uint64_t, std::shared_ptr<const Table>>> recent;  // most recent first
+  std::lock_guard lock(mutex);
+  auto it = std::find_if(recent.begin(), recent.end(), [key](const auto& e) { return e.first == key; });
+  if (it == recent.end()) {
+    if (recent.size() == kCapacity) recent.pop_back();
+    recent.emplace(recent.begin(), key, std::make_shared<const Table>(key));
+  } else {
+    std::rotate(recent.begin(), it, it + 1);
+  }
+  return recent.front().second;
+}
+
 }  // namespace
+
+std::shared_ptr<const DigitPermutationTable> DigitPermutationTable::shared(uint64_t seed) {
+  return cached_table<DigitPermutationTable>(seed);
+}
+
+std::shared_ptr<const OwenPrefixTable> OwenPrefixTable::shared(uint64_t seed_mix) {
+  return cached_table<OwenPrefixTable>(seed_mix);
+}
 
 int scrambled_digit_count(int base) {
   const float inv_base = 1.0f / static_cast<float>(base);

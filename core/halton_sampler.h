@@ -23,6 +23,8 @@ enum class HaltonRandomization { None, PermuteDigits, Owen };
 // Digit extraction
 // ---------------------------------------------------------------------------
 
+__extension__ typedef unsigned __int128 Uint128;  // GCC/Clang builtin; __extension__ silences -Wpedantic
+
 /// Division by a runtime-constant divisor d >= 2 without a divide instruction
 /// for 32-bit dividends (Lemire, Kaser & Kurz 2019, "Faster remainder by
 /// direct computation": q = (M * n) >> 64 with M = ceil(2^64 / d) is exact
@@ -35,11 +37,15 @@ struct FastDivisor {
   constexpr FastDivisor() = default;
   constexpr explicit FastDivisor(uint32_t divisor) : d(divisor), magic(~uint64_t{0} / divisor + 1) {}
 
+  [[nodiscard]] uint32_t mod(uint32_t a) const {
+    const auto q = static_cast<uint32_t>((static_cast<Uint128>(magic) * a) >> 64);
+    return a - q * d;
+  }
+
   /// q = a / d, r = a % d (64-bit dividends fall back to the hardware divide).
   void div_mod(uint64_t a, uint64_t& q, uint32_t& r) const {
     if (a <= 0xFFFFFFFFu) {
-      __extension__ using u128 = unsigned __int128;
-      const auto q32 = static_cast<uint32_t>((static_cast<u128>(magic) * a) >> 64);
+      const auto q32 = static_cast<uint32_t>((static_cast<Uint128>(magic) * a) >> 64);
       q = q32;
       r = static_cast<uint32_t>(a) - q32 * d;
     } else {
@@ -79,8 +85,8 @@ inline constexpr std::array<FastDivisor, kPrimeTableSize> kPrimeDivisors = [] {
   const FastDivisor& div = kPrimeDivisors[base_index];
   const float inv_base = 1.0f / static_cast<float>(div.d);
   // `reversed` < base^k after k digits: stop before it could overflow 64 bits.
-  // Only indices above ~2^63 / base get there; the dropped digits lie ~2^-60
-  // below the leading ones, far beyond float precision.
+  // Only indices above ~2^63 / base get there (1.2e15 for base 7919), and the
+  // digits dropped then are worth less than base * 2^-63 <= 2^-50 in total.
   const float min_inv_base_n = static_cast<float>(div.d) * 0x1p-63f;
   float inv_base_n = 1.0f;
   uint64_t reversed = 0;
@@ -120,6 +126,10 @@ inline constexpr std::array<FastDivisor, kPrimeTableSize> kPrimeDivisors = [] {
 class DigitPermutationTable {
  public:
   explicit DigitPermutationTable(uint64_t seed);
+  /// The table for `seed` from a small process-wide cache of recently used
+  /// seeds, so building a sampler per tile does not rebuild it (it is
+  /// immutable in effect, so sharing cannot change any value).
+  [[nodiscard]] static std::shared_ptr<const DigitPermutationTable> shared(uint64_t seed);
   DigitPermutationTable(const DigitPermutationTable&) = delete;
   DigitPermutationTable& operator=(const DigitPermutationTable&) = delete;
 
@@ -187,7 +197,7 @@ class DigitPermutationTable {
     uint32_t digit = 0;
     if (a != 0) div.div_mod(a, next, digit);
     const auto digit_hash = static_cast<uint32_t>(mix_bits(hash ^ reversed));
-    digit = permutation_element(digit, div.d, digit_hash);
+    digit = permutation_element_with(digit, div.d, digit_hash, [&div](uint32_t x) { return div.mod(x); });
     reversed = reversed * div.d + digit;
     inv_base_m *= inv_base;
     a = next;
@@ -220,6 +230,9 @@ class OwenPrefixTable {
   };
 
   explicit OwenPrefixTable(uint64_t seed_mix);
+  /// Cached like DigitPermutationTable::shared(): building takes milliseconds,
+  /// and samplers may be constructed once per tile.
+  [[nodiscard]] static std::shared_ptr<const OwenPrefixTable> shared(uint64_t seed_mix);
   OwenPrefixTable(const OwenPrefixTable&) = delete;
   OwenPrefixTable& operator=(const OwenPrefixTable&) = delete;
 
@@ -250,7 +263,7 @@ class OwenPrefixTable {
     uint32_t digit = 0;
     if (a != 0) div.div_mod(a, q, digit);
     const auto digit_hash = static_cast<uint32_t>(mix_bits(hash ^ reversed));
-    digit = permutation_element(digit, div.d, digit_hash);
+    digit = permutation_element_with(digit, div.d, digit_hash, [&div](uint32_t x) { return div.mod(x); });
     reversed = reversed * div.d + digit;
     inv_base_m *= inv_base;
     a = q;
@@ -293,10 +306,8 @@ class HaltonSampler {
 
   explicit HaltonSampler(const SamplerSetup& setup)
       : mapping_(setup.width, setup.height), seed_(setup.seed), seed_mix_(mix_bits(setup.seed)) {
-    if constexpr (R == HaltonRandomization::PermuteDigits)
-      permutations_ = std::make_shared<const DigitPermutationTable>(setup.seed);
-    if constexpr (R == HaltonRandomization::Owen)
-      owen_prefixes_ = std::make_shared<const OwenPrefixTable>(seed_mix_);
+    if constexpr (R == HaltonRandomization::PermuteDigits) permutations_ = DigitPermutationTable::shared(setup.seed);
+    if constexpr (R == HaltonRandomization::Owen) owen_prefixes_ = OwenPrefixTable::shared(seed_mix_);
   }
 
   /// Halton index = offset(pixel) + sample_index * stride, in 64 bits: with

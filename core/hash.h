@@ -80,7 +80,9 @@ template <typename... Args>
 /// `seed` (Kensler 2013, "Correlated Multi-Jittered Sampling"; pbrt-v4's
 /// PermutationElement): a bijective hash on the next power of two, with
 /// cycle walking until the result lands below n. O(1) memory, no tables.
-[[nodiscard]] constexpr uint32_t permutation_element(uint32_t i, uint32_t n, uint32_t seed) {
+/// `mod_n(x)` must return x % n; hot callers pass a division-free version.
+template <typename ModN>
+[[nodiscard]] constexpr uint32_t permutation_element_with(uint32_t i, uint32_t n, uint32_t seed, ModN mod_n) {
   uint32_t w = n - 1;
   w |= w >> 1;
   w |= w >> 2;
@@ -108,7 +110,11 @@ template <typename... Args>
     i &= w;
     i ^= i >> 5;
   } while (i >= n);
-  return (i + p) % n;
+  return mod_n(i + p);
+}
+
+[[nodiscard]] constexpr uint32_t permutation_element(uint32_t i, uint32_t n, uint32_t seed) {
+  return permutation_element_with(i, n, seed, [n](uint32_t x) { return x % n; });
 }
 
 }  // namespace tessera
