@@ -10,7 +10,12 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(TESSERA_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
-option(TESSERA_SANITIZE "Build with a sanitizer: address (ASan+UBSan) or thread" "")
+# A string, not option(): option() is a BOOL and turns any value into ON/OFF.
+set(TESSERA_SANITIZE "" CACHE STRING "Build with a sanitizer: address (ASan+UBSan) or thread")
+set_property(CACHE TESSERA_SANITIZE PROPERTY STRINGS "" address thread)
+if(TESSERA_SANITIZE AND NOT TESSERA_SANITIZE MATCHES "^(address|thread)$")
+  message(FATAL_ERROR "TESSERA_SANITIZE must be empty, address or thread (got '${TESSERA_SANITIZE}')")
+endif()
 option(TESSERA_BUILD_TESTS "Build the GoogleTest suite" ON)
 
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
