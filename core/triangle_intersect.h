@@ -3,10 +3,10 @@
 /// pbrt-v4's form: translate to the ray origin, permute so the ray's largest
 /// direction component is z, shear so the ray is +z, then test the signs of
 /// three 2D edge functions. No absolute epsilon anywhere: an edge shared by
-/// two triangles is evaluated with the same operands for both, so a ray can
-/// not slip through; the edge functions are recomputed in double when one is
-/// exactly 0, and t carries a conservative error bound so a hit at t ≈ 0
-/// (the surface the ray left) is rejected at any scale.
+/// two triangles is evaluated with the same operands for both and with its
+/// exact sign (in double, see below), so a ray can not slip through; and t
+/// carries a conservative error bound so a hit at t ≈ 0 (the surface the ray
+/// left) is rejected at any scale.
 #include "math.h"
 #include "ray.h"
 
@@ -54,15 +54,15 @@ struct TriangleHit {
   p2t.x += wr.sx * p2t.z;
   p2t.y += wr.sy * p2t.z;
 
-  float e0 = p1t.x * p2t.y - p1t.y * p2t.x;
-  float e1 = p2t.x * p0t.y - p2t.y * p0t.x;
-  float e2 = p0t.x * p1t.y - p0t.y * p1t.x;
-  if (e0 == 0.0f || e1 == 0.0f || e2 == 0.0f) [[unlikely]] {
-    // An exact zero may be a rounding accident on a shared edge: decide it in double.
-    e0 = float(double(p1t.x) * double(p2t.y) - double(p1t.y) * double(p2t.x));
-    e1 = float(double(p2t.x) * double(p0t.y) - double(p2t.y) * double(p0t.x));
-    e2 = float(double(p0t.x) * double(p1t.y) - double(p0t.y) * double(p1t.x));
-  }
+  // Edge functions in double: the products of two floats are exact there, so
+  // the one rounding of the difference keeps the exact sign, and the edge a→b
+  // of one triangle is exactly the negation of b→a in its neighbour. In float
+  // that fails once the compiler contracts a·b − c·d into fma(a, b, −c·d)
+  // (GCC does for C++ with -march=native): the two triangles then round their
+  // shared edge differently and a ray can pass between them.
+  const float e0 = float(double(p1t.x) * double(p2t.y) - double(p1t.y) * double(p2t.x));
+  const float e1 = float(double(p2t.x) * double(p0t.y) - double(p2t.y) * double(p0t.x));
+  const float e2 = float(double(p0t.x) * double(p1t.y) - double(p0t.y) * double(p1t.x));
   if ((e0 < 0 || e1 < 0 || e2 < 0) && (e0 > 0 || e1 > 0 || e2 > 0)) return false;
   const float det = e0 + e1 + e2;
   if (det == 0.0f || !std::isfinite(det)) return false;
