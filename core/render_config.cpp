@@ -1,5 +1,6 @@
 #include "render_config.h"
 
+#include <limits>
 #include <thread>
 
 namespace tessera {
@@ -25,8 +26,10 @@ int get_int(const std::string& key, const json& v, int lo, int hi) {
   const std::string range = "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
   if (v.is_number_integer()) {
     if (v.is_number_unsigned()) {
+      // nlohmann parses every non-negative integer as unsigned: the lower
+      // bound applies here too (width 0 or tile_size 0 used to pass).
       const uint64_t u = v.get<uint64_t>();
-      if (u > uint64_t(hi)) bad(key, v, range);
+      if (u > uint64_t(hi) || (lo > 0 && u < uint64_t(lo))) bad(key, v, range);
       return int(u);
     }
     const int64_t x = v.get<int64_t>();
@@ -107,7 +110,10 @@ void RenderConfig::set(const std::string& key, const json& v) {
     else bad(key, v, "\"row-major\", \"morton\" or \"spiral\"");
   } else if (key == "rr_depth") rr_depth = get_int(key, v, 0, 100000);
   else if (key == "clamp") {
-    if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0.0) bad(key, v, "a finite number >= 0 (0 = off)");
+    // Stored as float: a double above FLT_MAX would become inf (and null in the stats JSON).
+    if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0.0 ||
+        v.get<double>() > double(std::numeric_limits<float>::max()))
+      bad(key, v, "a finite number >= 0 (0 = off)");
     clamp = v.get<float>();
   } else if (key == "scene_index") scene_index = get_int(key, v, -1, 1 << 20);
   else if (key == "half_float") half_float = get_bool(key, v);
