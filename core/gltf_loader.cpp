@@ -34,7 +34,18 @@ bool fs_exists(const std::string& path, void* user) {
   auto* box = static_cast<FsSandbox*>(user);
   fs::path resolved;
   std::error_code ec;
-  return inside_root(*box, path, resolved) && fs::is_regular_file(resolved, ec);
+  // After the scene's folder tinygltf also tries the URI relative to the
+  // working directory ("./uri"); for a file scene (absolute folder) that
+  // candidate is never allowed and is not the URI's fault.
+  if (box->allow_files && fs::path(path).is_relative()) return false;
+  // tinygltf asks FileExists before ReadWholeFile and reports a plain "File
+  // not found" when told no: record the refusal here, or the error would
+  // hide that the URI was forbidden rather than missing.
+  if (!inside_root(*box, path, resolved)) {
+    if (box->refused.empty()) box->refused = path;
+    return false;
+  }
+  return fs::is_regular_file(resolved, ec);
 }
 
 std::string fs_expand(const std::string& path, void*) { return path; }  // no ~ or $VAR expansion
