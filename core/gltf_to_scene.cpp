@@ -16,6 +16,12 @@ using u128 = unsigned __int128;
 
 std::string idx(const char* array, int i) { return std::string(array) + "[" + std::to_string(i) + "]"; }
 
+bool finite(const mat4& m) {
+  for (int c = 0; c < 4; ++c)
+    if (!is_finite(vec3(m[c])) || !std::isfinite(m[c][3])) return false;
+  return true;
+}
+
 /// A validated, strided view of an accessor's bytes.
 struct AccessorView {
   const uint8_t* data = nullptr;
@@ -102,10 +108,15 @@ class Converter {
     if (n.mesh >= 0) {
       const int mi = mesh(n.mesh);
       if (mi >= 0) {
-        if (std::abs(glm::determinant(glm::dmat3(world))) == 0.0)
+        // The renderer works in float: finite in double is not enough (a
+        // scale of 1e39 becomes inf), and the inverse must be finite too.
+        const mat4 wf(world);
+        if (!finite(wf))
+          fail(idx("nodes", node_index), "the node's world transform is not finite in single precision (beyond ±3.4e38)");
+        if (std::abs(glm::determinant(glm::dmat3(world))) == 0.0 || !finite(glm::inverse(wf)))
           warn(idx("nodes", node_index) + ": singular transform (zero scale); the instance is skipped");
         else
-          out_.add_instance(uint32_t(mi), mat4(world), n.name);
+          out_.add_instance(uint32_t(mi), wf, n.name);
       }
     }
     if (n.camera >= 0 && !out_.has_camera) camera(n.camera, world, node_index);
@@ -135,6 +146,7 @@ class Converter {
     rigid[2] = glm::dvec4(z, 0.0);
     rigid[3] = world[3];
     cam.to_world = mat4(rigid);
+    if (!finite(cam.to_world)) fail(idx("nodes", node_index), "the camera's world transform is not finite in single precision");
     if (c.type == "orthographic") {
       cam.type = Camera::Type::Orthographic;
       cam.ymag = float(c.orthographic.ymag);
