@@ -26,7 +26,8 @@ int get_int(const std::string& key, const json& v, int lo, int hi) {
   if (v.is_number_integer()) {
     if (v.is_number_unsigned()) {
       const uint64_t u = v.get<uint64_t>();
-      if (u > uint64_t(hi)) bad(key, v, range);
+      // JSON's non-negative integers arrive as unsigned: the lower bound applies too (width 0).
+      if (u > uint64_t(hi) || (lo > 0 && u < uint64_t(lo))) bad(key, v, range);
       return int(u);
     }
     const int64_t x = v.get<int64_t>();

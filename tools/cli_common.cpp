@@ -1,6 +1,7 @@
 #include "cli_common.h"
 
 #include "exr_io.h"
+#include "stats_document.h"
 
 #include <unistd.h>
 
@@ -42,18 +43,10 @@ RenderConfig load_config(const std::string& config_path, const std::vector<std::
   return cfg;
 }
 
-nlohmann::json stats_document(const RenderStats& st, const RenderConfig& cfg) {
-  nlohmann::json j = st.to_json();
-  j["config"] = cfg.to_json();
-  return j;
-}
+nlohmann::json stats_document(const RenderStats& st, const RenderConfig& cfg) { return tessera::stats_document(st, cfg); }
 
 void write_film_exr(const std::string& path, const Film& film, const RenderStats& st, const RenderConfig& cfg) {
-  RgbImage img{film.width(), film.height(), film.rgb()};
-  ExrOptions opt;
-  opt.half = cfg.half_float;
-  opt.attributes = stats_document(st, cfg);
-  write_exr(path, img, opt);
+  write_exr(path, film_image(film), film_exr_options(st, cfg));
 }
 
 ProgressBar::ProgressBar(bool enabled) : enabled_(enabled && isatty(STDERR_FILENO)) {}

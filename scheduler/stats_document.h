@@ -1,0 +1,32 @@
+#pragma once
+/// The stats document a render publishes: the stats plus the effective
+/// config. The CLI (--stats, EXR header) and the server (X-Tessera-Stats,
+/// job status, EXR header) both build it here, so one request gives the same
+/// document either way.
+#include "exr_io.h"
+#include "film.h"
+#include "render_config.h"
+#include "render_stats.h"
+
+#include <nlohmann/json.hpp>
+
+namespace tessera {
+
+[[nodiscard]] inline nlohmann::json stats_document(const RenderStats& st, const RenderConfig& cfg) {
+  nlohmann::json j = st.to_json();
+  j["config"] = cfg.to_json();
+  return j;
+}
+
+/// The EXR written for a render: the film's means, channels as the config
+/// asks, the stats document as header attributes.
+[[nodiscard]] inline ExrOptions film_exr_options(const RenderStats& st, const RenderConfig& cfg) {
+  ExrOptions opt;
+  opt.half = cfg.half_float;
+  opt.attributes = stats_document(st, cfg);
+  return opt;
+}
+
+[[nodiscard]] inline RgbImage film_image(const Film& film) { return RgbImage{film.width(), film.height(), film.rgb()}; }
+
+}  // namespace tessera

@@ -1,0 +1,27 @@
+#pragma once
+/// Batches: many jobs in one request, either listed {"jobs": [{scene,
+/// config}, ...]} or as a sweep {"scene", "config", "sweep": {"threads": [1,
+/// 2, 4], "sampler": [...]}} — the cartesian product of the swept config
+/// keys, in the order written, the last key varying fastest. The summary
+/// compares every job with the first: speed-up t0 / t and efficiency
+/// speed-up / (threads / threads0).
+#include "job_store.h"
+#include "render_request.h"
+
+#include <vector>
+
+namespace tessera::server {
+
+struct BatchEntry {
+  RenderRequest request;
+  nlohmann::json label;  ///< {"threads": 2, ...} for a sweep, {"entry": i} for a list
+};
+
+/// Validates the whole batch (every entry, the limits, at most `opt.max_queue`
+/// jobs) before anything is queued; ApiError naming the field otherwise.
+[[nodiscard]] std::vector<BatchEntry> parse_batch(const Json& body, SceneLibrary& scenes, const ServerOptions& opt);
+
+/// GET /v1/batches/{id}: the batch's state, each job's status, the summary table.
+[[nodiscard]] nlohmann::json batch_report(const Batch& batch, const JobStore& store);
+
+}  // namespace tessera::server

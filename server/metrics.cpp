@@ -1,0 +1,61 @@
+#include "metrics.h"
+
+#include "job.h"
+
+#include <cstdio>
+#include <sstream>
+
+namespace tessera::server {
+
+void Metrics::request(const std::string& route, int status) {
+  std::lock_guard lock(mu_);
+  ++requests_[{route, status}];
+}
+
+void Metrics::job_state(std::optional<JobState> from, JobState to) {
+  if (from) jobs_[size_t(*from)].fetch_sub(1, std::memory_order_relaxed);
+  jobs_[size_t(to)].fetch_add(1, std::memory_order_relaxed);
+}
+
+void Metrics::render(uint64_t rays, double seconds) {
+  std::lock_guard lock(mu_);
+  rays_ += rays;
+  render_seconds_ += seconds;
+  ++renders_;
+}
+
+uint64_t Metrics::jobs_in(JobState s) const { return uint64_t(std::max<int64_t>(0, jobs_[size_t(s)].load(std::memory_order_relaxed))); }
+
+std::string Metrics::prometheus_text(size_t queue_length) const {
+  std::ostringstream o;
+  std::lock_guard lock(mu_);
+  o << "# HELP tessera_http_requests_total HTTP requests answered, by route pattern and status code.\n"
+       "# TYPE tessera_http_requests_total counter\n";
+  for (const auto& [key, n] : requests_)
+    o << "tessera_http_requests_total{route=\"" << key.first << "\",code=\"" << key.second << "\"} " << n << "\n";
+  o << "# HELP tessera_jobs Jobs accepted since start, by the state they are in now.\n"
+       "# TYPE tessera_jobs gauge\n";
+  for (int s = 0; s < kJobStates; ++s)
+    o << "tessera_jobs{state=\"" << state_name(JobState(s)) << "\"} " << jobs_in(JobState(s)) << "\n";
+  o << "# HELP tessera_queue_length Jobs waiting for the dispatcher.\n"
+       "# TYPE tessera_queue_length gauge\n"
+       "tessera_queue_length "
+    << queue_length << "\n";
+  o << "# HELP tessera_rays_traced_total Rays traced by finished renders (camera, bounce and shadow).\n"
+       "# TYPE tessera_rays_traced_total counter\n"
+       "tessera_rays_traced_total "
+    << rays_ << "\n";
+  char secs[64];
+  std::snprintf(secs, sizeof secs, "%.6f", render_seconds_);
+  o << "# HELP tessera_render_seconds_total Wall seconds spent in render tile loops.\n"
+       "# TYPE tessera_render_seconds_total counter\n"
+       "tessera_render_seconds_total "
+    << secs << "\n";
+  o << "# HELP tessera_renders_total Renders run to the end or cancelled.\n"
+       "# TYPE tessera_renders_total counter\n"
+       "tessera_renders_total "
+    << renders_ << "\n";
+  return o.str();
+}
+
+}  // namespace tessera::server

@@ -1,0 +1,40 @@
+#pragma once
+/// The server's counters, published at GET /metrics in Prometheus' text
+/// format: requests by route and status, jobs by state, queue length, rays
+/// traced and render seconds.
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+
+namespace tessera::server {
+
+enum class JobState;
+
+class Metrics {
+ public:
+  /// One answered request; `route` is the route's pattern, never the raw
+  /// path, so hostile paths cannot grow the label set.
+  void request(const std::string& route, int status);
+  /// A job entered `to` (from `from`, or new when nullopt).
+  void job_state(std::optional<JobState> from, JobState to);
+  /// A render finished (done or cancelled): its rays and tile-loop seconds.
+  void render(uint64_t rays, double seconds);
+
+  [[nodiscard]] uint64_t jobs_in(JobState s) const;
+  /// The exposition text; the queue length is the dispatcher's, passed in.
+  [[nodiscard]] std::string prometheus_text(size_t queue_length) const;
+
+ private:
+  mutable std::mutex mu_;
+  std::map<std::pair<std::string, int>, uint64_t> requests_;
+  double render_seconds_ = 0.0;
+  uint64_t rays_ = 0;
+  uint64_t renders_ = 0;
+  std::array<std::atomic<int64_t>, 5> jobs_{};
+};
+
+}  // namespace tessera::server

@@ -1,0 +1,72 @@
+#include "render_request.h"
+
+#include "api_error.h"
+
+#include <thread>
+
+namespace tessera::server {
+namespace {
+
+std::string join(const std::string& prefix, const std::string& key) { return prefix.empty() ? key : prefix + "." + key; }
+
+[[noreturn]] void over(const std::string& field, const std::string& what, uint64_t value, uint64_t limit, const char* flag) {
+  throw ApiError(422, "limit_exceeded",
+                 field + ": " + what + " = " + std::to_string(value) + " exceeds this server's limit of " +
+                     std::to_string(limit) + " (" + flag + ")",
+                 field);
+}
+
+}  // namespace
+
+int ServerOptions::resolved_max_threads() const {
+  return max_threads > 0 ? max_threads : std::max(1, int(std::thread::hardware_concurrency()));
+}
+
+RenderConfig parse_config(const Json& config, const std::string& field) {
+  try {
+    return RenderConfig::from_json(nlohmann::json(config));
+  } catch (const InputError& e) {
+    // RenderConfig names fields "config.<key>"; re-root them where the config sits.
+    std::string f = e.field();
+    if (field != "config" && f.rfind("config", 0) == 0) f = field + f.substr(6);
+    std::string msg = e.what();
+    if (field != "config" && msg.rfind("config", 0) == 0) msg = field + msg.substr(6);
+    throw ApiError(422, "invalid", msg, f);
+  }
+}
+
+void check_limits(const RenderConfig& cfg, const ServerOptions& opt, const std::string& field) {
+  const uint64_t pixels = uint64_t(cfg.width) * uint64_t(cfg.height);
+  if (pixels > opt.max_pixels) over(field + ".width", "width x height", pixels, opt.max_pixels, "--max-pixels");
+  const uint64_t samples = pixels * uint64_t(cfg.samples_per_pixel());
+  if (samples > opt.max_samples) over(field + ".spp", "width x height x spp", samples, opt.max_samples, "--max-samples");
+  const int max_threads = opt.resolved_max_threads();
+  if (cfg.resolved_threads() > max_threads)
+    over(field + ".threads", "threads", uint64_t(cfg.resolved_threads()), uint64_t(max_threads), "--max-threads");
+  if (cfg.max_depth > opt.max_depth) over(field + ".max_depth", "max_depth", uint64_t(cfg.max_depth), uint64_t(opt.max_depth), "--max-depth");
+}
+
+RenderRequest parse_render_request(const Json& body, SceneLibrary& scenes, const ServerOptions& opt, const std::string& field) {
+  const std::string where = field.empty() ? "body" : field;
+  if (!body.is_object()) throw ApiError(422, "invalid", where + ": expected a JSON object {\"scene\", \"config\"}, got " + type_name(body), field);
+  for (const auto& [k, v] : body.items()) {
+    (void)v;
+    if (k != "scene" && k != "config")
+      throw ApiError(422, "invalid", join(field, k) + ": unknown key (allowed: scene, config)", join(field, k));
+  }
+  if (!body.contains("scene")) throw ApiError(422, "invalid", join(field, "scene") + ": required", join(field, "scene"));
+  RenderRequest r;
+  // The config first: it is cheap, and a request over the limits must not cost a scene load.
+  const std::string cfield = join(field, "config");
+  r.config = body.contains("config") ? parse_config(body["config"], cfield) : RenderConfig();
+  check_limits(r.config, opt, cfield);
+  try {
+    r.scene = scenes.load(body["scene"], r.config.scene_index);
+  } catch (const ApiError& e) {
+    if (field.empty()) throw;
+    throw ApiError(e.status(), e.code(), field + "." + e.what(), e.field().empty() ? field : field + "." + e.field());
+  }
+  return r;
+}
+
+}  // namespace tessera::server

@@ -1,0 +1,371 @@
+#include "render_server.h"
+
+#include "api_error.h"
+#include "base64.h"
+#include "batch.h"
+#include "json_body.h"
+#include "peer_watch.h"
+#include "render_request.h"
+
+#include <httplib.h>
+#include <sys/socket.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <regex>
+#include <stdexcept>
+#include <thread>
+
+namespace tessera::server {
+
+/// cpp-httplib's server with the listen backlog raised: Debian's compiled
+/// 0.11.4 listens with a backlog of 5, so a burst of clients would see
+/// dropped SYNs and second-long retries.
+class HttpServer : public httplib::Server {
+ public:
+  void raise_backlog(int n) { ::listen(svr_sock_, n); }
+};
+
+namespace {
+
+using httplib::Request;
+using httplib::Response;
+using Clock = std::chrono::steady_clock;
+
+constexpr const char* kJsonType = "application/json";
+constexpr const char* kExrType = "image/x-exr";
+/// Header lines longer than this are refused by many clients (cpp-httplib's
+/// own limit is 8192 bytes per line).
+constexpr size_t kMaxStatsHeader = 7000;
+
+void send_json(Response& res, int status, const nlohmann::json& j) {
+  res.status = status;
+  res.set_content(dump_compact(j), kJsonType);
+}
+
+void send_error(Response& res, const ApiError& e) {
+  if (e.status() == 503) res.set_header("Retry-After", "1");
+  send_json(res, e.status(), e.to_json());
+}
+
+const char* reason_code(int status) {
+  switch (status) {
+    case 400: return "bad_request";
+    case 404: return "not_found";
+    case 405: return "method_not_allowed";
+    case 408: return "timeout";
+    case 411: return "length_required";
+    case 413: return "payload_too_large";
+    case 414: return "uri_too_long";
+    case 416: return "range_not_satisfiable";
+    case 500: return "internal";
+    case 503: return "unavailable";
+    default: return status < 500 ? "bad_request" : "internal";
+  }
+}
+
+/// Runs a handler, turning every error into a JSON answer: ApiError and
+/// InputError (bad input) into their 4xx, anything else into a 500, which
+/// only a bug or exhaustion can cause.
+template <typename F>
+httplib::Server::Handler guarded(F f) {
+  return [f](const Request& req, Response& res) {
+    try {
+      f(req, res);
+    } catch (const ApiError& e) {
+      send_error(res, e);
+    } catch (const InputError& e) {
+      send_error(res, to_api_error(e));
+    } catch (const std::bad_alloc&) {
+      send_error(res, ApiError(503, "out_of_memory", "the server ran out of memory for this request"));
+    } catch (const std::exception& e) {
+      send_error(res, ApiError(500, "internal", std::string("internal error: ") + e.what()));
+    }
+  };
+}
+
+/// The stats for the X-Tessera-Stats header: the whole document when it is
+/// short enough, else without its lists (warnings, per-thread figures), marked
+/// "truncated"; the full document is in the EXR header and the job status.
+std::string stats_header(const nlohmann::json& stats) {
+  std::string s = dump_compact(stats);
+  if (s.size() <= kMaxStatsHeader) return s;
+  nlohmann::json small = stats;
+  for (const char* k : {"warnings", "features_left_out", "thread_busy_seconds", "thread_tiles"}) {
+    if (small.contains(k)) {
+      small[std::string(k) + "_count"] = small[k].size();
+      small.erase(k);
+    }
+  }
+  small["truncated"] = true;
+  s = dump_compact(small);
+  return s.size() <= kMaxStatsHeader ? s : dump_compact({{"truncated", true}});
+}
+
+bool wants_json(const Request& req) {
+  return req.get_header_value("Accept").find(kJsonType) != std::string::npos;
+}
+
+std::string job_url(const std::string& id) { return "/v1/jobs/" + id; }
+
+nlohmann::json job_links(const Job& j) {
+  return {{"id", j.id()},
+          {"status_url", job_url(j.id())},
+          {"image_url", job_url(j.id()) + "/image.exr"},
+          {"preview_url", job_url(j.id()) + "/preview.png"}};
+}
+
+const std::string kId = "([0-9a-z]{1,40})";
+
+struct RoutePattern {
+  const char* method;
+  std::regex re;
+  const char* label;
+};
+
+const std::vector<RoutePattern>& route_patterns() {
+  static const std::vector<RoutePattern> p = {
+      {"GET", std::regex("/healthz"), "/healthz"},
+      {"GET", std::regex("/metrics"), "/metrics"},
+      {"GET", std::regex("/v1/scenes"), "/v1/scenes"},
+      {"POST", std::regex("/v1/render"), "/v1/render"},
+      {"POST", std::regex("/v1/jobs"), "/v1/jobs"},
+      {"GET", std::regex("/v1/jobs/" + kId), "/v1/jobs/{id}"},
+      {"DELETE", std::regex("/v1/jobs/" + kId), "/v1/jobs/{id}"},
+      {"GET", std::regex("/v1/jobs/" + kId + "/image\\.exr"), "/v1/jobs/{id}/image.exr"},
+      {"GET", std::regex("/v1/jobs/" + kId + "/preview\\.png"), "/v1/jobs/{id}/preview.png"},
+      {"POST", std::regex("/v1/batches"), "/v1/batches"},
+      {"GET", std::regex("/v1/batches/" + kId), "/v1/batches/{id}"},
+  };
+  return p;
+}
+
+}  // namespace
+
+std::string route_label(const std::string& method, const std::string& path) {
+  if (path.size() > 256) return "other";
+  for (const RoutePattern& r : route_patterns())
+    if (method == r.method && std::regex_match(path, r.re)) return std::string(r.method) + " " + r.label;
+  return "other";
+}
+
+RenderServer::RenderServer(ServerOptions opt)
+    : opt_(std::move(opt)),
+      scenes_(opt_.scenes_dir),
+      store_(size_t(std::max(1, opt_.jobs_kept))),
+      dispatcher_(metrics_, size_t(std::max(0, opt_.max_queue))),
+      http_(std::make_unique<HttpServer>()) {
+  install_routes();
+}
+
+RenderServer::~RenderServer() { shutdown(); }
+
+void RenderServer::install_routes() {
+  HttpServer& s = *http_;
+  const size_t threads = size_t(std::max(1, opt_.http_threads));
+  s.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+  s.set_payload_max_length(opt_.max_body_bytes);
+  s.set_read_timeout(opt_.read_timeout_s, 0);
+  s.set_write_timeout(opt_.read_timeout_s, 0);
+  s.set_keep_alive_timeout(std::min(opt_.read_timeout_s, 5));
+
+  // Before routing, so before any body is read: 0.11.4 ignores the payload
+  // limit for chunked bodies, so they are refused outright (every client can
+  // send a Content-Length for a JSON body).
+  s.set_pre_routing_handler([](const Request& req, Response& res) {
+    if (req.has_header("Transfer-Encoding")) {
+      res.set_header("Connection", "close");
+      send_json(res, 411,
+                error_body(411, "length_required", "Transfer-Encoding (chunked bodies) is not accepted: send a Content-Length",
+                           "Transfer-Encoding"));
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    return httplib::Server::HandlerResponse::Unhandled;
+  });
+  // Statuses cpp-httplib sets itself (413, 400, 404 ...) get the JSON error body too.
+  s.set_error_handler(httplib::Server::HandlerWithResponse([](const Request&, Response& res) {
+    if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+    const std::string msg = res.status == 413 ? "the request body exceeds this server's limit (--max-body-bytes)"
+                                              : std::string("HTTP ") + std::to_string(res.status);
+    send_json(res, res.status, error_body(res.status, reason_code(res.status), msg));
+    return httplib::Server::HandlerResponse::Handled;
+  }));
+  s.set_exception_handler([](const Request&, Response& res, std::exception_ptr) {
+    send_error(res, ApiError(500, "internal", "internal error"));
+  });
+  s.set_logger([this](const Request& req, const Response& res) {
+    metrics_.request(route_label(req.method, req.path), res.status);
+    if (opt_.log_requests)
+      std::fprintf(stderr, "%s:%d %s %s %d %zu\n", req.remote_addr.c_str(), req.remote_port, req.method.c_str(),
+                   req.path.substr(0, 200).c_str(), res.status, res.body.size());
+  });
+
+  s.Get("/healthz", guarded([this](const Request&, Response& res) {
+    if (draining_) throw ApiError(503, "shutting_down", "the server is shutting down");
+    send_json(res, 200, {{"status", "ok"}, {"queue_length", dispatcher_.queue_length()}});
+  }));
+  s.Get("/metrics", guarded([this](const Request&, Response& res) {
+    res.set_content(metrics_.prometheus_text(dispatcher_.queue_length()), "text/plain; version=0.0.4");
+  }));
+  s.Get("/v1/scenes", guarded([this](const Request& q, Response& r) { get_scenes(q, r); }));
+  s.Post("/v1/render", guarded([this](const Request& q, Response& r) { post_render(q, r); }));
+  s.Post("/v1/jobs", guarded([this](const Request& q, Response& r) { post_job(q, r); }));
+  s.Get("/v1/jobs/" + kId, guarded([this](const Request& q, Response& r) { get_job(q, r); }));
+  s.Delete("/v1/jobs/" + kId, guarded([this](const Request& q, Response& r) { delete_job(q, r); }));
+  s.Get("/v1/jobs/" + kId + "/image\\.exr", guarded([this](const Request& q, Response& r) { get_job_image(q, r, false); }));
+  s.Get("/v1/jobs/" + kId + "/preview\\.png", guarded([this](const Request& q, Response& r) { get_job_image(q, r, true); }));
+  s.Post("/v1/batches", guarded([this](const Request& q, Response& r) { post_batch(q, r); }));
+  s.Get("/v1/batches/" + kId, guarded([this](const Request& q, Response& r) { get_batch(q, r); }));
+}
+
+int RenderServer::bind() {
+  // A client that hangs up while its answer is written must not kill the
+  // process: cpp-httplib 0.11.4 sends without MSG_NOSIGNAL.
+  std::signal(SIGPIPE, SIG_IGN);
+  const int p = opt_.port == 0 ? http_->bind_to_any_port(opt_.host) : (http_->bind_to_port(opt_.host, opt_.port) ? opt_.port : -1);
+  if (p <= 0) throw std::runtime_error("cannot listen on " + opt_.host + ":" + std::to_string(opt_.port));
+  http_->raise_backlog(SOMAXCONN);
+  port_ = p;
+  return p;
+}
+
+void RenderServer::run() {
+  if (port_ <= 0) throw std::logic_error("RenderServer::run before bind");
+  running_ = true;
+  if (!draining_) http_->listen_after_bind();
+  running_ = false;
+}
+
+void RenderServer::shutdown() {
+  std::lock_guard lock(shutdown_mu_);
+  if (shut_down_) return;
+  shut_down_ = true;
+  draining_ = true;  // new work is refused from here on
+  // run() may be between its start and cpp-httplib's listen loop; stop()
+  // only reaches a running loop, so wait (boundedly) for it.
+  for (int i = 0; i < 2000 && running_ && !http_->is_running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  dispatcher_.shutdown(opt_.on_shutdown);  // waiting requests see their jobs end
+  http_->stop();
+  for (int i = 0; i < 10000 && running_; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+}
+
+std::shared_ptr<Job> RenderServer::make_job(RenderRequest request, const std::string& batch_id) {
+  return std::make_shared<Job>(store_.new_id('j'), std::move(request), &metrics_, batch_id);
+}
+
+void RenderServer::submit(const std::vector<std::shared_ptr<Job>>& jobs) {
+  if (draining_) throw ApiError(503, "shutting_down", "the server is shutting down");
+  switch (dispatcher_.submit(jobs)) {
+    case Dispatcher::Submit::Ok: return;
+    case Dispatcher::Submit::QueueFull:
+      throw ApiError(503, "queue_full",
+                     "the job queue is full (" + std::to_string(opt_.max_queue) + " jobs, --max-queue): retry later");
+    case Dispatcher::Submit::ShuttingDown: throw ApiError(503, "shutting_down", "the server is shutting down");
+  }
+}
+
+std::shared_ptr<Job> RenderServer::find_job(const Request& req) const {
+  const std::string id = req.matches[1];
+  auto job = store_.job(id);
+  if (!job) throw ApiError(404, "not_found", "no job '" + id + "' (finished jobs are kept for a while only)", "id");
+  return job;
+}
+
+void RenderServer::get_scenes(const Request&, Response& res) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const SceneEntry& e : scenes_.list()) list.push_back({{"name", e.name}, {"file", e.file}, {"bytes", e.bytes}});
+  send_json(res, 200, {{"scenes", list}});
+}
+
+void RenderServer::post_render(const Request& req, Response& res) {
+  const Json body = parse_json_body(req.body);
+  auto job = make_job(parse_render_request(body, scenes_, opt_));
+  submit({job});
+  store_.add(job);
+  // Wait for the job; if the client goes away meanwhile, cancel it so the
+  // dispatcher moves on.
+  const auto peer = PeerWatch::find(req.remote_addr, req.remote_port, req.local_addr, req.local_port);
+  JobState s = job->state();
+  while (!is_final(s = job->wait(std::chrono::milliseconds(20)))) {
+    if (peer && peer->peer_closed()) {
+      dispatcher_.cancel(job);
+      res.set_header("Connection", "close");
+      send_error(res, ApiError(499, "client_closed", "the client closed the connection; the job was cancelled"));
+      return;
+    }
+  }
+  res.set_header("X-Tessera-Job", job->id());
+  if (s == JobState::Failed) throw ApiError(500, "render_failed", job->status_json()["error"]["message"].get<std::string>());
+  if (s == JobState::Cancelled) {
+    if (draining_) throw ApiError(503, "shutting_down", "the job was cancelled: the server is shutting down");
+    throw ApiError(409, "cancelled", "the job was cancelled (DELETE " + job_url(job->id()) + ")");
+  }
+  const nlohmann::json stats = job->stats();
+  const Bytes exr = job->exr();
+  if (wants_json(req)) {
+    send_json(res, 200, {{"id", job->id()}, {"stats", stats}, {"image_exr_base64", base64_encode(exr->data(), exr->size())}});
+    return;
+  }
+  res.set_header("X-Tessera-Stats", stats_header(stats));
+  res.status = 200;
+  res.set_content(reinterpret_cast<const char*>(exr->data()), exr->size(), kExrType);
+}
+
+void RenderServer::post_job(const Request& req, Response& res) {
+  const Json body = parse_json_body(req.body);
+  auto job = make_job(parse_render_request(body, scenes_, opt_));
+  submit({job});
+  store_.add(job);
+  res.set_header("Location", job_url(job->id()));
+  send_json(res, 202, job_links(*job));
+}
+
+void RenderServer::get_job(const Request& req, Response& res) { send_json(res, 200, find_job(req)->status_json()); }
+
+void RenderServer::delete_job(const Request& req, Response& res) {
+  auto job = find_job(req);
+  if (!dispatcher_.cancel(job))
+    throw ApiError(409, "finished", "job " + job->id() + " already finished (" + state_name(job->state()) + ")", "id");
+  send_json(res, 202, job->status_json());
+}
+
+void RenderServer::get_job_image(const Request& req, Response& res, bool png) {
+  auto job = find_job(req);
+  const JobState s = job->state();
+  if (s != JobState::Done)
+    throw ApiError(409, is_final(s) ? "no_image" : "not_ready",
+                   "job " + job->id() + " is " + state_name(s) + (is_final(s) ? ": it has no image" : ": the image is not ready yet"), "id");
+  const Bytes bytes = png ? job->preview_png() : job->exr();
+  if (!png) res.set_header("X-Tessera-Stats", stats_header(job->stats()));
+  res.status = 200;
+  res.set_content(reinterpret_cast<const char*>(bytes->data()), bytes->size(), png ? "image/png" : kExrType);
+}
+
+void RenderServer::post_batch(const Request& req, Response& res) {
+  const Json body = parse_json_body(req.body);
+  std::vector<BatchEntry> entries = parse_batch(body, scenes_, opt_);
+  auto batch = std::make_shared<Batch>();
+  batch->id = store_.new_id('b');
+  std::vector<std::shared_ptr<Job>> jobs;
+  for (BatchEntry& e : entries) {
+    jobs.push_back(make_job(std::move(e.request), batch->id));
+    batch->job_ids.push_back(jobs.back()->id());
+    batch->labels.push_back(std::move(e.label));
+  }
+  submit(jobs);
+  store_.add(batch, jobs);
+  nlohmann::json links = nlohmann::json::array();
+  for (const auto& j : jobs) links.push_back(job_links(*j));
+  res.set_header("Location", "/v1/batches/" + batch->id);
+  send_json(res, 202, {{"id", batch->id}, {"status_url", "/v1/batches/" + batch->id}, {"jobs", links}});
+}
+
+void RenderServer::get_batch(const Request& req, Response& res) {
+  const std::string id = req.matches[1];
+  auto batch = store_.batch(id);
+  if (!batch) throw ApiError(404, "not_found", "no batch '" + id + "'", "id");
+  send_json(res, 200, batch_report(*batch, store_));
+}
+
+}  // namespace tessera::server

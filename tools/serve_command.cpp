@@ -1,0 +1,125 @@
+/// `tessera serve`: the HTTP render service (server/), until SIGINT or SIGTERM.
+#include "cli_common.h"
+#include "render_server.h"
+
+#include <pthread.h>
+#include <signal.h>
+
+#include <atomic>
+#include <cstdio>
+#include <ctime>
+#include <string>
+#include <thread>
+
+namespace tessera::cli {
+namespace {
+
+constexpr const char* kServeHelp = R"(usage: tessera serve [options]
+
+Serves the render API over HTTP (see README, server/openapi.yaml) until
+SIGINT or SIGTERM. Jobs run one at a time, each with exactly the threads its
+config asks for; HTTP threads only parse, validate, queue and answer.
+
+options:
+  --host ADDR           address to listen on (default 127.0.0.1: loopback only)
+  --port N              TCP port (default 8080; 0 = any free port, printed)
+  --scenes DIR          folder of named scenes: DIR/NAME.gltf or .glb (default scenes)
+  --http-threads N      HTTP worker threads (default 16)
+  --max-queue N         jobs waiting to render; beyond it 503 (default 64)
+  --max-pixels N        width x height per job (default 16777216)
+  --max-samples N       width x height x spp per job (default 4294967296)
+  --max-body-bytes N    request body limit, 413 beyond (default 67108864)
+  --max-threads N       threads per job, 422 beyond (default: hardware threads)
+  --max-depth N         config.max_depth limit (default 1024)
+  --read-timeout S      seconds a connection may stall (default 5)
+  --jobs-kept N         finished jobs (and batches) kept for GET (default 256)
+  --on-shutdown MODE    cancel (default) or finish the queued and running jobs
+  --log                 one line per request on stderr
+  -h, --help            this text
+)";
+
+uint64_t parse_count(const std::string& flag, const std::string& v, uint64_t lo, uint64_t hi) {
+  size_t pos = 0;
+  unsigned long long x = 0;
+  try {
+    if (v.empty() || v[0] == '-') throw std::invalid_argument(v);
+    x = std::stoull(v, &pos);
+  } catch (const std::exception&) {
+    pos = 0;
+  }
+  if (pos == 0 || pos != v.size() || x < lo || x > hi)
+    throw UsageError(flag + " expects an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" + v + "'");
+  return x;
+}
+
+}  // namespace
+
+int run_serve(int argc, char** argv) {
+  server::ServerOptions opt;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw UsageError(a + " needs a value");
+      return argv[++i];
+    };
+    auto count = [&](uint64_t lo, uint64_t hi) { return parse_count(a, value(), lo, hi); };
+    if (a == "-h" || a == "--help") {
+      std::fputs(kServeHelp, stdout);
+      return 0;
+    } else if (a == "--host") opt.host = value();
+    else if (a == "--port") opt.port = int(count(0, 65535));
+    else if (a == "--scenes") opt.scenes_dir = value();
+    else if (a == "--http-threads") opt.http_threads = int(count(1, 1024));
+    else if (a == "--max-queue") opt.max_queue = int(count(1, 1 << 20));
+    else if (a == "--max-pixels") opt.max_pixels = count(1, uint64_t(1) << 40);
+    else if (a == "--max-samples") opt.max_samples = count(1, uint64_t(1) << 60);
+    else if (a == "--max-body-bytes") opt.max_body_bytes = count(1, uint64_t(1) << 40);
+    else if (a == "--max-threads") opt.max_threads = int(count(1, 1024));
+    else if (a == "--max-depth") opt.max_depth = int(count(0, 100000));
+    else if (a == "--read-timeout") opt.read_timeout_s = int(count(1, 3600));
+    else if (a == "--jobs-kept") opt.jobs_kept = int(count(1, 1 << 20));
+    else if (a == "--on-shutdown") {
+      const std::string m = value();
+      if (m == "cancel") opt.on_shutdown = server::ShutdownMode::Cancel;
+      else if (m == "finish") opt.on_shutdown = server::ShutdownMode::Finish;
+      else throw UsageError("--on-shutdown expects cancel or finish, got '" + m + "'");
+    } else if (a == "--log") opt.log_requests = true;
+    else throw UsageError("unknown option '" + a + "' (see tessera serve --help)");
+  }
+
+  // SIGINT and SIGTERM are taken by one thread with sigwait, blocked in every
+  // other (the mask is inherited, so block before any thread starts).
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+
+  server::RenderServer srv(opt);
+  const int port = srv.bind();
+  std::printf("tessera serve: listening on http://%s:%d (scenes %s, %d threads per job at most)\n", opt.host.c_str(), port,
+              opt.scenes_dir.c_str(), opt.resolved_max_threads());
+  std::fflush(stdout);
+
+  std::atomic<bool> done{false};
+  std::thread waiter([&] {
+    const timespec tick{0, 100'000'000};
+    while (!done) {
+      const int sig = sigtimedwait(&stop_signals, nullptr, &tick);
+      if (sig == SIGINT || sig == SIGTERM) {
+        std::fprintf(stderr, "tessera serve: %s, shutting down (%s jobs)\n", sig == SIGINT ? "SIGINT" : "SIGTERM",
+                     opt.on_shutdown == server::ShutdownMode::Cancel ? "cancelling" : "finishing");
+        srv.shutdown();
+        return;
+      }
+    }
+  });
+  srv.run();
+  done = true;
+  waiter.join();
+  srv.shutdown();
+  std::fprintf(stderr, "tessera serve: stopped\n");
+  return 0;
+}
+
+}  // namespace tessera::cli
