@@ -33,8 +33,16 @@ bool inside_root(const FsSandbox& box, const std::string& path, fs::path& resolv
 bool fs_exists(const std::string& path, void* user) {
   auto* box = static_cast<FsSandbox*>(user);
   fs::path resolved;
+  if (!inside_root(*box, path, resolved)) {
+    // tinygltf probes <base dir>/<uri>, then ./<uri>; a probe outside the
+    // folder is a refusal (reported as such, not as "file not found"), except
+    // that ./ fallback of a scene on disk, which is not the scene's own path.
+    const bool fallback = box->allow_files && path.rfind(box->root.string(), 0) != 0;
+    if (!fallback && box->refused.empty()) box->refused = path;
+    return false;
+  }
   std::error_code ec;
-  return inside_root(*box, path, resolved) && fs::is_regular_file(resolved, ec);
+  return fs::is_regular_file(resolved, ec);
 }
 
 std::string fs_expand(const std::string& path, void*) { return path; }  // no ~ or $VAR expansion

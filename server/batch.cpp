@@ -40,10 +40,10 @@ std::vector<BatchEntry> parse_sweep(const Json& body, SceneLibrary& scenes, cons
   }
   const RenderConfig base = body.contains("config") ? parse_config(body["config"]) : RenderConfig();
   // Every combination is validated before the scene is loaded.
-  std::vector<std::pair<RenderConfig, nlohmann::json>> configs;
+  std::vector<std::pair<RenderConfig, Json>> configs;
   for (size_t n = 0; n < count; ++n) {
     RenderConfig cfg = base;
-    nlohmann::json label = nlohmann::json::object();
+    Json label = Json::object();
     size_t rest = n;
     std::vector<size_t> index(axes.size());
     for (size_t a = axes.size(); a-- > 0;) {  // the last axis varies fastest
@@ -59,7 +59,7 @@ std::vector<BatchEntry> parse_sweep(const Json& body, SceneLibrary& scenes, cons
       } catch (const InputError& e) {
         throw ApiError(422, "invalid", f + ": " + std::string(e.what()), f);
       }
-      label[key] = nlohmann::json(v);
+      label[key] = v;
     }
     check_limits(cfg, opt, at("sweep", n));
     configs.emplace_back(cfg, label);
@@ -138,7 +138,7 @@ nlohmann::json batch_report(const Batch& batch, const JobStore& store) {
   size_t queued = 0, running = 0, done = 0, other = 0;
   for (size_t i = 0; i < batch.job_ids.size(); ++i) {
     const std::shared_ptr<Job> job = store.job(batch.job_ids[i]);
-    json row = {{"index", i}, {"id", batch.job_ids[i]}, {"label", batch.labels[i]}};
+    json row = {{"index", i}, {"id", batch.job_ids[i]}, {"label", json(batch.labels[i])}};
     std::vector<std::string> cells = {std::to_string(i)};
     for (const auto& [k, v] : batch.labels[i].items()) {
       (void)k;

@@ -14,7 +14,7 @@ namespace tessera::server {
 
 struct BatchEntry {
   RenderRequest request;
-  nlohmann::json label;  ///< {"threads": 2, ...} for a sweep, {"entry": i} for a list
+  Json label;  ///< {"threads": 2, ...} for a sweep, {"entry": i} for a list
 };
 
 /// Validates the whole batch (every entry, the limits, at most `opt.max_queue`

@@ -19,7 +19,7 @@ namespace tessera::server {
 struct Batch {
   std::string id;
   std::vector<std::string> job_ids;
-  std::vector<nlohmann::json> labels;  ///< per job: the sweep values or the entry index
+  std::vector<nlohmann::ordered_json> labels;  ///< per job: the sweep values (in sweep order) or the entry index
 };
 
 class JobStore {
