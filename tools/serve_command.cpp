@@ -2,12 +2,13 @@
 #include "cli_common.h"
 #include "render_server.h"
 
-#include <pthread.h>
+#include <poll.h>
 #include <signal.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cstdio>
-#include <ctime>
+#include <stdexcept>
 #include <string>
 #include <thread>
 
@@ -37,6 +38,13 @@ options:
   --log                 one line per request on stderr
   -h, --help            this text
 )";
+
+int g_signal_pipe[2] = {-1, -1};
+
+extern "C" void on_stop_signal(int sig) {
+  const unsigned char b = static_cast<unsigned char>(sig);
+  [[maybe_unused]] const ssize_t n = write(g_signal_pipe[1], &b, 1);  // async-signal-safe
+}
 
 uint64_t parse_count(const std::string& flag, const std::string& v, uint64_t lo, uint64_t hi) {
   size_t pos = 0;
@@ -87,13 +95,16 @@ int run_serve(int argc, char** argv) {
     else throw UsageError("unknown option '" + a + "' (see tessera serve --help)");
   }
 
-  // SIGINT and SIGTERM are taken by one thread with sigwait, blocked in every
-  // other (the mask is inherited, so block before any thread starts).
-  sigset_t stop_signals;
-  sigemptyset(&stop_signals);
-  sigaddset(&stop_signals, SIGINT);
-  sigaddset(&stop_signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+  // SIGINT and SIGTERM: a handler (not sigwait, since libraries such as
+  // OpenBLAS start threads of their own that block nothing) writes the signal
+  // to a pipe; a watcher thread reads it and shuts the server down.
+  if (pipe(g_signal_pipe) != 0) throw std::runtime_error("cannot create the signal pipe");
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
 
   server::RenderServer srv(opt);
   const int port = srv.bind();
@@ -102,21 +113,21 @@ int run_serve(int argc, char** argv) {
   std::fflush(stdout);
 
   std::atomic<bool> done{false};
-  std::thread waiter([&] {
-    const timespec tick{0, 100'000'000};
+  std::thread watcher([&] {
     while (!done) {
-      const int sig = sigtimedwait(&stop_signals, nullptr, &tick);
-      if (sig == SIGINT || sig == SIGTERM) {
-        std::fprintf(stderr, "tessera serve: %s, shutting down (%s jobs)\n", sig == SIGINT ? "SIGINT" : "SIGTERM",
-                     opt.on_shutdown == server::ShutdownMode::Cancel ? "cancelling" : "finishing");
-        srv.shutdown();
-        return;
-      }
+      pollfd p{g_signal_pipe[0], POLLIN, 0};
+      if (poll(&p, 1, 100) <= 0) continue;
+      unsigned char sig = 0;
+      if (read(g_signal_pipe[0], &sig, 1) != 1) continue;
+      std::fprintf(stderr, "tessera serve: %s, shutting down (%s jobs)\n", sig == SIGINT ? "SIGINT" : "SIGTERM",
+                   opt.on_shutdown == server::ShutdownMode::Cancel ? "cancelling" : "finishing");
+      srv.shutdown();
+      return;
     }
   });
   srv.run();
   done = true;
-  waiter.join();
+  watcher.join();
   srv.shutdown();
   std::fprintf(stderr, "tessera serve: stopped\n");
   return 0;
