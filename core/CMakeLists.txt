@@ -3,12 +3,14 @@ add_library(tessera_core
   area_lights.cpp
   blas.cpp
   bvh_builder.cpp
+  error_metrics.cpp
   exr_io.cpp
   film.cpp
   gltf_loader.cpp
   gltf_to_scene.cpp
   halton_sampler.cpp
   path_integrator.cpp
+  reference_image.cpp
   render_config.cpp
   scene.cpp
 )

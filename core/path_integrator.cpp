@@ -133,7 +133,10 @@ void PathIntegrator::render_tile_with(Sampler sampler, const Tile& tile, Film& f
   const float clamp = cfg_.clamp;
   for (int y = tile.y0; y < tile.y1; ++y) {
     for (int x = tile.x0; x < tile.x1; ++x) {
-      FilmPixel acc;
+      // Accumulate onto the pixel's running sums, in sample-index order: the
+      // film after samples [0, N) then has the same bits however [0, N) was
+      // split into passes (progressive rendering relies on it).
+      FilmPixel acc = film.at(x, y);
       for (uint64_t s = first; s < first + count; ++s) {
         sampler.start_pixel_sample(glm::ivec2(x, y), s);
         // Jittered strata: sample s lands in stratum (s mod X, (s / X) mod Y).
@@ -154,7 +157,7 @@ void PathIntegrator::render_tile_with(Sampler sampler, const Tile& tile, Film& f
         }
         acc.add(L);
       }
-      film.at(x, y).merge(acc);
+      film.at(x, y) = acc;
     }
   }
 }

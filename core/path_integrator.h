@@ -19,6 +19,10 @@ class PathIntegrator {
   /// Renders samples [first_sample, first_sample + count) of every pixel in
   /// `tile`, adding them to the film. Each sample is a pure function of
   /// (seed, pixel, sample index), so tiles may run on any thread in any order.
+  /// Sample s lies in pixel stratum s mod (X·Y) of the spp grid, so every run
+  /// of X·Y consecutive indices starting at a multiple of X·Y (a "round")
+  /// covers each stratum once. Sums are accumulated in index order: rendering
+  /// [0, a) then [a, N) gives the same bits as [0, N) at once.
   void render_tile(const Tile& tile, Film& film, TraceCounters& counters, uint64_t first_sample, uint64_t count) const;
   void render_tile(const Tile& tile, Film& film, TraceCounters& counters) const {
     render_tile(tile, film, counters, 0, uint64_t(cfg_.samples_per_pixel()));

@@ -9,7 +9,8 @@ using nlohmann::json;
 
 const char* const kKeys[] = {"width",  "height",     "spp",       "light_samples", "max_depth", "nee_at_max_depth",
                              "tlas",   "threads",    "sampler",   "seed",          "tile_size", "tile_order",
-                             "rr_depth", "clamp", "scene_index", "half_float"};
+                             "rr_depth", "clamp", "scene_index", "half_float", "time_limit_s", "target_relmse",
+                             "max_spp", "reference"};
 
 std::string allowed_keys() {
   std::string s;
@@ -44,6 +45,12 @@ std::array<int, 2> get_pair(const std::string& key, const json& v, int lo, int h
   if (v.is_number()) return {get_int(key, v, lo, hi), 1};
   if (!v.is_array() || v.size() != 2) bad(key, v, "[X, Y] with integers in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
   return {get_int(key + "[0]", v[0], lo, hi), get_int(key + "[1]", v[1], lo, hi)};
+}
+
+double get_nonneg(const std::string& key, const json& v, const std::string& meaning) {
+  if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0.0)
+    bad(key, v, "a finite number >= 0 (" + meaning + ")");
+  return v.get<double>();
 }
 
 bool get_bool(const std::string& key, const json& v) {
@@ -111,6 +118,13 @@ void RenderConfig::set(const std::string& key, const json& v) {
     clamp = v.get<float>();
   } else if (key == "scene_index") scene_index = get_int(key, v, -1, 1 << 20);
   else if (key == "half_float") half_float = get_bool(key, v);
+  else if (key == "time_limit_s") time_limit_s = get_nonneg(key, v, "seconds, 0 = off");
+  else if (key == "target_relmse") target_relmse = get_nonneg(key, v, "0 = off");
+  else if (key == "max_spp") max_spp = uint64_t(get_int(key, v, 0, 1 << 24));
+  else if (key == "reference") {
+    if (!v.is_string()) bad(key, v, "a file name inside the scene's folder, or \"\" for none");
+    reference = v.get<std::string>();
+  }
   else
     throw InputError(InputError::Kind::Invalid, "config." + key, "unknown key (allowed: " + allowed_keys() + ")");
 }
@@ -138,7 +152,11 @@ json RenderConfig::to_json() const {
               {"rr_depth", rr_depth},
               {"clamp", clamp},
               {"scene_index", scene_index},
-              {"half_float", half_float}};
+              {"half_float", half_float},
+              {"time_limit_s", time_limit_s},
+              {"target_relmse", target_relmse},
+              {"max_spp", max_spp},
+              {"reference", reference}};
 }
 
 }  // namespace tessera

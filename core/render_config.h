@@ -33,8 +33,15 @@ struct RenderConfig {
   float clamp = 0.0f;  ///< max sample luminance-scaled value; 0 = off
   int scene_index = -1;
   bool half_float = false;  ///< EXR channels as half instead of float
+  // Progressive rendering (off while both rules are 0): passes of 1, 1, 2, 4 …
+  // rounds of spp X×Y samples until a rule is met or max_spp is reached.
+  double time_limit_s = 0.0;   ///< no pass is started that is predicted to end past this; 0 = off
+  double target_relmse = 0.0;  ///< stop once the estimated relMSE is at most this; 0 = off
+  uint64_t max_spp = 0;        ///< cap on samples per pixel in progressive mode (whole rounds); 0 = 2^24
+  std::string reference;       ///< reference image, a file name inside the scene's folder; "" = none
 
   [[nodiscard]] int samples_per_pixel() const { return spp[0] * spp[1]; }
+  [[nodiscard]] bool progressive() const { return time_limit_s > 0.0 || target_relmse > 0.0; }
   [[nodiscard]] int light_samples_per_point() const { return light_samples[0] * light_samples[1]; }
   /// The effective thread count (threads = 0 resolved to the machine's cores).
   [[nodiscard]] int resolved_threads() const;

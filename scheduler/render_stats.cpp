@@ -2,8 +2,20 @@
 
 namespace tessera {
 
+namespace {
+
+nlohmann::json opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+
+}  // namespace
+
 nlohmann::json RenderStats::to_json() const {
   using nlohmann::json;
+  json passes_json = json::array();
+  for (const PassRecord& p : passes) {
+    json pj{{"spp", p.spp}, {"seconds", p.seconds}, {"est_relmse", opt(p.est_relmse)}};
+    if (p.relmse) pj["relmse"] = *p.relmse;
+    passes_json.push_back(pj);
+  }
   return json{{"load_seconds", load_seconds},
               {"build_seconds", build_seconds},
               {"render_seconds", render_seconds},
@@ -33,6 +45,17 @@ nlohmann::json RenderStats::to_json() const {
               {"thread_busy_seconds", thread_busy_seconds},
               {"thread_tiles", thread_tiles},
               {"features_left_out", features_left_out},
+              {"relmse_epsilon", relmse_epsilon},
+              {"est_relmse", opt(est_relmse)},
+              {"est_efficiency", opt(est_efficiency())},
+              {"reference", reference.empty() ? json(nullptr) : json(reference)},
+              {"mse", opt(mse)},
+              {"relmse", opt(relmse)},
+              {"flip", opt(flip)},
+              {"flip_note", flip_note},
+              {"progressive", progressive},
+              {"stop_reason", stop_reason_name(stop_reason)},
+              {"passes", passes_json},
               {"warnings", warnings}};
 }
 

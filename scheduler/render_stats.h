@@ -2,11 +2,13 @@
 /// Everything a render reports besides its image: timings, ray and test
 /// counts, what the accel chose and why, warnings.
 #include "accel.h"
+#include "progressive_plan.h"
 #include "tile_scheduler.h"
 #include "trace_counters.h"
 
 #include <nlohmann/json.hpp>
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -31,6 +33,22 @@ struct RenderStats {
   std::vector<std::string> features_left_out;  ///< what this scene did not need, and why
   std::vector<double> thread_busy_seconds;
   std::vector<size_t> thread_tiles;
+
+  // Error against time (README "Error estimates"). ε is relmse_epsilon.
+  double relmse_epsilon = 0.0;
+  std::optional<double> est_relmse;  ///< from the per-pixel sample variance; empty below 2 spp
+  std::optional<double> mse, relmse;  ///< against the reference, when one was given
+  std::optional<double> flip;         ///< mean HDR-FLIP against the reference, when computable
+  std::string reference;              ///< what the reference was (file name), "" = none
+  std::string flip_note;              ///< why flip is missing, or how it was computed
+  bool progressive = false;
+  StopReason stop_reason = StopReason::Complete;
+  std::vector<PassRecord> passes;
+
+  [[nodiscard]] std::optional<double> est_efficiency() const {
+    if (!est_relmse || !(*est_relmse > 0.0) || !(render_seconds > 0.0)) return std::nullopt;
+    return 1.0 / (*est_relmse * render_seconds);
+  }
 
   [[nodiscard]] double mrays_per_second() const {
     return render_seconds > 0.0 ? double(counters.rays()) / render_seconds * 1e-6 : 0.0;

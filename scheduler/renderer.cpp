@@ -1,9 +1,8 @@
 #include "renderer.h"
 
-#include "accel.h"
-#include "area_lights.h"
-#include "path_integrator.h"
-#include "tile_order.h"
+#include "error_metrics.h"
+#include "progressive_plan.h"
+#include "render_session.h"
 
 #include <chrono>
 
@@ -13,39 +12,70 @@ RenderResult render_scene(ArenaPool& pool, const Scene& scene, const RenderConfi
   using Clock = std::chrono::steady_clock;
   RenderResult out;
   RenderStats& st = out.stats;
-  const auto tb = Clock::now();
-  const Accel accel(scene, cfg.tlas);
-  const AreaLights lights(scene);
-  st.build_seconds = std::chrono::duration<double>(Clock::now() - tb).count();
-  st.accel = accel.info();
-  st.lights = lights.size();
+  RenderSession session(pool, scene, cfg);
+  if (cb.reference) check_same_size(session.film(), *cb.reference, "reference");
+  st.build_seconds = session.build_seconds();
+  st.accel = session.accel().info();
+  st.lights = session.lights().size();
   st.instances = scene.instances.size();
   for (const Mesh& m : scene.meshes) st.triangles += m.triangle_count();
   st.instanced_triangles = scene.instanced_triangle_count();
   st.warnings = scene.warnings;
   if (!st.accel.tlas_used) st.features_left_out.push_back("tlas: " + st.accel.tlas_reason);
-  if (lights.empty()) st.features_left_out.push_back("next-event estimation: the scene has no emissive triangles");
+  if (session.lights().empty()) st.features_left_out.push_back("next-event estimation: the scene has no emissive triangles");
   if (cfg.clamp > 0.0f) st.warnings.push_back("clamp " + std::to_string(cfg.clamp) + " is on: sample values are clamped (biased)");
 
-  out.film = Film(cfg.width, cfg.height);
-  const std::vector<Tile> tiles = make_tiles(cfg.width, cfg.height, cfg.tile_size, cfg.tile_order);
-  const PathIntegrator integrator(scene, accel, lights, cfg);
-  TileScheduler sched(pool);
-  const int threads = cfg.resolved_threads();
-  ScheduleResult sr = sched.run(
-      tiles.size(), threads,
-      [&](size_t i, TraceCounters& c) { integrator.render_tile(tiles[i], out.film, c); }, cb.progress, cb.cancel);
+  const size_t n_tiles = session.tiles().size();
+  const int threads = session.threads();
+  out.tile_records.resize(n_tiles);
+  st.thread_busy_seconds.assign(size_t(threads), 0.0);
+  st.thread_tiles.assign(size_t(threads), 0);
+  st.progressive = cfg.progressive();
+  st.relmse_epsilon = kRelMseEpsilon;
 
-  st.render_seconds = sr.seconds;
-  st.counters = sr.counters;
+  const auto t0 = Clock::now();
+  for (;;) {
+    const PassDecision next = st.progressive ? next_progressive_pass(cfg, st.passes)
+                              : st.passes.empty() ? PassDecision{samples_per_round(cfg), StopReason::Complete, 0.0}
+                                                  : PassDecision{};
+    if (next.samples == 0) {
+      st.stop_reason = next.reason;
+      break;
+    }
+    ScheduleResult sr = session.add_samples(next.samples, cb.progress, cb.cancel);
+    const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+    st.counters += sr.counters;
+    for (size_t i = 0; i < n_tiles; ++i) {  // a tile's cost over all passes
+      out.tile_records[i].seconds += sr.tiles[i].seconds;
+      out.tile_records[i].rays += sr.tiles[i].rays;
+      if (sr.tiles[i].thread >= 0) out.tile_records[i].thread = sr.tiles[i].thread;
+    }
+    for (size_t t = 0; t < size_t(threads); ++t) {
+      st.thread_busy_seconds[t] += sr.thread_busy_seconds[t];
+      st.thread_tiles[t] += sr.thread_tiles[t];
+    }
+    st.render_seconds = elapsed;
+    if (sr.cancelled) {
+      st.cancelled = true;
+      st.stop_reason = StopReason::Cancelled;
+      break;
+    }
+    PassRecord p{session.samples_per_pixel(), elapsed, estimated_relmse(session.film()), std::nullopt};
+    if (cb.reference) p.relmse = reference_error(session.film(), *cb.reference).relmse;
+    st.passes.push_back(p);
+  }
+
   st.threads = threads;
-  st.threads_used = sr.threads_used;
-  st.tiles = tiles.size();
-  st.samples_per_pixel = uint64_t(cfg.samples_per_pixel());
-  st.cancelled = sr.cancelled;
-  st.thread_busy_seconds = std::move(sr.thread_busy_seconds);
-  st.thread_tiles = std::move(sr.thread_tiles);
-  out.tile_records = std::move(sr.tiles);
+  for (size_t t = 0; t < size_t(threads); ++t) st.threads_used += st.thread_tiles[t] > 0;
+  st.tiles = n_tiles;
+  st.samples_per_pixel = session.samples_per_pixel();
+  if (!st.passes.empty()) st.est_relmse = st.passes.back().est_relmse;
+  if (cb.reference) {
+    const ReferenceError e = reference_error(session.film(), *cb.reference);
+    st.mse = e.mse;
+    st.relmse = e.relmse;
+  }
+  out.film = std::move(session.film());
   return out;
 }
 

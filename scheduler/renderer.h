@@ -2,8 +2,11 @@
 /// One render from a loaded scene and a validated config: builds the accel
 /// and the light table, runs the tiles on the scheduler, returns the film and
 /// the stats. The CLI and the server both call this, so the same request
-/// gives the same image through either.
+/// gives the same image through either. A config with time_limit_s or
+/// target_relmse renders progressively (progressive_plan.h); otherwise one
+/// pass of spp X×Y samples.
 #include "arena_pool.h"
+#include "exr_io.h"
 #include "film.h"
 #include "render_config.h"
 #include "render_stats.h"
@@ -15,6 +18,10 @@ namespace tessera {
 struct RenderCallbacks {
   ProgressFn progress;
   const CancelToken* cancel = nullptr;
+  /// Compare against this image (same size, else InputError): every pass
+  /// and the final stats then carry the true relMSE, the stats the MSE.
+  /// FLIP is the caller's (flip_metric.h): it runs an outside tool.
+  const RgbImage* reference = nullptr;
 };
 
 struct RenderResult {

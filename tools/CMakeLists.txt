@@ -1,4 +1,4 @@
-add_library(tessera_cli STATIC cli_common.cpp render_command.cpp)
+add_library(tessera_cli STATIC cli_common.cpp converge_command.cpp render_command.cpp scale_command.cpp)
 target_include_directories(tessera_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tessera_cli PUBLIC tessera_scheduler)
 

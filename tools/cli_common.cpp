@@ -1,9 +1,11 @@
 #include "cli_common.h"
 
 #include "exr_io.h"
+#include "script_runner.h"
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <mutex>
@@ -54,6 +56,75 @@ void write_film_exr(const std::string& path, const Film& film, const RenderStats
   opt.half = cfg.half_float;
   opt.attributes = stats_document(st, cfg);
   write_exr(path, img, opt);
+}
+
+std::vector<std::string> split_list(const std::string& text, const std::string& option) {
+  std::vector<std::string> out;
+  size_t start = 0;
+  for (;;) {
+    const size_t comma = text.find(',', start);
+    const std::string item = text.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    if (item.empty()) throw UsageError(option + " expects a comma-separated list, got '" + text + "'");
+    out.push_back(item);
+    if (comma == std::string::npos) return out;
+    start = comma + 1;
+  }
+}
+
+std::vector<int> parse_int_list(const std::string& text, const std::string& option, int lo, int hi) {
+  std::vector<int> out;
+  for (const std::string& item : split_list(text, option)) {
+    size_t used = 0;
+    int v = 0;
+    try {
+      v = std::stoi(item, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used != item.size() || v < lo || v > hi)
+      throw UsageError(option + ": '" + item + "' is not an integer in [" + std::to_string(lo) + ", " +
+                       std::to_string(hi) + "]");
+    out.push_back(v);
+  }
+  return out;
+}
+
+int parse_int(const std::string& text, const std::string& option, int lo, int hi) {
+  const std::vector<int> v = parse_int_list(text, option, lo, hi);
+  if (v.size() != 1) throw UsageError(option + " expects one integer, got '" + text + "'");
+  return v[0];
+}
+
+double parse_positive(const std::string& text, const std::string& option) {
+  size_t used = 0;
+  double v = 0.0;
+  try {
+    v = std::stod(text, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used != text.size() || !(v > 0.0) || !std::isfinite(v))
+    throw UsageError(option + " expects a number > 0, got '" + text + "'");
+  return v;
+}
+
+void write_text_file(const std::string& path, const std::string& text) {
+  std::ofstream f(path);
+  f << text;
+  if (!f) throw std::runtime_error(path + ": cannot write");
+}
+
+void draw_plot(const std::string& script, const std::string& csv, const std::string& png) {
+  const ScriptResult r = run_tool_script(script, {"-", png}, csv);
+  if (r.ok()) {
+    std::printf("wrote %s\n", png.c_str());
+  } else if (!r.started) {
+    std::printf("note: no plot (%s could not be run); the CSV is complete without it\n", python_interpreter().c_str());
+  } else if (r.exit_code == 3) {
+    std::printf("note: no plot: %s; the CSV is complete without it\n", r.last_line().c_str());
+  } else {
+    std::printf("note: plotting failed (tools/%s exit %d): %s\n", script.c_str(), r.exit_code, r.last_line().c_str());
+  }
 }
 
 ProgressBar::ProgressBar(bool enabled) : enabled_(enabled && isatty(STDERR_FILENO)) {}

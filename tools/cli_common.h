@@ -41,6 +41,22 @@ class ProgressBar {
   size_t last_percent_ = size_t(-1);
 };
 
+/// "a,b,c" → {"a", "b", "c"}; empty items are a UsageError naming `option`.
+[[nodiscard]] std::vector<std::string> split_list(const std::string& text, const std::string& option);
+/// A comma list of integers in [lo, hi].
+[[nodiscard]] std::vector<int> parse_int_list(const std::string& text, const std::string& option, int lo, int hi);
+/// One integer in [lo, hi].
+[[nodiscard]] int parse_int(const std::string& text, const std::string& option, int lo, int hi);
+/// A number > 0 for `option`.
+[[nodiscard]] double parse_positive(const std::string& text, const std::string& option);
+/// Writes `text` to `path` or throws naming it.
+void write_text_file(const std::string& path, const std::string& text);
+/// Runs tools/<script> - PNG with `csv` on its standard input; prints what
+/// happened (a missing matplotlib is a note, not an error).
+void draw_plot(const std::string& script, const std::string& csv, const std::string& png);
+
 int run_render(int argc, char** argv);
+int run_converge(int argc, char** argv);
+int run_scale(int argc, char** argv);
 
 }  // namespace tessera::cli

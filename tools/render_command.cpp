@@ -1,13 +1,18 @@
 /// `tessera render`: one scene, one config, one EXR.
 #include "arena_pool.h"
 #include "cli_common.h"
+#include "error_metrics.h"
+#include "flip_metric.h"
 #include "gltf_loader.h"
+#include "reference_image.h"
 #include "renderer.h"
 
 #include <chrono>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
+#include <optional>
 
 namespace tessera::cli {
 namespace {
@@ -23,6 +28,12 @@ options:
   --set KEY=JSON        override one config key, e.g. --set spp=[4,4]
                         --set sampler=independent (repeatable, applied in order)
   --stats FILE          also write the stats as JSON
+  --reference REF.exr   compare against this image (same size): stats mse,
+                        relmse and flip (HDR-FLIP, if flip-evaluator is
+                        installed: tools/bootstrap.sh flip). The config key
+                        `reference` does the same with a file name inside the
+                        scene's folder.
+  --no-flip             with a reference, skip FLIP (it takes a second or so)
   --quiet               no summary on stdout, no progress bar
   -h, --help            this text
 )";
@@ -39,15 +50,31 @@ void print_summary(const RenderStats& st, const std::string& out) {
               (unsigned long long)st.counters.box_tests, (unsigned long long)st.counters.hits);
   std::printf("accel    tlas %s (%s)\n", st.accel.tlas_used ? "on" : "off", st.accel.tlas_reason.c_str());
   if (st.counters.nonfinite_samples) std::printf("dropped  %llu non-finite samples\n", (unsigned long long)st.counters.nonfinite_samples);
+  if (st.progressive || st.passes.size() > 1) {
+    std::printf("passes   %zu, %llu spp, stopped by %s:", st.passes.size(), (unsigned long long)st.samples_per_pixel,
+                std::string(stop_reason_name(st.stop_reason)).c_str());
+    for (const PassRecord& p : st.passes) std::printf(" %llu", (unsigned long long)p.spp);
+    std::printf("\n");
+  }
+  if (st.est_relmse)
+    std::printf("noise    est relMSE %.4g (eps %g), est efficiency %.4g /s\n", *st.est_relmse, st.relmse_epsilon,
+                st.est_efficiency().value_or(0.0));
+  else
+    std::printf("noise    est relMSE n/a (needs >= 2 samples per pixel)\n");
+  if (st.relmse) {
+    std::printf("error    vs %s: relMSE %.4g, MSE %.4g", st.reference.c_str(), *st.relmse, st.mse.value_or(0.0));
+    if (st.flip) std::printf(", FLIP %.4f\n", *st.flip);
+    else std::printf(" (%s)\n", st.flip_note.c_str());
+  }
   for (const std::string& w : st.warnings) std::printf("warning  %s\n", w.c_str());
 }
 
 }  // namespace
 
 int run_render(int argc, char** argv) {
-  std::string scene_path, out_path, config_path, stats_path;
+  std::string scene_path, out_path, config_path, stats_path, reference_path;
   std::vector<std::string> sets;
-  bool quiet = false;
+  bool quiet = false, flip = true;
   for (int i = 0; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](const char* name) -> std::string {
@@ -61,6 +88,8 @@ int run_render(int argc, char** argv) {
     else if (a == "--config") config_path = value("--config");
     else if (a == "--set") sets.push_back(value("--set"));
     else if (a == "--stats") stats_path = value("--stats");
+    else if (a == "--reference") reference_path = value("--reference");
+    else if (a == "--no-flip") flip = false;
     else if (a == "--quiet") quiet = true;
     else if (!a.empty() && a[0] == '-') throw UsageError("unknown option '" + a + "' (see tessera render --help)");
     else if (scene_path.empty()) scene_path = a;
@@ -76,13 +105,35 @@ int run_render(int argc, char** argv) {
   const Scene scene = load_gltf_file(scene_path, lo);
   const double load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
+  // --reference is the user's own path; the config's key is confined to the scene's folder.
+  std::optional<RgbImage> reference;
+  std::string reference_name;
+  if (!reference_path.empty()) {
+    reference = load_reference(reference_path, cfg.width, cfg.height, "--reference");
+    reference_name = reference_path;
+  } else if (!cfg.reference.empty()) {
+    reference = load_config_reference(cfg, std::filesystem::absolute(scene_path).parent_path());
+    reference_name = cfg.reference;
+  }
+
   ArenaPool pool;
   ProgressBar bar(!quiet);
   RenderCallbacks cb;
   cb.progress = [&](size_t d, size_t t) { bar.update(d, t); };
+  if (reference) cb.reference = &*reference;
   RenderResult r = render_scene(pool, scene, cfg, cb);
   bar.finish();
   r.stats.load_seconds = load_seconds;
+  if (reference) {
+    r.stats.reference = reference_name;
+    if (flip) {
+      const FlipResult f = hdr_flip(RgbImage{r.film.width(), r.film.height(), r.film.rgb()}, *reference);
+      r.stats.flip = f.value;
+      r.stats.flip_note = f.note;
+    } else {
+      r.stats.flip_note = "flip skipped (--no-flip)";
+    }
+  }
 
   write_film_exr(out_path, r.film, r.stats, cfg);
   if (!stats_path.empty()) {

@@ -1,0 +1,44 @@
+#include "reference_image.h"
+
+#include "load_error.h"
+
+namespace tessera {
+namespace fs = std::filesystem;
+
+fs::path resolve_inside_folder(const fs::path& folder, const std::string& name, const std::string& field) {
+  std::error_code ec;
+  const fs::path root = fs::weakly_canonical(fs::absolute(folder), ec);
+  if (ec) throw InputError(InputError::Kind::NotFound, field, "cannot resolve the scene's folder");
+  const fs::path rel(name);
+  if (name.empty() || rel.is_absolute() || rel.has_root_name())
+    throw InputError(InputError::Kind::Forbidden, field, "'" + name + "' must be a file name inside the scene's folder");
+  // weakly_canonical follows symlinks, so a link pointing out is caught too.
+  const fs::path resolved = fs::weakly_canonical(root / rel, ec);
+  const fs::path inside = resolved.lexically_relative(root);
+  if (ec || inside.empty() || *inside.begin() == ".." || *inside.begin() == ".")
+    throw InputError(InputError::Kind::Forbidden, field, "'" + name + "' lies outside the scene's folder");
+  if (!fs::is_regular_file(resolved, ec))
+    throw InputError(InputError::Kind::NotFound, field, "no such file '" + name + "' in the scene's folder");
+  return resolved;
+}
+
+RgbImage load_reference(const fs::path& path, int width, int height, const std::string& field) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec))
+    throw InputError(InputError::Kind::NotFound, field, "no such reference image '" + path.string() + "'");
+  RgbImage ref = read_image(path.string());
+  if (ref.width != width || ref.height != height)
+    throw InputError(InputError::Kind::Invalid, field,
+                     "reference '" + path.string() + "' is " + std::to_string(ref.width) + "x" +
+                         std::to_string(ref.height) + " but the render is " + std::to_string(width) + "x" +
+                         std::to_string(height) + " (set width/height to match)");
+  return ref;
+}
+
+std::optional<RgbImage> load_config_reference(const RenderConfig& cfg, const fs::path& scene_folder) {
+  if (cfg.reference.empty()) return std::nullopt;
+  const fs::path p = resolve_inside_folder(scene_folder, cfg.reference, "config.reference");
+  return load_reference(p, cfg.width, cfg.height, "config.reference");
+}
+
+}  // namespace tessera

@@ -1,0 +1,30 @@
+#include "render_session.h"
+
+#include "tile_order.h"
+
+namespace tessera {
+
+RenderSession::RenderSession(ArenaPool& pool, const Scene& scene, const RenderConfig& cfg)
+    : pool_(pool),
+      cfg_(cfg),
+      build_start_(std::chrono::steady_clock::now()),
+      accel_(scene, cfg.tlas),
+      lights_(scene),
+      build_seconds_(std::chrono::duration<double>(std::chrono::steady_clock::now() - build_start_).count()),
+      integrator_(scene, accel_, lights_, cfg),
+      tiles_(make_tiles(cfg.width, cfg.height, cfg.tile_size, cfg.tile_order)),
+      film_(cfg.width, cfg.height),
+      threads_(cfg.resolved_threads()) {}
+
+ScheduleResult RenderSession::add_samples(uint64_t count, const ProgressFn& progress, const CancelToken* cancel) {
+  const uint64_t first = done_;
+  TileScheduler sched(pool_);
+  ScheduleResult sr = sched.run(
+      tiles_.size(), threads_,
+      [&](size_t i, TraceCounters& c) { integrator_.render_tile(tiles_[i], film_, c, first, count); }, progress,
+      cancel);
+  done_ += count;
+  return sr;
+}
+
+}  // namespace tessera

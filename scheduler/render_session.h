@@ -1,0 +1,53 @@
+#pragma once
+/// A render in progress: the accel, light table and integrator built once,
+/// the film, and how many samples per pixel it holds. add_samples() renders
+/// the next `count` sample indices of every pixel on the tile scheduler: the
+/// whole of a plain render, or one pass of a progressive one.
+#include "accel.h"
+#include "area_lights.h"
+#include "arena_pool.h"
+#include "film.h"
+#include "path_integrator.h"
+#include "render_config.h"
+#include "scene.h"
+#include "tile_scheduler.h"
+
+#include <chrono>
+#include <vector>
+
+namespace tessera {
+
+class RenderSession {
+ public:
+  RenderSession(ArenaPool& pool, const Scene& scene, const RenderConfig& cfg);
+  RenderSession(const RenderSession&) = delete;  // the integrator points at our accel and lights
+  RenderSession& operator=(const RenderSession&) = delete;
+
+  /// Renders samples [samples_per_pixel(), samples_per_pixel() + count) of
+  /// every pixel. A cancelled pass leaves some tiles without its samples.
+  ScheduleResult add_samples(uint64_t count, const ProgressFn& progress = {}, const CancelToken* cancel = nullptr);
+
+  [[nodiscard]] const Film& film() const { return film_; }
+  [[nodiscard]] Film& film() { return film_; }
+  [[nodiscard]] uint64_t samples_per_pixel() const { return done_; }
+  [[nodiscard]] const std::vector<Tile>& tiles() const { return tiles_; }
+  [[nodiscard]] const Accel& accel() const { return accel_; }
+  [[nodiscard]] const AreaLights& lights() const { return lights_; }
+  [[nodiscard]] double build_seconds() const { return build_seconds_; }
+  [[nodiscard]] int threads() const { return threads_; }
+
+ private:
+  ArenaPool& pool_;
+  RenderConfig cfg_;
+  std::chrono::steady_clock::time_point build_start_;  // first: the members below are timed from it
+  Accel accel_;
+  AreaLights lights_;
+  double build_seconds_;
+  PathIntegrator integrator_;
+  std::vector<Tile> tiles_;
+  Film film_;
+  int threads_;
+  uint64_t done_ = 0;
+};
+
+}  // namespace tessera

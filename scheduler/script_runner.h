@@ -1,0 +1,32 @@
+#pragma once
+/// Running Tessera's helper scripts in tools/ (FLIP, plots) with Python.
+/// These are optional extras: a missing interpreter or module is reported,
+/// never fatal, and nothing the core renders depends on them.
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace tessera {
+
+struct ScriptResult {
+  bool started = false;  ///< the interpreter could be run at all
+  int exit_code = -1;
+  std::string output;  ///< stdout and stderr together
+  [[nodiscard]] bool ok() const { return started && exit_code == 0; }
+  /// The last non-empty line of the output (the scripts answer there).
+  [[nodiscard]] std::string last_line() const;
+};
+
+/// The interpreter: $TESSERA_PYTHON, else the repository's .venv, else
+/// /usr/bin/python3 (Debian's, which has python3-matplotlib), else python3.
+[[nodiscard]] std::string python_interpreter();
+/// tools/ of the source tree ($TESSERA_TOOLS_DIR overrides).
+[[nodiscard]] std::string tools_dir();
+
+/// Runs `python tools/<script> args...` with `input` as its standard input
+/// (through an unlinked temporary file, so a child that exits early cannot
+/// break a pipe) and collects its output. Blocks until it exits.
+[[nodiscard]] ScriptResult run_tool_script(const std::string& script, const std::vector<std::string>& args,
+                                           std::string_view input = {});
+
+}  // namespace tessera

@@ -1,0 +1,200 @@
+/// `tessera scale`: thread scaling, its projection and the tile layout
+/// comparison (the study is scheduler/scaling_study.h); this file parses,
+/// prints and writes.
+#include "cli_common.h"
+#include "gltf_loader.h"
+#include "scaling_study.h"
+
+#include <cstdio>
+#include <sstream>
+#include <thread>
+
+namespace tessera::cli {
+namespace {
+
+constexpr const char* kScaleHelp = R"(usage: tessera scale SCENE [options]
+
+Renders the same config at several thread counts, checks that every image is
+bit-identical to the first (exit 1 if not), and reports seconds, speed-up,
+parallel efficiency, Mrays/s, tiles per thread and load imbalance (busiest
+thread's busy time / the mean). Then projects past this machine: the tile
+costs recorded by the first run are replayed through a simulation of the
+dynamic tile queue (tiles in list order to whichever thread is free first,
+plus the queue's own per-tile cost, measured) and of LPT (longest tile first)
+for each --project count; measured runs are checked against the simulation.
+
+options:
+  --threads A,B,...     thread counts (default 1, 2, 4 ... up to the cores)
+  --project A,B,...     projected thread counts (default 1, 2, 4 ... 256)
+  --repeat N            render each count N times, keep the fastest (default 1)
+  --tile-sizes A,B,...  also compare tile sizes (at the largest --threads)
+  --tile-orders A,...   and tile orders: row-major, morton, spiral
+  --csv FILE            the scaling table and projection as CSV
+  --layout-csv FILE     the tile layout comparison as CSV
+  --plot FILE.png       speed-up and efficiency plot (matplotlib)
+  --config FILE, --set KEY=JSON   the render config, as for tessera render
+  -h, --help            this text
+)";
+
+std::string fmt(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+/// "lo" or "lo-hi" (snprintf: GCC 12 warns falsely on the string concatenation).
+std::string range_text(size_t lo, size_t hi) {
+  char buf[48];
+  if (lo == hi) std::snprintf(buf, sizeof buf, "%zu", lo);
+  else std::snprintf(buf, sizeof buf, "%zu-%zu", lo, hi);
+  return buf;
+}
+
+TileOrder parse_order(const std::string& s) {
+  if (s == "row-major") return TileOrder::RowMajor;
+  if (s == "morton") return TileOrder::Morton;
+  if (s == "spiral") return TileOrder::Spiral;
+  throw UsageError("--tile-orders: unknown order '" + s + "' (row-major, morton, spiral)");
+}
+
+void print_projection_header() {
+  std::printf("%8s %10s %9s %9s %9s %9s %14s %10s\n", "threads", "queue s", "speed-up", "queue eff", "LPT eff",
+              "bound eff", "tiles/thread", "imbalance");
+}
+
+}  // namespace
+
+int run_scale(int argc, char** argv) {
+  std::string scene_path, csv_path, layout_csv_path, plot_path, config_path;
+  std::vector<std::string> sets;
+  std::vector<int> threads = doubling_up_to(int(std::max(1u, std::thread::hardware_concurrency())));
+  std::vector<int> projected = doubling_up_to(256);
+  std::vector<int> tile_sizes;
+  std::vector<TileOrder> orders;
+  int repeats = 1;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](const char* name) -> std::string {
+      if (i + 1 >= argc) throw UsageError(std::string(name) + " needs a value");
+      return argv[++i];
+    };
+    if (a == "-h" || a == "--help") {
+      std::fputs(kScaleHelp, stdout);
+      return 0;
+    } else if (a == "--threads") threads = parse_int_list(value("--threads"), "--threads", 1, 1024);
+    else if (a == "--project") projected = parse_int_list(value("--project"), "--project", 1, 1 << 20);
+    else if (a == "--repeat") repeats = parse_int(value("--repeat"), "--repeat", 1, 100);
+    else if (a == "--tile-sizes") tile_sizes = parse_int_list(value("--tile-sizes"), "--tile-sizes", 1, 4096);
+    else if (a == "--tile-orders") {
+      for (const std::string& o : split_list(value("--tile-orders"), "--tile-orders")) orders.push_back(parse_order(o));
+    } else if (a == "--csv") csv_path = value("--csv");
+    else if (a == "--layout-csv") layout_csv_path = value("--layout-csv");
+    else if (a == "--plot") plot_path = value("--plot");
+    else if (a == "--config") config_path = value("--config");
+    else if (a == "--set") sets.push_back(value("--set"));
+    else if (!a.empty() && a[0] == '-') throw UsageError("unknown option '" + a + "' (see tessera scale --help)");
+    else if (scene_path.empty()) scene_path = a;
+    else throw UsageError("unexpected argument '" + a + "'");
+  }
+  if (scene_path.empty()) throw UsageError("missing the scene file (see tessera scale --help)");
+
+  const RenderConfig cfg = load_config(config_path, sets);
+  if (cfg.progressive()) throw UsageError("scale measures plain renders: unset time_limit_s and target_relmse");
+  LoadOptions lo;
+  lo.scene_index = cfg.scene_index;
+  const Scene scene = load_gltf_file(scene_path, lo);
+  ArenaPool pool;
+  const LogFn log = [](const std::string& s) {
+    std::fprintf(stderr, "%s\n", s.c_str());
+  };
+
+  const ScalingReport rep = run_scaling(pool, scene, cfg, threads, projected, repeats, log);
+  std::printf("%8s %9s %9s %10s %9s %14s %10s  %s\n", "threads", "seconds", "speed-up", "efficiency", "Mrays/s",
+              "tiles/thread", "imbalance", "image");
+  for (size_t i = 0; i < rep.runs.size(); ++i) {
+    const ScalingRun& r = rep.runs[i];
+    const std::string tiles = range_text(r.tiles_min, r.tiles_max);
+    std::printf("%8d %9.3f %9.3f %9.1f%% %9.2f %14s %10.3f  %s\n", r.threads, r.seconds, r.speedup, 100.0 * r.efficiency,
+                r.mrays_per_second, tiles.c_str(), r.imbalance,
+                !r.difference.identical ? ("DIFFERS: " + r.difference.reason).c_str()
+                : i == 0                ? "baseline"
+                                        : "bit-identical");
+  }
+  std::printf("\nqueue overhead %.3g us per tile, start %.3g us (measured with empty tiles); %zu tiles of %d px, %s order\n",
+              rep.overhead.per_tile * 1e6, rep.overhead.startup * 1e6, rep.tile_count, cfg.tile_size,
+              std::string(tile_order_name(cfg.tile_order)).c_str());
+  for (const ModelCheck& m : rep.checks)
+    std::printf("model check, %d threads: measured %.3f s; simulated %.3f s from the %d-thread tile costs (%+.1f%%), "
+                "%.3f s from its own tile costs (%+.1f%%)\n",
+                m.threads, m.measured, m.predicted, rep.runs.front().threads, 100.0 * m.error(), m.predicted_own,
+                100.0 * m.error_own());
+  std::printf("\nprojection from the %d-thread tile costs (each thread as fast as that run's):\n", rep.runs.front().threads);
+  print_projection_header();
+  for (const ProjectionRow& p : rep.projection) {
+    const std::string tiles = range_text(p.tiles_min, p.tiles_max);
+    const double one = p.greedy_efficiency * p.threads * p.greedy_seconds;
+    std::printf("%8d %10.3f %9.2f %8.1f%% %8.1f%% %8.1f%% %14s %10.3f\n", p.threads, p.greedy_seconds,
+                one / p.greedy_seconds, 100.0 * p.greedy_efficiency, 100.0 * p.lpt_efficiency,
+                100.0 * one / (p.threads * p.bound_seconds), tiles.c_str(), p.imbalance);
+  }
+
+  std::ostringstream csv;
+  csv << "source,threads,seconds,speedup,efficiency,mrays_per_s,tiles_min,tiles_max,imbalance,identical\n";
+  for (const ScalingRun& r : rep.runs)
+    csv << "measured," << r.threads << ',' << fmt(r.seconds) << ',' << fmt(r.speedup) << ',' << fmt(r.efficiency) << ','
+        << fmt(r.mrays_per_second) << ',' << r.tiles_min << ',' << r.tiles_max << ',' << fmt(r.imbalance) << ','
+        << (r.difference.identical ? "yes" : "no") << '\n';
+  for (const ProjectionRow& p : rep.projection) {
+    const double one = p.greedy_efficiency * p.threads * p.greedy_seconds;
+    csv << "dynamic-queue," << p.threads << ',' << fmt(p.greedy_seconds) << ',' << fmt(one / p.greedy_seconds) << ','
+        << fmt(p.greedy_efficiency) << ",," << p.tiles_min << ',' << p.tiles_max << ',' << fmt(p.imbalance) << ",\n";
+    csv << "lpt," << p.threads << ',' << fmt(p.lpt_seconds) << ',' << fmt(one / p.lpt_seconds) << ','
+        << fmt(p.lpt_efficiency) << ",,,,,\n";
+    csv << "lower-bound," << p.threads << ',' << fmt(p.bound_seconds) << ',' << fmt(one / p.bound_seconds) << ','
+        << fmt(one / (p.threads * p.bound_seconds)) << ",,,,,\n";
+  }
+  if (!csv_path.empty()) {
+    write_text_file(csv_path, csv.str());
+    std::printf("wrote %s\n", csv_path.c_str());
+  }
+  if (!plot_path.empty()) draw_plot("plot_scaling.py", csv.str(), plot_path);
+
+  bool layouts_identical = true;
+  if (!tile_sizes.empty() || !orders.empty()) {
+    if (tile_sizes.empty()) tile_sizes = {cfg.tile_size};
+    if (orders.empty()) orders = {cfg.tile_order};
+    RenderConfig lc = cfg;
+    lc.threads = *std::max_element(threads.begin(), threads.end());
+    const std::vector<int> lp = {16, 64, 256};
+    const auto layouts = compare_tile_layouts(pool, scene, lc, tile_sizes, orders, lp, repeats, log);
+    std::printf("\ntile layouts at %d threads (projected efficiency of the dynamic queue from each layout's own tile costs):\n",
+                lc.threads);
+    std::printf("%6s %10s %7s %9s %8s %8s %8s  %s\n", "tile", "order", "tiles", "seconds", "eff@16", "eff@64", "eff@256",
+                "image");
+    std::ostringstream lcsv;
+    lcsv << "tile_size,order,threads,tiles,seconds,identical";
+    for (const int t : lp) lcsv << ",efficiency_at_" << t;
+    lcsv << '\n';
+    for (const TileLayoutRun& l : layouts) {
+      layouts_identical = layouts_identical && l.difference.identical;
+      std::printf("%6d %10s %7zu %9.3f", l.tile_size, std::string(tile_order_name(l.order)).c_str(), l.tiles, l.seconds);
+      for (const ProjectionRow& p : l.projection) std::printf(" %7.1f%%", 100.0 * p.greedy_efficiency);
+      std::printf("  %s\n", l.difference.identical ? "identical" : ("DIFFERS: " + l.difference.reason).c_str());
+      lcsv << l.tile_size << ',' << tile_order_name(l.order) << ',' << l.threads << ',' << l.tiles << ','
+           << fmt(l.seconds) << ',' << (l.difference.identical ? "yes" : "no");
+      for (const ProjectionRow& p : l.projection) lcsv << ',' << fmt(p.greedy_efficiency);
+      lcsv << '\n';
+    }
+    if (!layout_csv_path.empty()) {
+      write_text_file(layout_csv_path, lcsv.str());
+      std::printf("wrote %s\n", layout_csv_path.c_str());
+    }
+  }
+  if (!rep.all_identical || !layouts_identical) {
+    std::fprintf(stderr, "tessera scale: images differ between runs: the render is not deterministic\n");
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace tessera::cli
