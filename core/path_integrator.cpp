@@ -27,7 +27,14 @@ class DenormalsOff {
 }  // namespace
 
 PathIntegrator::PathIntegrator(const Scene& scene, const Accel& accel, const AreaLights& lights, const RenderConfig& cfg)
-    : scene_(scene), accel_(accel), lights_(lights), cfg_(cfg), aspect_(float(cfg.width) / float(cfg.height)) {}
+    : scene_(scene), accel_(accel), lights_(lights), cfg_(cfg), aspect_(float(cfg.width) / float(cfg.height)) {
+  const SamplerSetup setup{cfg_.sampler, cfg_.seed, cfg_.width, cfg_.height};
+  with_sampler(setup, [&](auto& prototype) {
+    tile_fn_ = [this, prototype](const Tile& tile, Film& film, TraceCounters& c, uint64_t first, uint64_t count) {
+      render_tile_with(prototype, tile, film, c, first, count);
+    };
+  });
+}
 
 template <typename Sampler>
 vec3 PathIntegrator::radiance(Ray ray, Sampler& sampler, TraceCounters& c) const {
@@ -165,8 +172,7 @@ void PathIntegrator::render_tile_with(Sampler sampler, const Tile& tile, Film& f
 void PathIntegrator::render_tile(const Tile& tile, Film& film, TraceCounters& counters, uint64_t first_sample,
                                  uint64_t count) const {
   DenormalsOff denormals_off;
-  const SamplerSetup setup{cfg_.sampler, cfg_.seed, cfg_.width, cfg_.height};
-  with_sampler(setup, [&](auto& sampler) { render_tile_with(sampler, tile, film, counters, first_sample, count); });
+  tile_fn_(tile, film, counters, first_sample, count);
 }
 
 }  // namespace tessera

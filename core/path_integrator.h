@@ -10,11 +10,15 @@
 #include "tile.h"
 #include "trace_counters.h"
 
+#include <functional>
+
 namespace tessera {
 
 class PathIntegrator {
  public:
   PathIntegrator(const Scene& scene, const Accel& accel, const AreaLights& lights, const RenderConfig& cfg);
+  PathIntegrator(const PathIntegrator&) = delete;  // tile_fn_ points at this object
+  PathIntegrator& operator=(const PathIntegrator&) = delete;
 
   /// Renders samples [first_sample, first_sample + count) of every pixel in
   /// `tile`, adding them to the film. Each sample is a pure function of
@@ -41,6 +45,11 @@ class PathIntegrator {
   const AreaLights& lights_;
   RenderConfig cfg_;
   float aspect_;
+  /// render_tile_with() bound to a sampler built once here: building one
+  /// (Owen prefix tables, ~5 ms) per tile cost more than a small tile's
+  /// samples, and a progressive render pays it every pass. Each tile copies
+  /// the prototype (its tables are shared, read-only).
+  std::function<void(const Tile&, Film&, TraceCounters&, uint64_t, uint64_t)> tile_fn_;
 };
 
 }  // namespace tessera

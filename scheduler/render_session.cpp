@@ -10,8 +10,8 @@ RenderSession::RenderSession(ArenaPool& pool, const Scene& scene, const RenderCo
       build_start_(std::chrono::steady_clock::now()),
       accel_(scene, cfg.tlas),
       lights_(scene),
-      build_seconds_(std::chrono::duration<double>(std::chrono::steady_clock::now() - build_start_).count()),
       integrator_(scene, accel_, lights_, cfg),
+      build_seconds_(std::chrono::duration<double>(std::chrono::steady_clock::now() - build_start_).count()),
       tiles_(make_tiles(cfg.width, cfg.height, cfg.tile_size, cfg.tile_order)),
       film_(cfg.width, cfg.height),
       threads_(cfg.resolved_threads()) {}

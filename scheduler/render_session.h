@@ -42,8 +42,8 @@ class RenderSession {
   std::chrono::steady_clock::time_point build_start_;  // first: the members below are timed from it
   Accel accel_;
   AreaLights lights_;
+  PathIntegrator integrator_;  // builds the sampler's tables: part of the build time
   double build_seconds_;
-  PathIntegrator integrator_;
   std::vector<Tile> tiles_;
   Film film_;
   int threads_;

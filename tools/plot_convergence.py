@@ -1,0 +1,67 @@
+#!/usr/bin/env python3
+"""Log-log plot of relMSE against render seconds, one line per sampler.
+
+usage: plot_convergence.py CSV|- OUT.png [--title TEXT]
+The CSV is what `tessera converge --csv` writes (sampler, spp, seeds, seconds,
+mse, relmse, est_relmse, efficiency). The legend gives each sampler's fitted
+slope of log relMSE against log seconds. Exit 3 when matplotlib is missing.
+"""
+import csv
+import io
+import math
+import sys
+
+
+def read_rows(source):
+    text = sys.stdin.read() if source == "-" else open(source, encoding="utf-8").read()
+    return list(csv.DictReader(io.StringIO(text)))
+
+
+def slope(xs, ys):
+    lx = [math.log(x) for x in xs]
+    ly = [math.log(y) for y in ys]
+    n = len(lx)
+    if n < 2:
+        return float("nan")
+    mx, my = sum(lx) / n, sum(ly) / n
+    den = sum((a - mx) ** 2 for a in lx)
+    return sum((a - mx) * (b - my) for a, b in zip(lx, ly)) / den if den > 0 else float("nan")
+
+
+def main(argv):
+    if len(argv) < 3:
+        print(__doc__.strip().splitlines()[2])
+        return 2
+    title = argv[argv.index("--title") + 1] if "--title" in argv else "relMSE against render time"
+    try:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        print("matplotlib is not installed (Debian: apt-get install python3-matplotlib)")
+        return 3
+    rows = read_rows(argv[1])
+    samplers = []
+    for r in rows:
+        if r["sampler"] not in samplers:
+            samplers.append(r["sampler"])
+    fig, ax = plt.subplots(figsize=(7, 5), dpi=110)
+    for s in samplers:
+        pts = [(float(r["seconds"]), float(r["relmse"]), int(r["spp"])) for r in rows if r["sampler"] == s]
+        pts = [p for p in pts if p[0] > 0 and p[1] > 0]
+        xs, ys = [p[0] for p in pts], [p[1] for p in pts]
+        ax.plot(xs, ys, marker="o", markersize=3, label=f"{s} (slope {slope(xs, ys):.2f})")
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel("render seconds (cumulative, doubling spp)")
+    ax.set_ylabel("relMSE vs reference (eps 0.01)")
+    ax.set_title(title)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(argv[2])
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
