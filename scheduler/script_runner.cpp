@@ -36,16 +36,16 @@ bool write_all(int fd, std::string_view data) {
 }  // namespace
 
 std::string ScriptResult::last_line() const {
-  size_t end = output.size();
-  while (end > 0) {
-    while (end > 0 && (output[end - 1] == '\n' || output[end - 1] == '\r')) --end;
-    const size_t begin = output.rfind('\n', end == 0 ? 0 : end - 1);
-    const size_t b = begin == std::string::npos ? 0 : begin + 1;
-    if (end > b) return output.substr(b, end - b);
-    if (b == 0) break;
-    end = b;
+  std::string last, line;
+  for (const char ch : output + "\n") {
+    if (ch == '\n' || ch == '\r') {
+      if (!line.empty()) last = line;
+      line.clear();
+    } else {
+      line += ch;
+    }
   }
-  return {};
+  return last;
 }
 
 std::string python_interpreter() {

@@ -2,6 +2,8 @@
 # Tessera's one entry point for a fresh Debian 12 machine (run as root):
 #   tools/bootstrap.sh render   install packages, build, render the default scene
 #   tools/bootstrap.sh test     install packages, build, run the whole test suite
+#   tools/bootstrap.sh flip     optional: NVIDIA's FLIP (PyPI flip-evaluator) in .venv,
+#                               for the `flip` stat of renders with a reference
 # .ci/run calls the `test` mode, so CI proves the install steps too.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -41,8 +43,16 @@ case "$mode" in
     build build -DTESSERA_BUILD_TESTS=ON
     ctest --test-dir build --output-on-failure --parallel "$(nproc)" --timeout 900
     ;;
+  flip)
+    PACKAGES=(python3-venv)
+    install_packages
+    # --system-site-packages: the venv keeps Debian's numpy and matplotlib.
+    /usr/bin/python3 -m venv --system-site-packages .venv
+    .venv/bin/pip install --quiet flip-evaluator==1.7
+    .venv/bin/python3 -c "import flip_evaluator; print('bootstrap: flip-evaluator ready in .venv')"
+    ;;
   *)
-    echo "usage: tools/bootstrap.sh render|test" >&2
+    echo "usage: tools/bootstrap.sh render|test|flip" >&2
     exit 2
     ;;
 esac
