@@ -27,7 +27,14 @@ class DenormalsOff {
 }  // namespace
 
 PathIntegrator::PathIntegrator(const Scene& scene, const Accel& accel, const AreaLights& lights, const RenderConfig& cfg)
-    : scene_(scene), accel_(accel), lights_(lights), cfg_(cfg), aspect_(float(cfg.width) / float(cfg.height)) {}
+    : scene_(scene), accel_(accel), lights_(lights), cfg_(cfg), aspect_(float(cfg.width) / float(cfg.height)) {
+  const SamplerSetup setup{cfg_.sampler, cfg_.seed, cfg_.width, cfg_.height};
+  with_sampler(setup, [&](auto& prototype) {
+    tile_fn_ = [this, prototype](const Tile& tile, Film& film, TraceCounters& c, uint64_t first, uint64_t count) {
+      render_tile_with(prototype, tile, film, c, first, count);
+    };
+  });
+}
 
 template <typename Sampler>
 vec3 PathIntegrator::radiance(Ray ray, Sampler& sampler, TraceCounters& c) const {
@@ -133,7 +140,10 @@ void PathIntegrator::render_tile_with(Sampler sampler, const Tile& tile, Film& f
   const float clamp = cfg_.clamp;
   for (int y = tile.y0; y < tile.y1; ++y) {
     for (int x = tile.x0; x < tile.x1; ++x) {
-      FilmPixel acc;
+      // Accumulate onto the pixel's running sums, in sample-index order: the
+      // film after samples [0, N) then has the same bits however [0, N) was
+      // split into passes (progressive rendering relies on it).
+      FilmPixel acc = film.at(x, y);
       for (uint64_t s = first; s < first + count; ++s) {
         sampler.start_pixel_sample(glm::ivec2(x, y), s);
         // Jittered strata: sample s lands in stratum (s mod X, (s / X) mod Y).
@@ -154,7 +164,7 @@ void PathIntegrator::render_tile_with(Sampler sampler, const Tile& tile, Film& f
         }
         acc.add(L);
       }
-      film.at(x, y).merge(acc);
+      film.at(x, y) = acc;
     }
   }
 }
@@ -162,8 +172,7 @@ void PathIntegrator::render_tile_with(Sampler sampler, const Tile& tile, Film& f
 void PathIntegrator::render_tile(const Tile& tile, Film& film, TraceCounters& counters, uint64_t first_sample,
                                  uint64_t count) const {
   DenormalsOff denormals_off;
-  const SamplerSetup setup{cfg_.sampler, cfg_.seed, cfg_.width, cfg_.height};
-  with_sampler(setup, [&](auto& sampler) { render_tile_with(sampler, tile, film, counters, first_sample, count); });
+  tile_fn_(tile, film, counters, first_sample, count);
 }
 
 }  // namespace tessera

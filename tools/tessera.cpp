@@ -16,6 +16,8 @@ Tessera: a multi-threaded path tracer for glTF 2.0 scenes, writing OpenEXR.
 commands:
   render    render one scene to an EXR        (tessera render --help)
   serve     the HTTP render service           (tessera serve --help)
+  converge  error against time per sampler    (tessera converge --help)
+  scale     thread scaling and its projection (tessera scale --help)
 
 options:
   -h, --help  this text
@@ -32,6 +34,8 @@ int main(int argc, char** argv) {
   try {
     if (cmd == "render") return tessera::cli::run_render(argc - 2, argv + 2);
     if (cmd == "serve") return tessera::cli::run_serve(argc - 2, argv + 2);
+    if (cmd == "converge") return tessera::cli::run_converge(argc - 2, argv + 2);
+    if (cmd == "scale") return tessera::cli::run_scale(argc - 2, argv + 2);
     throw tessera::cli::UsageError("unknown command '" + cmd + "' (see tessera --help)");
   } catch (const tessera::cli::UsageError& e) {
     std::fprintf(stderr, "tessera: %s\n", e.what());
