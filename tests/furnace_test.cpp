@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 namespace tessera {
 namespace {
@@ -46,9 +47,17 @@ TEST_P(FurnaceTest, ImageMeanMatchesGeometricSeries) {
   EXPECT_NEAR(mean / expected, 1.0, 0.005) << "albedo " << fc.albedo << " depth " << fc.depth;
 }
 
+/// Readable test names, e.g. "albedo_0_9_depth_5".
+std::string furnace_name(const ::testing::TestParamInfo<FurnaceCase>& info) {
+  const int tenths = int(std::lround(info.param.albedo * 10.0f));
+  return "albedo_" + std::to_string(tenths / 10) + "_" + std::to_string(tenths % 10) + "_depth_" +
+         std::to_string(info.param.depth);
+}
+
 INSTANTIATE_TEST_SUITE_P(AlbedoAndDepth, FurnaceTest,
                          ::testing::Values(FurnaceCase{0.5f, 0}, FurnaceCase{0.5f, 1}, FurnaceCase{0.5f, 5},
-                                           FurnaceCase{0.9f, 0}, FurnaceCase{0.9f, 1}, FurnaceCase{0.9f, 5}));
+                                           FurnaceCase{0.9f, 0}, FurnaceCase{0.9f, 1}, FurnaceCase{0.9f, 5}),
+                         furnace_name);
 
 }  // namespace
 }  // namespace tessera
