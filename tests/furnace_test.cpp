@@ -16,6 +16,8 @@ struct FurnaceCase {
   int depth;
 };
 
+void PrintTo(const FurnaceCase& c, std::ostream* os) { *os << "albedo " << c.albedo << ", depth " << c.depth; }
+
 class FurnaceTest : public ::testing::TestWithParam<FurnaceCase> {};
 
 TEST_P(FurnaceTest, ImageMeanMatchesGeometricSeries) {
