@@ -77,29 +77,32 @@ dvec3 image_mean(const RgbImage& img) {
 // is ~0.06-0.08% of the mean here (printed below; an upper bound for the
 // stratified default sampler), so 1% is a bias check at more than 10
 // standard errors, for the default sampler and for i.i.d. samples.
+/// Checks the image mean of `film` against the reference, channel by channel.
+void expect_mean_within_one_percent(const Film& film, const char* name) {
+  const dvec3 ref_mean = image_mean(fixture().ref);
+  const dvec3 mean = film.mean_rgb();
+  dvec3 var(0.0);
+  for (const FilmPixel& p : film.pixels()) var += dvec3(p.variance_of_mean(0), p.variance_of_mean(1), p.variance_of_mean(2));
+  const double n = double(film.pixels().size());
+  for (int c = 0; c < 3; ++c) {
+    const double se = std::sqrt(var[c]) / n;  // an upper bound for stratified samples
+    std::printf("%s channel %d: ours %.6f ref %.6f (%+.3f%%), standard error %.3f%%\n", name, c, mean[c], ref_mean[c],
+                100.0 * (mean[c] / ref_mean[c] - 1.0), 100.0 * se / ref_mean[c]);
+    EXPECT_NEAR(mean[c] / ref_mean[c], 1.0, 0.01) << name << " channel " << c;
+    EXPECT_LT(se, 0.002 * ref_mean[c]) << "the 1% bound would not be a sharp test";
+  }
+}
+
 TEST(Reference, ImageMeanWithinOnePercentOfMitsuba) {
   const RgbImage& ref = fixture().ref;
   ASSERT_EQ(ref.width, 500);
   ASSERT_EQ(ref.height, 500);
-  const dvec3 ref_mean = image_mean(ref);
   // The reference file matches the mean recorded beside it (cornell-bunny-500-d10.json).
+  const dvec3 ref_mean = image_mean(ref);
   EXPECT_NEAR(ref_mean.x, 0.369638, 1e-5);
   EXPECT_NEAR(ref_mean.y, 0.238714, 1e-5);
   EXPECT_NEAR(ref_mean.z, 0.069629, 1e-5);
-  for (const Film* film : {&default_render(), &iid_render()}) {
-    const char* name = film == &default_render() ? "halton-owen 2x2" : "independent 4x1";
-    const dvec3 mean = film->mean_rgb();
-    dvec3 var(0.0);
-    for (const FilmPixel& p : film->pixels()) var += dvec3(p.variance_of_mean(0), p.variance_of_mean(1), p.variance_of_mean(2));
-    const double n = double(film->pixels().size());
-    for (int c = 0; c < 3; ++c) {
-      const double se = std::sqrt(var[c]) / n;  // upper bound for QMC samplers
-      std::printf("%s channel %d: ours %.6f ref %.6f (%+.3f%%), standard error %.3f%%\n", name, c, mean[c], ref_mean[c],
-                  100.0 * (mean[c] / ref_mean[c] - 1.0), 100.0 * se / ref_mean[c]);
-      EXPECT_NEAR(mean[c] / ref_mean[c], 1.0, 0.01) << name << " channel " << c;
-      EXPECT_LT(se, 0.002 * ref_mean[c]) << "the 1% bound would not be a sharp test";
-    }
-  }
+  expect_mean_within_one_percent(default_render(), "halton-owen 2x2");
 }
 
 // 2. Per-pixel errors against our own variance estimate, with i.i.d.
@@ -164,12 +167,15 @@ ErrorRatio error_ratio(const Film& film, const RgbImage& ref, int c, int shift_x
   return {ratio, std::sqrt(dev) / wb};
 }
 
+// (Also checks this film's mean, so ctest, which runs each test in its own
+// process, renders each film once.)
 TEST(Reference, PerPixelErrorsMatchOurVarianceEstimate) {
   const RgbImage& ref = fixture().ref;
   const Film& film = iid_render();
   ASSERT_EQ(ref.width, film.width());
   ASSERT_EQ(ref.height, film.height());
   for (const FilmPixel& p : film.pixels()) ASSERT_EQ(p.n, 4u);
+  expect_mean_within_one_percent(film, "independent 4x1");
   for (int c = 0; c < 3; ++c) {
     const ErrorRatio e = error_ratio(film, ref, c);
     std::printf("channel %d: weighted sum (ours-ref)^2 / sum variance = %.4f, standard error %.4f\n", c, e.ratio, e.se);
