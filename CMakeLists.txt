@@ -10,7 +10,7 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(TESSERA_NATIVE "Compile for the build machine's CPU (-march=native)" ON)
-option(TESSERA_SANITIZE "Build with a sanitizer: address (ASan+UBSan) or thread" "")
+set(TESSERA_SANITIZE "" CACHE STRING "Build with a sanitizer: address (ASan+UBSan) or thread")
 option(TESSERA_BUILD_TESTS "Build the GoogleTest suite" ON)
 
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")

@@ -28,38 +28,52 @@ ScheduleResult TileScheduler::run(size_t tile_count, int threads, const TileFn& 
   std::atomic<size_t> done{0};
   tbb::task_group_context ctx;
   tbb::task_arena& arena = pool_.get(threads);
+  // oneTBB hands work to its workers and back inside libtbb, where
+  // ThreadSanitizer cannot see it; this atomic states the same
+  // happens-before in our code (free on x86), so a TSan build reports only
+  // real races. The closures are built before the release, as the workers
+  // read them.
+  std::atomic<size_t> handoff{0};
+  struct Publish {
+    std::atomic<size_t>& a;
+    ~Publish() { a.fetch_add(1, std::memory_order_release); }
+  };
+
+  // One task per slot; each drains the shared tile counter. A task that
+  // starts late (or on a thread that already ran one) finds less or no work,
+  // which is exactly dynamic scheduling.
+  const auto drain = [&](const tbb::blocked_range<int>&) {
+    (void)handoff.load(std::memory_order_acquire);
+    const Publish publish{handoff};
+    const int slot = tbb::this_task_arena::current_thread_index();
+    ThreadSlot& ts = slots[size_t(slot)];
+    for (;;) {
+      if ((cancel && cancel->is_cancelled()) || ctx.is_group_execution_cancelled()) {
+        ctx.cancel_group_execution();
+        return;
+      }
+      const size_t i = next.fetch_add(1, std::memory_order_relaxed);
+      if (i >= tile_count) return;
+      const auto s = Clock::now();
+      TraceCounters tc;
+      render_tile(i, tc);
+      const double dt = std::chrono::duration<double>(Clock::now() - s).count();
+      res.tiles[i] = {slot, dt, tc.rays()};
+      ts.counters += tc;
+      ts.busy += dt;
+      ts.tiles++;
+      const size_t d = done.fetch_add(1, std::memory_order_relaxed) + 1;
+      if (progress) progress(d, tile_count);
+    }
+  };
+  const auto run_all = [&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, threads, 1), drain, tbb::simple_partitioner(), ctx);
+  };
+  handoff.store(1, std::memory_order_release);
 
   const auto t0 = Clock::now();
-  arena.execute([&] {
-    // One task per slot; each drains the shared tile counter. A task that
-    // starts late (or on a thread that already ran one) finds less or no work,
-    // which is exactly dynamic scheduling.
-    tbb::parallel_for(
-        tbb::blocked_range<int>(0, threads, 1),
-        [&](const tbb::blocked_range<int>&) {
-          const int slot = tbb::this_task_arena::current_thread_index();
-          ThreadSlot& ts = slots[size_t(slot)];
-          for (;;) {
-            if ((cancel && cancel->is_cancelled()) || ctx.is_group_execution_cancelled()) {
-              ctx.cancel_group_execution();
-              return;
-            }
-            const size_t i = next.fetch_add(1, std::memory_order_relaxed);
-            if (i >= tile_count) return;
-            const auto s = Clock::now();
-            TraceCounters tc;
-            render_tile(i, tc);
-            const double dt = std::chrono::duration<double>(Clock::now() - s).count();
-            res.tiles[i] = {slot, dt, tc.rays()};
-            ts.counters += tc;
-            ts.busy += dt;
-            ts.tiles++;
-            const size_t d = done.fetch_add(1, std::memory_order_relaxed) + 1;
-            if (progress) progress(d, tile_count);
-          }
-        },
-        tbb::simple_partitioner(), ctx);
-  });
+  arena.execute(run_all);
+  (void)handoff.load(std::memory_order_acquire);
   res.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   res.cancelled = (cancel && cancel->is_cancelled()) || ctx.is_group_execution_cancelled();
   for (const ThreadSlot& ts : slots) {

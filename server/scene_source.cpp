@@ -75,7 +75,9 @@ LoadedScene SceneLibrary::load(const Json& spec, int scene_index) {
     throw ApiError(422, "invalid", "scene: expected an object {\"name\"}, {\"gltf\"} or {\"glb_base64\"}, got " + type_name(spec), "scene");
   if (spec.size() != 1)
     throw ApiError(422, "invalid", "scene: expected exactly one of \"name\", \"gltf\", \"glb_base64\"", "scene");
-  const auto& [key, value] = *spec.items().begin();
+  const auto only = spec.begin();  // an iterator held in a local: items() proxies are temporaries
+  const std::string key = only.key();
+  const Json& value = only.value();
   LoadOptions lo;
   lo.scene_index = scene_index;
   if (key == "name") {

@@ -99,8 +99,7 @@ TEST(ServerConcurrency, ThirtyTwoClientsGetTheirOwnImages) {
   EXPECT_EQ(server_metric(s, "tessera_jobs{state=\"done\"}"), double(kClients));
   // The request counter is bumped after the answer is written: wait for the last one.
   const std::string answered = "tessera_http_requests_total{route=\"POST /v1/render\",code=\"200\"}";
-  for (int k = 0; k < 500 && server_metric(s, answered) < double(kClients); ++k) std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  EXPECT_EQ(server_metric(s, answered), double(kClients));
+  EXPECT_EQ(wait_metric(s, answered, double(kClients)), double(kClients));
   EXPECT_EQ(server_metric(s, "tessera_queue_length"), 0.0);
 }
 

@@ -124,6 +124,14 @@ inline double server_metric(const TestServer& s, const std::string& series) {
   return r ? metric(r->body, series) : -1.0;
 }
 
+/// Polls a metric until it reaches `value` (request counters are bumped
+/// just after the answer is written); returns the last value seen.
+inline double wait_metric(const TestServer& s, const std::string& series, double value) {
+  double v = -1.0;
+  for (int i = 0; i < 1000 && (v = server_metric(s, series)) < value; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  return v;
+}
+
 /// A raw TCP connection to the server, for bytes no polite client sends.
 class RawConnection {
  public:

@@ -118,6 +118,8 @@ TEST(ServerRender, ScenesAreListedAndCountedInMetrics) {
   ASSERT_TRUE(r);
   ASSERT_EQ(r->status, 200);
   const uint64_t rays = nlohmann::json::parse(r->get_header_value("X-Tessera-Stats"))["rays"]["total"];
+  wait_metric(s, "tessera_http_requests_total{route=\"GET /v1/scenes\",code=\"200\"}", 1.0);
+  wait_metric(s, "tessera_http_requests_total{route=\"POST /v1/render\",code=\"200\"}", 1.0);
   auto m = c.Get("/metrics");
   ASSERT_TRUE(m);
   EXPECT_EQ(m->status, 200);

@@ -3,6 +3,7 @@
 #include "render_server.h"
 
 #include <poll.h>
+#include <pthread.h>
 #include <signal.h>
 #include <unistd.h>
 
@@ -105,6 +106,14 @@ int run_serve(int argc, char** argv) {
   sa.sa_flags = SA_RESTART;
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  // Our own threads (inheriting this mask) never take them; only the watcher
+  // does, so no listen or render call is interrupted, and a sanitizer that
+  // defers handlers to the next libc call finds the watcher in poll().
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
   server::RenderServer srv(opt);
   const int port = srv.bind();
@@ -114,6 +123,7 @@ int run_serve(int argc, char** argv) {
 
   std::atomic<bool> done{false};
   std::thread watcher([&] {
+    pthread_sigmask(SIG_UNBLOCK, &stop_signals, nullptr);
     while (!done) {
       pollfd p{g_signal_pipe[0], POLLIN, 0};
       if (poll(&p, 1, 100) <= 0) continue;
