@@ -94,6 +94,7 @@ double throughput(int port, const std::string& body, int clients, double duratio
       httplib::Client c("127.0.0.1", port);
       c.set_read_timeout(120, 0);
       c.set_keep_alive(true);
+      c.set_tcp_nodelay(true);
       ready++;
       while (!go) std::this_thread::yield();
       while (since(t0) < duration) {
@@ -164,6 +165,7 @@ int main(int argc, char** argv) {
   httplib::Client c("127.0.0.1", port);
   c.set_read_timeout(300, 0);
   c.set_keep_alive(true);
+  c.set_tcp_nodelay(true);
   const std::string body = nlohmann::json{{"scene", {{"name", "cornell-bunny"}}}, {"config", cfg.to_json()}}.dump();
   (void)c.Post("/v1/render", body, "application/json");  // warm the scene cache, as the library side has its scene loaded
   std::vector<double> lib, lib_render, svc;

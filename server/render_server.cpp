@@ -169,6 +169,9 @@ void RenderServer::install_routes() {
   s.set_read_timeout(opt_.read_timeout_s, 0);
   s.set_write_timeout(opt_.read_timeout_s, 0);
   s.set_keep_alive_timeout(std::min(opt_.read_timeout_s, 5));
+  // Headers and body go out in separate writes: without TCP_NODELAY, Nagle
+  // and the peer's delayed ACK add ~40 ms to every answer.
+  s.set_tcp_nodelay(true);
 
   // Before routing, so before any body is read: 0.11.4 ignores the payload
   // limit for chunked bodies, so they are refused outright (every client can
