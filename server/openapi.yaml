@@ -62,6 +62,7 @@ paths:
           content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
         '411': {$ref: '#/components/responses/LengthRequired'}
         '413': {$ref: '#/components/responses/TooLarge'}
+        '415': {$ref: '#/components/responses/FormBody'}
         '422': {$ref: '#/components/responses/Invalid'}
         '503': {$ref: '#/components/responses/Unavailable'}
   /v1/jobs:
@@ -85,6 +86,7 @@ paths:
         '404': {$ref: '#/components/responses/NotFound'}
         '411': {$ref: '#/components/responses/LengthRequired'}
         '413': {$ref: '#/components/responses/TooLarge'}
+        '415': {$ref: '#/components/responses/FormBody'}
         '422': {$ref: '#/components/responses/Invalid'}
         '503': {$ref: '#/components/responses/Unavailable'}
   /v1/jobs/{id}:
@@ -190,6 +192,7 @@ paths:
         '404': {$ref: '#/components/responses/NotFound'}
         '411': {$ref: '#/components/responses/LengthRequired'}
         '413': {$ref: '#/components/responses/TooLarge'}
+        '415': {$ref: '#/components/responses/FormBody'}
         '422': {$ref: '#/components/responses/Invalid'}
         '503': {$ref: '#/components/responses/Unavailable'}
   /v1/batches/{id}:
@@ -391,7 +394,8 @@ components:
           description: |
             malformed_json, too_deep, malformed (400); forbidden (403);
             not_found (404); finished, not_ready, no_image, cancelled (409);
-            length_required (411); payload_too_large (413); invalid,
+            length_required (411); payload_too_large (413);
+            unsupported_media_type (415); invalid,
             limit_exceeded (422); queue_full, shutting_down (503);
             render_failed, internal (500: a bug, never bad input).
         message: {type: string}
@@ -412,6 +416,9 @@ components:
       content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
     LengthRequired:
       description: A Transfer-Encoding (chunked) body; send a Content-Length. The connection is closed.
+      content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
+    FormBody:
+      description: A form body (application/x-www-form-urlencoded or multipart/form-data); send Content-Type application/json. The connection is closed.
       content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
     TooLarge:
       description: The body exceeds --max-body-bytes.

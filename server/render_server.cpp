@@ -58,6 +58,7 @@ const char* reason_code(int status) {
     case 411: return "length_required";
     case 413: return "payload_too_large";
     case 414: return "uri_too_long";
+    case 415: return "unsupported_media_type";
     case 416: return "range_not_satisfiable";
     case 500: return "internal";
     case 503: return "unavailable";
@@ -182,6 +183,16 @@ void RenderServer::install_routes() {
       send_json(res, 411,
                 error_body(411, "length_required", "Transfer-Encoding (chunked bodies) is not accepted: send a Content-Length",
                            "Transfer-Encoding"));
+      return httplib::Server::HandlerResponse::Handled;
+    }
+    // cpp-httplib parses form bodies itself (and caps url-encoded ones at
+    // 8 KiB with a 413): a JSON API says what it wants instead, whatever the size.
+    const std::string type = req.get_header_value("Content-Type");
+    if (type.rfind("application/x-www-form-urlencoded", 0) == 0 || type.rfind("multipart/form-data", 0) == 0) {
+      res.set_header("Connection", "close");
+      send_json(res, 415,
+                error_body(415, "unsupported_media_type", "send the body as Content-Type: application/json, not " + type,
+                           "Content-Type"));
       return httplib::Server::HandlerResponse::Handled;
     }
     return httplib::Server::HandlerResponse::Unhandled;

@@ -140,6 +140,23 @@ TEST(ServerHostile, SlowClientsAreCutOffByTheReadTimeout) {
   }
 }
 
+TEST(ServerHostile, FormBodiesAreRefusedWith415) {
+  TestServer s;
+  auto c = s.client();
+  json doc = furnace_box(vec3(0.5f), vec3(0.5f)).json();
+  doc["extras"] = std::string(10000, 'x');  // over cpp-httplib's 8 KiB form cap
+  const std::string body = render_body(gltf_scene(doc)).dump();
+  ASSERT_GT(body.size(), 8192u);
+  for (const char* type : {"application/x-www-form-urlencoded", "multipart/form-data; boundary=x"}) {
+    SCOPED_TRACE(type);
+    auto r = c.Post("/v1/render", body, type);
+    ASSERT_TRUE(r);
+    EXPECT_EQ(r->status, 415);
+    EXPECT_EQ(error_code(r), "unsupported_media_type");
+    expect_still_serves(s);
+  }
+}
+
 // ---- JSON -----------------------------------------------------------------
 
 TEST(ServerHostile, MalformedDeepAndMistypedJson) {
