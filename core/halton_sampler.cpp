@@ -1,10 +1,10 @@
 #include "halton_sampler.h"
 
-#include <algorithm>
+#include "table_cache.h"
+
 #include <cstdint>
 #include <mutex>
 #include <utility>
-#include <vector>
 
 namespace tessera {
 
@@ -31,33 +31,10 @@ int positive_mod(int a, int n) {
   return m < 0 ? m + n : m;
 }
 
-/// Keeps the tables of the few most recently requested keys alive (a render
-/// uses one seed; tests cycle through several). Building under the lock is
-/// deliberate: concurrent first requests for a key wait for one build.
-template <typename Table>
-std::shared_ptr<const Table> cached_table(uint64_t key) {
-  constexpr size_t kCapacity = 4;
-  static std::mutex mutex;
-  static std::vector<std::pair<uint64_t, std::shared_ptr<const Table>>> recent;  // most recent first
-  std::lock_guard lock(mutex);
-  auto it = std::find_if(recent.begin(), recent.end(), [key](const auto& e) { return e.first == key; });
-  if (it == recent.end()) {
-    if (recent.size() == kCapacity) recent.pop_back();
-    recent.emplace(recent.begin(), key, std::make_shared<const Table>(key));
-  } else {
-    std::rotate(recent.begin(), it, it + 1);
-  }
-  return recent.front().second;
-}
-
 }  // namespace
 
 std::shared_ptr<const DigitPermutationTable> DigitPermutationTable::shared(uint64_t seed) {
   return cached_table<DigitPermutationTable>(seed);
-}
-
-std::shared_ptr<const OwenPrefixTable> OwenPrefixTable::shared(uint64_t seed_mix) {
-  return cached_table<OwenPrefixTable>(seed_mix);
 }
 
 int scrambled_digit_count(int base) {
@@ -101,69 +78,6 @@ const uint16_t* DigitPermutationTable::build(int base_index) const {
   return p;
 }
 
-// --- OwenPrefixTable --------------------------------------------------------
-
-namespace {
-
-/// Iterations of owen_scrambled_radical_inverse's loop for `base`.
-int owen_digit_count(int base) {
-  const float inv_base = 1.0f / static_cast<float>(base);
-  float inv_base_m = 1.0f;
-  int n = 0;
-  while (1.0f - inv_base_m < 1.0f) {
-    ++n;
-    inv_base_m *= inv_base;
-  }
-  return n;
-}
-
-/// Fills table[x] for every x whose low `level` digits are fixed (x_low, with
-/// `place` = base^level) by walking the remaining levels of the scramble tree:
-/// exactly the loop of owen_scrambled_radical_inverse, one node per prefix.
-void fill_owen_prefix(uint16_t* table, uint32_t base, int level, int levels, uint32_t x_low,
-                      uint32_t place, uint64_t reversed, uint32_t hash) {
-  if (level == levels) {
-    table[x_low] = static_cast<uint16_t>(reversed);
-    return;
-  }
-  const auto digit_hash = static_cast<uint32_t>(mix_bits(hash ^ reversed));
-  for (uint32_t digit = 0; digit < base; ++digit)
-    fill_owen_prefix(table, base, level + 1, levels, x_low + digit * place, place * base,
-                     reversed * base + permutation_element(digit, base, digit_hash), hash);
-}
-
-}  // namespace
-
-OwenPrefixTable::OwenPrefixTable(uint64_t seed_mix) {
-  // Plan the levels per dimension, then fill one contiguous allocation.
-  size_t total = 0;
-  std::array<size_t, kDims> offsets{};
-  for (int dim = 2; dim < kDims; ++dim) {
-    const auto base = static_cast<uint32_t>(kPrimes[dim]);
-    const int max_levels = owen_digit_count(kPrimes[dim]);
-    Prefix& prefix = prefixes_[dim];
-    uint32_t size = 1;
-    while (prefix.levels < max_levels && size * base <= kMaxEntries) {
-      size *= base;
-      ++prefix.levels;
-    }
-    if (prefix.levels == 0) continue;
-    prefix.size = FastDivisor(size);
-    const float inv_base = 1.0f / static_cast<float>(base);
-    for (int i = 0; i < prefix.levels; ++i) prefix.inv_base_m *= inv_base;
-    offsets[dim] = total;
-    total += size;
-  }
-  storage_ = std::make_unique<uint16_t[]>(total);
-  for (int dim = 2; dim < kDims; ++dim) {
-    Prefix& prefix = prefixes_[dim];
-    if (prefix.levels == 0) continue;
-    uint16_t* table = storage_.get() + offsets[dim];
-    fill_owen_prefix(table, static_cast<uint32_t>(kPrimes[dim]), 0, prefix.levels, 0, 1, 0,
-                     owen_dimension_hash(dim, seed_mix));
-    prefix.reversed = table;
-  }
-}
 
 // --- HaltonPixelMapping -----------------------------------------------------
 

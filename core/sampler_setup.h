@@ -11,6 +11,10 @@ namespace tessera {
 
 enum class SamplerType { HaltonNone, HaltonPermute, HaltonOwen, Independent };
 
+/// Every sampler type, in the order tables and benchmarks list them.
+inline constexpr SamplerType kAllSamplerTypes[] = {SamplerType::HaltonNone, SamplerType::HaltonPermute,
+                                                   SamplerType::HaltonOwen, SamplerType::Independent};
+
 /// Everything a sampler needs to be built: all of its output is a pure
 /// function of this plus (pixel, sample index, dimension).
 struct SamplerSetup {

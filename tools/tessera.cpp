@@ -1,4 +1,5 @@
 /// The `tessera` command line: a thin front end; the logic lives in the libraries.
+#include "bench_sampler_command.h"
 #include "cli_common.h"
 #include "load_error.h"
 
@@ -15,6 +16,7 @@ Tessera: a multi-threaded path tracer for glTF 2.0 scenes, writing OpenEXR.
 
 commands:
   render    render one scene to an EXR        (tessera render --help)
+  bench sampler  ns per sample dimension per sampler (tessera bench sampler --help)
 
 options:
   -h, --help  this text
@@ -30,6 +32,8 @@ int main(int argc, char** argv) {
   const std::string cmd = argv[1];
   try {
     if (cmd == "render") return tessera::cli::run_render(argc - 2, argv + 2);
+    if (cmd == "bench" && argc > 2 && std::string(argv[2]) == "sampler")
+      return tessera::cli::run_bench_sampler(argc - 3, argv + 3);
     throw tessera::cli::UsageError("unknown command '" + cmd + "' (see tessera --help)");
   } catch (const tessera::cli::UsageError& e) {
     std::fprintf(stderr, "tessera: %s\n", e.what());
