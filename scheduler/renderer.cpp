@@ -47,6 +47,7 @@ RenderResult render_scene(ArenaPool& pool, const Scene& scene, const RenderConfi
     st.counters += sr.counters;
     for (size_t i = 0; i < n_tiles; ++i) {  // a tile's cost over all passes
       out.tile_records[i].seconds += sr.tiles[i].seconds;
+      out.tile_records[i].cpu_seconds += sr.tiles[i].cpu_seconds;
       out.tile_records[i].rays += sr.tiles[i].rays;
       if (sr.tiles[i].thread >= 0) out.tile_records[i].thread = sr.tiles[i].thread;
     }

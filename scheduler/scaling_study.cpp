@@ -4,6 +4,8 @@
 #include "schedule_sim.h"
 #include "tile_scheduler.h"
 
+#include <sys/resource.h>
+
 #include <algorithm>
 #include <chrono>
 #include <numeric>
@@ -11,8 +13,15 @@
 namespace tessera {
 namespace {
 
+double process_cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 struct Measured {
   RenderResult result;
+  double cpu_cores = 0.0;
   std::vector<double> tile_costs;
   FilmDiff repeat_difference;  ///< of any repeat against the first
 };
@@ -23,13 +32,20 @@ Measured measure(ArenaPool& pool, const Scene& scene, const RenderConfig& cfg, i
   Measured best;
   Film first;
   for (int r = 0; r < std::max(1, repeats); ++r) {
+    const double cpu0 = process_cpu_seconds();
+    const auto t0 = std::chrono::steady_clock::now();
     RenderResult res = render_scene(pool, scene, cfg);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double cores = (process_cpu_seconds() - cpu0) / wall;
     if (r == 0) first = res.film;
     else if (FilmDiff d = compare_films(first, res.film); !d.identical && best.repeat_difference.identical)
       best.repeat_difference = d;
-    if (r == 0 || res.stats.render_seconds < best.result.stats.render_seconds) best.result = std::move(res);
+    if (r == 0 || res.stats.render_seconds < best.result.stats.render_seconds) {
+      best.result = std::move(res);
+      best.cpu_cores = cores;
+    }
   }
-  for (const TileRecord& t : best.result.tile_records) best.tile_costs.push_back(t.seconds);
+  for (const TileRecord& t : best.result.tile_records) best.tile_costs.push_back(t.cpu_seconds);
   return best;
 }
 
@@ -106,9 +122,12 @@ ScalingReport run_scaling(ArenaPool& pool, const Scene& scene, const RenderConfi
     run.threads = t;
     run.seconds = st.render_seconds;
     run.rays = st.counters.rays();
-    run.busy = st.thread_busy_seconds;
     run.tiles = st.thread_tiles;
+    run.busy.assign(size_t(t), 0.0);
+    for (const TileRecord& tr : m.result.tile_records)
+      if (tr.thread >= 0) run.busy[size_t(tr.thread)] += tr.cpu_seconds;
     run.tile_costs = std::move(m.tile_costs);
+    run.cpu_cores = m.cpu_cores;
     if (rep.runs.empty()) {
       first = std::move(m.result.film);
       rep.tile_count = st.tiles;
@@ -134,6 +153,10 @@ ScalingReport run_scaling(ArenaPool& pool, const Scene& scene, const RenderConfi
     mc.measured = r.seconds;
     mc.predicted = project(base, r.threads, rep.overhead).greedy_seconds;
     mc.predicted_own = project(r.tile_costs, r.threads, rep.overhead).greedy_seconds;
+    mc.cores_got = r.cpu_cores;
+    const double own = std::accumulate(r.tile_costs.begin(), r.tile_costs.end(), 0.0);
+    const double ref = std::accumulate(base.begin(), base.end(), 0.0);
+    mc.cost_ratio = ref > 0.0 ? own / ref : 1.0;
     rep.checks.push_back(mc);
   }
   return rep;

@@ -19,12 +19,16 @@ struct ScalingRun {
   int threads = 0;
   double seconds = 0.0;  ///< render (tile loop) seconds, the fastest of the repeats
   uint64_t rays = 0;
-  std::vector<double> busy;   ///< per thread, of the fastest repeat
-  std::vector<size_t> tiles;  ///< per thread
-  std::vector<double> tile_costs;  ///< per tile in tile order, of the fastest repeat
+  std::vector<double> busy;      ///< per thread: CPU seconds of its tiles, of the fastest repeat
+  std::vector<size_t> tiles;     ///< per thread
+  std::vector<double> tile_costs;  ///< per tile in tile order: CPU seconds, of the fastest repeat
+  /// CPU seconds the process got per wall second during the render: below
+  /// `threads` when other processes share the cores (then speed-up cannot follow).
+  double cpu_cores = 0.0;
   FilmDiff difference;        ///< against the first run's film
   // Derived (fill_derived):
-  double speedup = 1.0, efficiency = 1.0, mrays_per_second = 0.0, imbalance = 1.0;
+  double speedup = 1.0, efficiency = 1.0, mrays_per_second = 0.0;
+  double imbalance = 1.0;  ///< busiest thread's CPU busy time / the mean
   size_t tiles_min = 0, tiles_max = 0;
 };
 
@@ -38,12 +42,16 @@ struct ProjectionRow {
   double imbalance = 1.0;               ///< busiest thread / mean, dynamic queue
 };
 
-/// A measured run against the model's prediction for it.
+/// A measured run against the model's prediction for it. The model replays
+/// tile CPU costs, so it predicts the wall time of threads that each have a
+/// core; `cores_got` says how far the measured run was from that.
 struct ModelCheck {
   int threads = 0;
-  double measured = 0.0;
+  double measured = 0.0;       ///< wall seconds
+  double cores_got = 0.0;      ///< CPU seconds per wall second the process got
   double predicted = 0.0;      ///< from the baseline run's tile costs (the projection's model)
   double predicted_own = 0.0;  ///< from this run's own tile costs: the queue model alone
+  double cost_ratio = 1.0;     ///< this run's total tile CPU / the baseline's (sharing caches, memory, turbo)
   [[nodiscard]] double error() const { return predicted / measured - 1.0; }
   [[nodiscard]] double error_own() const { return predicted_own / measured - 1.0; }
 };
@@ -73,7 +81,7 @@ using LogFn = std::function<void(const std::string&)>;
                                         const std::vector<int>& threads, const std::vector<int>& projected,
                                         int repeats = 1, const LogFn& log = {});
 
-/// Projection of one set of tile costs (seconds, in scheduling order).
+/// Projection of one set of tile costs (CPU seconds, in scheduling order).
 [[nodiscard]] ProjectionRow project(const std::vector<double>& tile_costs, int threads, const QueueOverhead& o);
 
 struct TileLayoutRun {

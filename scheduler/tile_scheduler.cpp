@@ -3,12 +3,20 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_group.h>
 
+#include <time.h>
+
 #include <chrono>
 
 namespace tessera {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
 
 /// One per arena slot, on its own cache lines so threads never share one.
 struct alignas(128) ThreadSlot {
@@ -47,10 +55,12 @@ ScheduleResult TileScheduler::run(size_t tile_count, int threads, const TileFn& 
             const size_t i = next.fetch_add(1, std::memory_order_relaxed);
             if (i >= tile_count) return;
             const auto s = Clock::now();
+            const double cpu0 = thread_cpu_seconds();
             TraceCounters tc;
             render_tile(i, tc);
+            const double cpu = thread_cpu_seconds() - cpu0;
             const double dt = std::chrono::duration<double>(Clock::now() - s).count();
-            res.tiles[i] = {slot, dt, tc.rays()};
+            res.tiles[i] = {slot, dt, cpu, tc.rays()};
             ts.counters += tc;
             ts.busy += dt;
             ts.tiles++;

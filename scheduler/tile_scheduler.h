@@ -29,6 +29,10 @@ using ProgressFn = std::function<void(size_t done, size_t total)>;
 struct TileRecord {
   int thread = -1;  ///< arena slot that rendered it; −1 if never run (cancelled)
   double seconds = 0.0;
+  /// The rendering thread's CPU time for the tile: unlike `seconds` it leaves
+  /// out time the thread was preempted, so projections from it survive a
+  /// machine shared with other work.
+  double cpu_seconds = 0.0;
   uint64_t rays = 0;
 };
 

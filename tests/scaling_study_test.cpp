@@ -40,6 +40,7 @@ TEST(ScalingStudy, ThreadCountsGiveIdenticalImagesAndAProjection) {
     EXPECT_EQ(run.tile_costs.size(), 30u);
     EXPECT_GE(run.imbalance, 1.0);
     EXPECT_GT(run.mrays_per_second, 0.0);
+    EXPECT_GT(run.cpu_cores, 0.0);
   }
   EXPECT_DOUBLE_EQ(r.runs[0].speedup, 1.0);
   EXPECT_EQ(r.tile_count, 30u);

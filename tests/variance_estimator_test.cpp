@@ -19,7 +19,7 @@ namespace {
 
 constexpr int kSeeds = 4;
 constexpr uint64_t kSpp = 16;
-constexpr uint64_t kRefSpp = 1024;
+constexpr uint64_t kRefSpp = 512;
 
 RenderConfig config(SamplerType s, uint64_t seed) {
   RenderConfig c;

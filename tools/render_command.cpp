@@ -34,6 +34,11 @@ options:
                         `reference` does the same with a file name inside the
                         scene's folder.
   --no-flip             with a reference, skip FLIP (it takes a second or so)
+
+Progressive rendering: --set time_limit_s=S and/or --set target_relmse=E
+render passes of 1, 1, 2, 4 ... rounds of the spp grid until the next pass
+would end past S seconds or the estimated relMSE is at most E (max_spp caps
+it); the stats list every pass (spp, seconds, est_relmse, relmse).
   --quiet               no summary on stdout, no progress bar
   -h, --help            this text
 )";

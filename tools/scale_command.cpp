@@ -16,9 +16,10 @@ constexpr const char* kScaleHelp = R"(usage: tessera scale SCENE [options]
 
 Renders the same config at several thread counts, checks that every image is
 bit-identical to the first (exit 1 if not), and reports seconds, speed-up,
-parallel efficiency, Mrays/s, tiles per thread and load imbalance (busiest
-thread's busy time / the mean). Then projects past this machine: the tile
-costs recorded by the first run are replayed through a simulation of the
+parallel efficiency, Mrays/s, tiles per thread, load imbalance (busiest
+thread's CPU busy time / the mean) and the cores the process actually got.
+Then projects past this machine: the tile CPU costs recorded by the first
+run are replayed through a simulation of the
 dynamic tile queue (tiles in list order to whichever thread is free first,
 plus the queue's own per-tile cost, measured) and of LPT (longest tile first)
 for each --project count; measured runs are checked against the simulation.
@@ -109,13 +110,13 @@ int run_scale(int argc, char** argv) {
   };
 
   const ScalingReport rep = run_scaling(pool, scene, cfg, threads, projected, repeats, log);
-  std::printf("%8s %9s %9s %10s %9s %14s %10s  %s\n", "threads", "seconds", "speed-up", "efficiency", "Mrays/s",
-              "tiles/thread", "imbalance", "image");
+  std::printf("%8s %9s %9s %10s %9s %14s %10s %10s  %s\n", "threads", "seconds", "speed-up", "efficiency", "Mrays/s",
+              "tiles/thread", "imbalance", "cores got", "image");
   for (size_t i = 0; i < rep.runs.size(); ++i) {
     const ScalingRun& r = rep.runs[i];
     const std::string tiles = range_text(r.tiles_min, r.tiles_max);
-    std::printf("%8d %9.3f %9.3f %9.1f%% %9.2f %14s %10.3f  %s\n", r.threads, r.seconds, r.speedup, 100.0 * r.efficiency,
-                r.mrays_per_second, tiles.c_str(), r.imbalance,
+    std::printf("%8d %9.3f %9.3f %9.1f%% %9.2f %14s %10.3f %10.2f  %s\n", r.threads, r.seconds, r.speedup,
+                100.0 * r.efficiency, r.mrays_per_second, tiles.c_str(), r.imbalance, r.cpu_cores,
                 !r.difference.identical ? ("DIFFERS: " + r.difference.reason).c_str()
                 : i == 0                ? "baseline"
                                         : "bit-identical");
@@ -124,11 +125,15 @@ int run_scale(int argc, char** argv) {
               rep.overhead.per_tile * 1e6, rep.overhead.startup * 1e6, rep.tile_count, cfg.tile_size,
               std::string(tile_order_name(cfg.tile_order)).c_str());
   for (const ModelCheck& m : rep.checks)
-    std::printf("model check, %d threads: measured %.3f s; simulated %.3f s from the %d-thread tile costs (%+.1f%%), "
-                "%.3f s from its own tile costs (%+.1f%%)\n",
-                m.threads, m.measured, m.predicted, rep.runs.front().threads, 100.0 * m.error(), m.predicted_own,
-                100.0 * m.error_own());
-  std::printf("\nprojection from the %d-thread tile costs (each thread as fast as that run's):\n", rep.runs.front().threads);
+    std::printf("model check, %d threads: measured %.3f s with %.2f cores got; simulated %.3f s from the %d-thread "
+                "tile costs (%+.1f%%), %.3f s from its own tile costs (%+.1f%%); its tiles cost %.3fx the CPU time\n",
+                m.threads, m.measured, m.cores_got, m.predicted, rep.runs.front().threads, 100.0 * m.error(),
+                m.predicted_own, 100.0 * m.error_own(), m.cost_ratio);
+  if (!rep.checks.empty() && rep.checks.front().cores_got < 0.9 * rep.checks.front().threads)
+    std::printf("note: the runs got fewer cores than threads (other processes share this machine): wall-clock "
+                "speed-ups here say little; the projection uses per-tile CPU time, which preemption does not inflate\n");
+  std::printf("\nprojection from the %d-thread tile CPU costs (each thread on its own core, as fast as that run's):\n",
+              rep.runs.front().threads);
   print_projection_header();
   for (const ProjectionRow& p : rep.projection) {
     const std::string tiles = range_text(p.tiles_min, p.tiles_max);
@@ -139,19 +144,19 @@ int run_scale(int argc, char** argv) {
   }
 
   std::ostringstream csv;
-  csv << "source,threads,seconds,speedup,efficiency,mrays_per_s,tiles_min,tiles_max,imbalance,identical\n";
+  csv << "source,threads,seconds,speedup,efficiency,mrays_per_s,tiles_min,tiles_max,imbalance,identical,cpu_cores\n";
   for (const ScalingRun& r : rep.runs)
     csv << "measured," << r.threads << ',' << fmt(r.seconds) << ',' << fmt(r.speedup) << ',' << fmt(r.efficiency) << ','
         << fmt(r.mrays_per_second) << ',' << r.tiles_min << ',' << r.tiles_max << ',' << fmt(r.imbalance) << ','
-        << (r.difference.identical ? "yes" : "no") << '\n';
+        << (r.difference.identical ? "yes" : "no") << ',' << fmt(r.cpu_cores) << '\n';
   for (const ProjectionRow& p : rep.projection) {
     const double one = p.greedy_efficiency * p.threads * p.greedy_seconds;
     csv << "dynamic-queue," << p.threads << ',' << fmt(p.greedy_seconds) << ',' << fmt(one / p.greedy_seconds) << ','
-        << fmt(p.greedy_efficiency) << ",," << p.tiles_min << ',' << p.tiles_max << ',' << fmt(p.imbalance) << ",\n";
+        << fmt(p.greedy_efficiency) << ",," << p.tiles_min << ',' << p.tiles_max << ',' << fmt(p.imbalance) << ",,\n";
     csv << "lpt," << p.threads << ',' << fmt(p.lpt_seconds) << ',' << fmt(one / p.lpt_seconds) << ','
-        << fmt(p.lpt_efficiency) << ",,,,,\n";
+        << fmt(p.lpt_efficiency) << ",,,,,,\n";
     csv << "lower-bound," << p.threads << ',' << fmt(p.bound_seconds) << ',' << fmt(one / p.bound_seconds) << ','
-        << fmt(one / (p.threads * p.bound_seconds)) << ",,,,,\n";
+        << fmt(one / (p.threads * p.bound_seconds)) << ",,,,,,\n";
   }
   if (!csv_path.empty()) {
     write_text_file(csv_path, csv.str());
