@@ -2,12 +2,14 @@
 
 #include "renderer.h"
 #include "schedule_sim.h"
+#include "tile_order.h"
 #include "tile_scheduler.h"
 
 #include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <numeric>
 
 namespace tessera {
@@ -27,7 +29,9 @@ struct Measured {
 };
 
 /// The fastest of `repeats` renders (a shared machine slows some runs down;
-/// the fastest is the least disturbed). Repeats are compared bit for bit too.
+/// the fastest is the least disturbed); each tile's cost is its least CPU
+/// time over the repeats, which drops one-off outliers (page faults, a cold
+/// cache after preemption). Repeats are compared bit for bit too.
 Measured measure(ArenaPool& pool, const Scene& scene, const RenderConfig& cfg, int repeats) {
   Measured best;
   Film first;
@@ -40,12 +44,17 @@ Measured measure(ArenaPool& pool, const Scene& scene, const RenderConfig& cfg, i
     if (r == 0) first = res.film;
     else if (FilmDiff d = compare_films(first, res.film); !d.identical && best.repeat_difference.identical)
       best.repeat_difference = d;
+    if (r == 0) {
+      for (const TileRecord& t : res.tile_records) best.tile_costs.push_back(t.cpu_seconds);
+    } else {
+      for (size_t i = 0; i < res.tile_records.size(); ++i)
+        best.tile_costs[i] = std::min(best.tile_costs[i], res.tile_records[i].cpu_seconds);
+    }
     if (r == 0 || res.stats.render_seconds < best.result.stats.render_seconds) {
       best.result = std::move(res);
       best.cpu_cores = cores;
     }
   }
-  for (const TileRecord& t : best.result.tile_records) best.tile_costs.push_back(t.cpu_seconds);
   return best;
 }
 
@@ -169,6 +178,7 @@ std::vector<TileLayoutRun> compare_tile_layouts(ArenaPool& pool, const Scene& sc
   Film first;
   const QueueOverhead o = measure_queue_overhead(pool, 256);
   for (const int size : sizes) {
+    std::map<std::pair<int, int>, double> first_costs;  // tile origin → CPU cost, first order of this size
     for (const TileOrder order : orders) {
       RenderConfig c = cfg;
       c.tile_size = size;
@@ -186,6 +196,12 @@ std::vector<TileLayoutRun> compare_tile_layouts(ArenaPool& pool, const Scene& sc
       // Tile costs measured at cfg's thread count: their sum over that count
       // stands in for one thread's time, so the projection stays comparable.
       for (const int t : projected) run.projection.push_back(project(m.tile_costs, t, o));
+      const std::vector<Tile> tiles = make_tiles(c.width, c.height, size, order);
+      if (first_costs.empty())
+        for (size_t i = 0; i < tiles.size(); ++i) first_costs[{tiles[i].x0, tiles[i].y0}] = m.tile_costs[i];
+      std::vector<double> replay;
+      for (const Tile& t : tiles) replay.push_back(first_costs.at({t.x0, t.y0}));
+      for (const int t : projected) run.projection_same_costs.push_back(project(replay, t, o));
       if (log) log("tile " + std::to_string(size) + " " + std::string(tile_order_name(order)) + ": " +
                    std::to_string(run.seconds) + " s");
       out.push_back(std::move(run));

@@ -21,7 +21,7 @@ struct ScalingRun {
   uint64_t rays = 0;
   std::vector<double> busy;      ///< per thread: CPU seconds of its tiles, of the fastest repeat
   std::vector<size_t> tiles;     ///< per thread
-  std::vector<double> tile_costs;  ///< per tile in tile order: CPU seconds, of the fastest repeat
+  std::vector<double> tile_costs;  ///< per tile in tile order: CPU seconds, least over the repeats
   /// CPU seconds the process got per wall second during the render: below
   /// `threads` when other processes share the cores (then speed-up cannot follow).
   double cpu_cores = 0.0;
@@ -92,6 +92,10 @@ struct TileLayoutRun {
   double seconds = 0.0;
   FilmDiff difference;  ///< against the first layout's film (tiles never change the image)
   std::vector<ProjectionRow> projection;  ///< from this layout's own tile costs
+  /// From the tile costs measured with the first order of this tile size,
+  /// replayed in this order: the order's effect on the schedule alone, free
+  /// of run-to-run noise in the costs.
+  std::vector<ProjectionRow> projection_same_costs;
 };
 
 /// Renders `cfg` with every tile size × order at cfg's thread count.

@@ -73,7 +73,11 @@ TEST(ScalingStudy, TileLayoutsDoNotChangeTheImage) {
     EXPECT_TRUE(r.difference.identical) << r.tile_size << " " << tile_order_name(r.order) << ": " << r.difference.reason;
     EXPECT_EQ(r.tiles, r.tile_size == 8 ? 30u : 16u);
     ASSERT_EQ(r.projection.size(), 1u);
+    ASSERT_EQ(r.projection_same_costs.size(), 1u);
   }
+  // The first order of each size replays its own costs: the same projection.
+  EXPECT_DOUBLE_EQ(runs[0].projection_same_costs[0].greedy_seconds, runs[0].projection[0].greedy_seconds);
+  EXPECT_DOUBLE_EQ(runs[3].projection_same_costs[0].greedy_seconds, runs[3].projection[0].greedy_seconds);
 }
 
 TEST(ScalingStudy, DoublingUpTo) {

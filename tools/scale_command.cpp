@@ -172,22 +172,27 @@ int run_scale(int argc, char** argv) {
     lc.threads = *std::max_element(threads.begin(), threads.end());
     const std::vector<int> lp = {16, 64, 256};
     const auto layouts = compare_tile_layouts(pool, scene, lc, tile_sizes, orders, lp, repeats, log);
-    std::printf("\ntile layouts at %d threads (projected efficiency of the dynamic queue from each layout's own tile costs):\n",
+    std::printf("\ntile layouts at %d threads; projected dynamic-queue efficiency from each layout's own tile costs,\n"
+                "and [same costs]: the first order's costs replayed in this order (the order's effect alone):\n",
                 lc.threads);
-    std::printf("%6s %10s %7s %9s %8s %8s %8s  %s\n", "tile", "order", "tiles", "seconds", "eff@16", "eff@64", "eff@256",
-                "image");
+    std::printf("%6s %10s %7s %9s %8s %8s %8s   %8s %8s %8s  %s\n", "tile", "order", "tiles", "seconds", "eff@16",
+                "eff@64", "eff@256", "[@16", "@64", "@256]", "image");
     std::ostringstream lcsv;
     lcsv << "tile_size,order,threads,tiles,seconds,identical";
     for (const int t : lp) lcsv << ",efficiency_at_" << t;
+    for (const int t : lp) lcsv << ",same_costs_efficiency_at_" << t;
     lcsv << '\n';
     for (const TileLayoutRun& l : layouts) {
       layouts_identical = layouts_identical && l.difference.identical;
       std::printf("%6d %10s %7zu %9.3f", l.tile_size, std::string(tile_order_name(l.order)).c_str(), l.tiles, l.seconds);
       for (const ProjectionRow& p : l.projection) std::printf(" %7.1f%%", 100.0 * p.greedy_efficiency);
+      std::printf("  ");
+      for (const ProjectionRow& p : l.projection_same_costs) std::printf(" %7.1f%%", 100.0 * p.greedy_efficiency);
       std::printf("  %s\n", l.difference.identical ? "identical" : ("DIFFERS: " + l.difference.reason).c_str());
       lcsv << l.tile_size << ',' << tile_order_name(l.order) << ',' << l.threads << ',' << l.tiles << ','
            << fmt(l.seconds) << ',' << (l.difference.identical ? "yes" : "no");
       for (const ProjectionRow& p : l.projection) lcsv << ',' << fmt(p.greedy_efficiency);
+      for (const ProjectionRow& p : l.projection_same_costs) lcsv << ',' << fmt(p.greedy_efficiency);
       lcsv << '\n';
     }
     if (!layout_csv_path.empty()) {
