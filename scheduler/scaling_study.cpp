@@ -2,34 +2,59 @@
 
 #include "renderer.h"
 #include "schedule_sim.h"
+#include "tile_order.h"
 #include "tile_scheduler.h"
+
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
+#include <map>
 #include <numeric>
 
 namespace tessera {
 namespace {
 
+double process_cpu_seconds() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return double(u.ru_utime.tv_sec + u.ru_stime.tv_sec) + 1e-6 * double(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
 struct Measured {
   RenderResult result;
+  double cpu_cores = 0.0;
   std::vector<double> tile_costs;
   FilmDiff repeat_difference;  ///< of any repeat against the first
 };
 
 /// The fastest of `repeats` renders (a shared machine slows some runs down;
-/// the fastest is the least disturbed). Repeats are compared bit for bit too.
+/// the fastest is the least disturbed); each tile's cost is its least CPU
+/// time over the repeats, which drops one-off outliers (page faults, a cold
+/// cache after preemption). Repeats are compared bit for bit too.
 Measured measure(ArenaPool& pool, const Scene& scene, const RenderConfig& cfg, int repeats) {
   Measured best;
   Film first;
   for (int r = 0; r < std::max(1, repeats); ++r) {
+    const double cpu0 = process_cpu_seconds();
+    const auto t0 = std::chrono::steady_clock::now();
     RenderResult res = render_scene(pool, scene, cfg);
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double cores = (process_cpu_seconds() - cpu0) / wall;
     if (r == 0) first = res.film;
     else if (FilmDiff d = compare_films(first, res.film); !d.identical && best.repeat_difference.identical)
       best.repeat_difference = d;
-    if (r == 0 || res.stats.render_seconds < best.result.stats.render_seconds) best.result = std::move(res);
+    if (r == 0) {
+      for (const TileRecord& t : res.tile_records) best.tile_costs.push_back(t.cpu_seconds);
+    } else {
+      for (size_t i = 0; i < res.tile_records.size(); ++i)
+        best.tile_costs[i] = std::min(best.tile_costs[i], res.tile_records[i].cpu_seconds);
+    }
+    if (r == 0 || res.stats.render_seconds < best.result.stats.render_seconds) {
+      best.result = std::move(res);
+      best.cpu_cores = cores;
+    }
   }
-  for (const TileRecord& t : best.result.tile_records) best.tile_costs.push_back(t.seconds);
   return best;
 }
 
@@ -106,9 +131,12 @@ ScalingReport run_scaling(ArenaPool& pool, const Scene& scene, const RenderConfi
     run.threads = t;
     run.seconds = st.render_seconds;
     run.rays = st.counters.rays();
-    run.busy = st.thread_busy_seconds;
     run.tiles = st.thread_tiles;
+    run.busy.assign(size_t(t), 0.0);
+    for (const TileRecord& tr : m.result.tile_records)
+      if (tr.thread >= 0) run.busy[size_t(tr.thread)] += tr.cpu_seconds;
     run.tile_costs = std::move(m.tile_costs);
+    run.cpu_cores = m.cpu_cores;
     if (rep.runs.empty()) {
       first = std::move(m.result.film);
       rep.tile_count = st.tiles;
@@ -134,6 +162,10 @@ ScalingReport run_scaling(ArenaPool& pool, const Scene& scene, const RenderConfi
     mc.measured = r.seconds;
     mc.predicted = project(base, r.threads, rep.overhead).greedy_seconds;
     mc.predicted_own = project(r.tile_costs, r.threads, rep.overhead).greedy_seconds;
+    mc.cores_got = r.cpu_cores;
+    const double own = std::accumulate(r.tile_costs.begin(), r.tile_costs.end(), 0.0);
+    const double ref = std::accumulate(base.begin(), base.end(), 0.0);
+    mc.cost_ratio = ref > 0.0 ? own / ref : 1.0;
     rep.checks.push_back(mc);
   }
   return rep;
@@ -146,6 +178,7 @@ std::vector<TileLayoutRun> compare_tile_layouts(ArenaPool& pool, const Scene& sc
   Film first;
   const QueueOverhead o = measure_queue_overhead(pool, 256);
   for (const int size : sizes) {
+    std::map<std::pair<int, int>, double> first_costs;  // tile origin → CPU cost, first order of this size
     for (const TileOrder order : orders) {
       RenderConfig c = cfg;
       c.tile_size = size;
@@ -163,6 +196,12 @@ std::vector<TileLayoutRun> compare_tile_layouts(ArenaPool& pool, const Scene& sc
       // Tile costs measured at cfg's thread count: their sum over that count
       // stands in for one thread's time, so the projection stays comparable.
       for (const int t : projected) run.projection.push_back(project(m.tile_costs, t, o));
+      const std::vector<Tile> tiles = make_tiles(c.width, c.height, size, order);
+      if (first_costs.empty())
+        for (size_t i = 0; i < tiles.size(); ++i) first_costs[{tiles[i].x0, tiles[i].y0}] = m.tile_costs[i];
+      std::vector<double> replay;
+      for (const Tile& t : tiles) replay.push_back(first_costs.at({t.x0, t.y0}));
+      for (const int t : projected) run.projection_same_costs.push_back(project(replay, t, o));
       if (log) log("tile " + std::to_string(size) + " " + std::string(tile_order_name(order)) + ": " +
                    std::to_string(run.seconds) + " s");
       out.push_back(std::move(run));
