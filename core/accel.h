@@ -16,6 +16,13 @@ namespace tessera {
 
 enum class TlasMode { Off, On, Auto };
 
+/// The default per-mesh hit test: no mesh is alpha tested (compiled away).
+/// An alternative (alpha_test.h) provides active(mesh) and accept(mesh, prim, b1, b2).
+struct NoAlphaTest {
+  static constexpr bool active(uint32_t) { return false; }
+  static constexpr bool accept(uint32_t, uint32_t, float, float) { return true; }
+};
+
 struct AccelInfo {
   bool tlas_used = false;
   std::string tlas_reason;
@@ -35,7 +42,8 @@ class Accel {
   Accel(const Scene& scene, TlasMode mode);
 
   /// Closest hit; on success `ray.tmax` is the hit distance.
-  bool intersect(Ray& ray, SurfaceHit& hit, TraceCounters& c) const {
+  template <typename AlphaTest = NoAlphaTest>
+  bool intersect(Ray& ray, SurfaceHit& hit, TraceCounters& c, const AlphaTest& at = {}) const {
     bool found = false;
     if (use_tlas_) {
       TraversalCounters tc;
@@ -43,7 +51,7 @@ class Accel {
                           [&](uint32_t first, uint32_t count, float& tmax) {
                             bool any = false;
                             for (uint32_t i = first; i < first + count; ++i)
-                              any |= intersect_instance(tlas_.prim_order[i], ray, tmax, hit, c);
+                              any |= intersect_instance(tlas_.prim_order[i], ray, tmax, hit, c, at);
                             return any;
                           });
       c.box_tests += tc.box_tests;
@@ -53,7 +61,7 @@ class Accel {
         ++c.box_tests;
         const AABB& b = instances_[i].world_bounds;
         if (!slab_test(b, ray, te)) continue;
-        found |= intersect_instance(i, ray, ray.tmax, hit, c);
+        found |= intersect_instance(i, ray, ray.tmax, hit, c, at);
       }
     }
     c.hits += found;
@@ -61,14 +69,15 @@ class Accel {
   }
 
   /// Any hit with t in (0, ray.tmax).
-  bool occluded(const Ray& ray, TraceCounters& c) const {
+  template <typename AlphaTest = NoAlphaTest>
+  bool occluded(const Ray& ray, TraceCounters& c, const AlphaTest& at = {}) const {
     bool found = false;
     if (use_tlas_) {
       TraversalCounters tc;
       found = bvh_any(tlas_, ray.origin(), ray.inv_direction(), 0.0f, ray.tmax, tc,
                       [&](uint32_t first, uint32_t count) {
                         for (uint32_t i = first; i < first + count; ++i)
-                          if (occluded_instance(tlas_.prim_order[i], ray, c)) return true;
+                          if (occluded_instance(tlas_.prim_order[i], ray, c, at)) return true;
                         return false;
                       });
       c.box_tests += tc.box_tests;
@@ -77,7 +86,7 @@ class Accel {
         float te;
         ++c.box_tests;
         if (!slab_test(instances_[i].world_bounds, ray, te)) continue;
-        found = occluded_instance(i, ray, c);
+        found = occluded_instance(i, ray, c, at);
       }
     }
     c.hits += found;
@@ -87,31 +96,48 @@ class Accel {
   [[nodiscard]] const AccelInfo& info() const { return info_; }
 
  private:
-  bool intersect_instance(uint32_t i, const Ray& ray, float& tmax, SurfaceHit& hit, TraceCounters& c) const {
+  template <typename AlphaTest>
+  bool intersect_instance(uint32_t i, const Ray& ray, float& tmax, SurfaceHit& hit, TraceCounters& c,
+                          const AlphaTest& at) const {
     const Instance& inst = instances_[i];
     const Blas& blas = blas_[inst.mesh];
+    const auto run = [&](const vec3& o, const vec3& d, const vec3& inv_d) {
+      if (at.active(inst.mesh))
+        return blas.intersect(o, d, inv_d, tmax, hit, c, [&](uint32_t prim, const TriangleHit& th) {
+          return at.accept(inst.mesh, prim, th.b1, th.b2);
+        });
+      return blas.intersect(o, d, inv_d, tmax, hit, c);
+    };
     bool found;
     if (inst.identity) {
-      found = blas.intersect(ray.origin(), ray.direction(), ray.inv_direction(), tmax, hit, c);
+      found = run(ray.origin(), ray.direction(), ray.inv_direction());
     } else {
       // Object-space ray with the same parameter t: the direction is not renormalised.
       const vec3 o = vec3(inst.to_object * vec4(ray.origin(), 1.0f));
       const vec3 d = mat3(inst.to_object) * ray.direction();
       const vec3 inv_d(1.0f / d.x, 1.0f / d.y, 1.0f / d.z);
-      found = blas.intersect(o, d, inv_d, tmax, hit, c);
+      found = run(o, d, inv_d);
     }
     if (found) hit.instance = i;
     return found;
   }
 
-  bool occluded_instance(uint32_t i, const Ray& ray, TraceCounters& c) const {
+  template <typename AlphaTest>
+  bool occluded_instance(uint32_t i, const Ray& ray, TraceCounters& c, const AlphaTest& at) const {
     const Instance& inst = instances_[i];
     const Blas& blas = blas_[inst.mesh];
-    if (inst.identity) return blas.occluded(ray.origin(), ray.direction(), ray.inv_direction(), ray.tmax, c);
+    const auto run = [&](const vec3& o, const vec3& d, const vec3& inv_d) {
+      if (at.active(inst.mesh))
+        return blas.occluded(o, d, inv_d, ray.tmax, c, [&](uint32_t prim, const TriangleHit& th) {
+          return at.accept(inst.mesh, prim, th.b1, th.b2);
+        });
+      return blas.occluded(o, d, inv_d, ray.tmax, c);
+    };
+    if (inst.identity) return run(ray.origin(), ray.direction(), ray.inv_direction());
     const vec3 o = vec3(inst.to_object * vec4(ray.origin(), 1.0f));
     const vec3 d = mat3(inst.to_object) * ray.direction();
     const vec3 inv_d(1.0f / d.x, 1.0f / d.y, 1.0f / d.z);
-    return blas.occluded(o, d, inv_d, ray.tmax, c);
+    return run(o, d, inv_d);
   }
 
   std::vector<Blas> blas_;

@@ -41,6 +41,9 @@ AreaLights::AreaLights(const Scene& scene) {
       et.normal = len > 0.0f ? wn / len : vec3(0.0f, 0.0f, 1.0f);
       et.area = 0.5f * glm::length(glm::cross(et.e1, et.e2));
       et.radiance = scene.materials[mesh.triangle_material[t]].emission;
+      et.instance = uint32_t(i);
+      et.prim = uint32_t(t);
+      et.two_sided = scene.materials[mesh.triangle_material[t]].double_sided;
       tris_.push_back(et);
       // A degenerate light keeps its slot (indices stay aligned) with zero power.
       power.push_back(et.area > 0.0f ? double(et.area) * double(luminance(et.radiance)) : 0.0);
@@ -87,6 +90,11 @@ LightSample AreaLights::sample(float u_select, vec2 u) const {
   s.normal = t.normal;
   s.radiance = t.radiance;
   s.pdf_area = pmf_[i] / t.area;
+  s.instance = t.instance;
+  s.prim = t.prim;
+  s.b1 = b1;
+  s.b2 = b2;
+  s.two_sided = t.two_sided;
   return s;
 }
 

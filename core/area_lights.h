@@ -13,6 +13,8 @@ struct EmissiveTriangle {
   vec3 normal;      ///< unit front-face normal
   float area;
   vec3 radiance;
+  uint32_t instance = 0, prim = 0;  ///< where it lies (textured and alpha-masked emitters look it up)
+  bool two_sided = false;           ///< doubleSided material: emits from both faces
 };
 
 struct LightSample {
@@ -21,6 +23,9 @@ struct LightSample {
   vec3 normal;
   vec3 radiance;
   float pdf_area;  ///< selection probability × 1/area
+  uint32_t instance = 0, prim = 0;
+  float b1 = 0.0f, b2 = 0.0f;  ///< barycentrics of the point on the mesh triangle
+  bool two_sided = false;
 };
 
 class AreaLights {

@@ -14,14 +14,22 @@ struct LeafTriangle {
   vec3 p0, p1, p2;  ///< exact vertices: watertightness needs shared edges bit-identical
 };
 
+/// The default hit filter: every geometric hit counts (compiled away). A
+/// filter is called as accept(prim, hit) after a triangle test succeeds; the
+/// alpha test (alpha_test.h) is the one other filter.
+struct AcceptAllHits {
+  constexpr bool operator()(uint32_t, const TriangleHit&) const { return true; }
+};
+
 class Blas {
  public:
   Blas() = default;
   explicit Blas(const Mesh& mesh);
 
   /// Closest hit in object space; `tmax` shrinks on a hit.
+  template <typename HitFilter = AcceptAllHits>
   bool intersect(const vec3& o, const vec3& d, const vec3& inv_d, float& tmax, SurfaceHit& hit,
-                 TraceCounters& c) const {
+                 TraceCounters& c, const HitFilter& accept = {}) const {
     const WatertightRay wr(o, d);
     TraversalCounters tc;
     const bool found = bvh_closest(bvh_, o, inv_d, 0.0f, tmax, tc, [&](uint32_t first, uint32_t count, float& tm) {
@@ -30,7 +38,7 @@ class Blas {
       for (uint32_t i = first; i < first + count; ++i) {
         const LeafTriangle& tri = tris_[i];
         TriangleHit th;
-        if (intersect_triangle(wr, tri.p0, tri.p1, tri.p2, tm, th)) {
+        if (intersect_triangle(wr, tri.p0, tri.p1, tri.p2, tm, th) && accept(bvh_.prim_order[i], th)) {
           tm = th.t;
           hit.t = th.t;
           hit.b1 = th.b1;
@@ -46,7 +54,9 @@ class Blas {
   }
 
   /// Any hit in (0, tmax).
-  bool occluded(const vec3& o, const vec3& d, const vec3& inv_d, float tmax, TraceCounters& c) const {
+  template <typename HitFilter = AcceptAllHits>
+  bool occluded(const vec3& o, const vec3& d, const vec3& inv_d, float tmax, TraceCounters& c,
+                const HitFilter& accept = {}) const {
     const WatertightRay wr(o, d);
     TraversalCounters tc;
     const bool found = bvh_any(bvh_, o, inv_d, 0.0f, tmax, tc, [&](uint32_t first, uint32_t count) {
@@ -54,7 +64,7 @@ class Blas {
         ++c.triangle_tests;
         const LeafTriangle& tri = tris_[i];
         TriangleHit th;
-        if (intersect_triangle(wr, tri.p0, tri.p1, tri.p2, tmax, th)) return true;
+        if (intersect_triangle(wr, tri.p0, tri.p1, tri.p2, tmax, th) && accept(bvh_.prim_order[i], th)) return true;
       }
       return false;
     });

@@ -71,9 +71,15 @@ bool fs_write(std::string* err, const std::string&, const std::vector<unsigned c
   return false;
 }
 
-/// Images are not decoded (no texture support yet, and no decoder runs on
-/// untrusted bytes); the image keeps its name and URI so the scene can warn.
-bool skip_image(tinygltf::Image*, const int, std::string*, std::string*, int, int, const unsigned char*, int, void*) {
+/// Images are not decoded while parsing: the encoded bytes of a data: URI or
+/// of a file beside the scene (read through the sandboxed callbacks above)
+/// are kept as they are, and the converter decodes only the images that the
+/// rendered scene's materials use. Images in buffer views stay in their buffer.
+bool keep_encoded_image(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
+                        const unsigned char* bytes, int size, void*) {
+  if (image->bufferView >= 0) return true;
+  image->as_is = true;
+  if (bytes && size > 0) image->image.assign(bytes, bytes + size);
   return true;
 }
 
@@ -97,7 +103,7 @@ Scene load_model(std::span<const uint8_t> bytes, const std::string& name, const 
   cb.WriteWholeFile = fs_write;
   cb.user_data = &box;
   loader.SetFsCallbacks(cb);
-  loader.SetImageLoader(skip_image, nullptr);
+  loader.SetImageLoader(keep_encoded_image, nullptr);
 
   tinygltf::Model model;
   std::string err, warn;

@@ -2,8 +2,8 @@
 /// glTF 2.0 (.gltf with external or data: buffers, and .glb) into a Scene.
 /// File access is confined: a scene loaded from disk may read only files
 /// inside its own folder; a scene given in memory may read no file at all.
-/// Images are never decoded here (the foundation renders no textures; the
-/// loader only records that they were present).
+/// Images are not decoded while parsing: their encoded bytes are kept and
+/// the converter decodes only those the rendered scene's materials use.
 #include "load_error.h"
 #include "scene.h"
 
@@ -15,7 +15,10 @@ namespace tessera {
 
 struct LoadOptions {
   int scene_index = -1;                    ///< −1: the file's default scene (or scene 0)
-  uint64_t max_file_bytes = 1ull << 31;    ///< any single file read (scene, buffer)
+  uint64_t max_file_bytes = 1ull << 31;    ///< any single file read (scene, buffer, image)
+  int max_texture_dimension = 16384;       ///< width or height of one decoded image
+  uint64_t max_texture_pixels = 1ull << 26;  ///< pixels of one decoded image (64 Mpixel)
+  uint64_t max_texture_bytes = 1ull << 31;   ///< all decoded images of the scene together
 };
 
 /// Loads `path` (.gltf or .glb by content). Throws InputError naming the file and field.

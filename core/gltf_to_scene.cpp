@@ -1,5 +1,8 @@
 #include "gltf_to_scene.h"
 
+#include "gltf_accessors.h"
+#include "gltf_materials.h"
+
 #include <tiny_gltf.h>
 
 #include <glm/gtc/quaternion.hpp>
@@ -12,17 +15,13 @@
 namespace tessera {
 namespace {
 
-using u128 = unsigned __int128;
-
 std::string idx(const char* array, int i) { return std::string(array) + "[" + std::to_string(i) + "]"; }
 
-/// A validated, strided view of an accessor's bytes.
-struct AccessorView {
-  const uint8_t* data = nullptr;
-  size_t count = 0;
-  size_t stride = 0;
-  int component_type = 0;
-};
+/// Extensions whose meaning Tessera renders (others are named in a warning).
+bool supported_extension(const std::string& e) {
+  return e == "KHR_materials_emissive_strength" || e == "KHR_materials_ior" || e == "KHR_materials_transmission" ||
+         e == "KHR_materials_volume" || e == "KHR_texture_transform" || e == "KHR_lights_punctual";
+}
 
 class Converter {
  public:
@@ -31,11 +30,11 @@ class Converter {
 
   Scene run() {
     for (const std::string& ext : m_.extensionsRequired) {
-      if (ext != "KHR_materials_emissive_strength")
+      if (!supported_extension(ext))
         warn("extensionsRequired names '" + ext + "', which Tessera does not support: rendered without it");
     }
     for (const std::string& ext : m_.extensionsUsed) {
-      if (ext == "KHR_materials_emissive_strength") continue;
+      if (supported_extension(ext)) continue;
       if (std::find(m_.extensionsRequired.begin(), m_.extensionsRequired.end(), ext) != m_.extensionsRequired.end()) continue;
       warn("extension '" + ext + "' is not supported and is ignored");
     }
@@ -109,15 +108,60 @@ class Converter {
       }
     }
     if (n.camera >= 0 && !out_.has_camera) camera(n.camera, world, node_index);
-    if (!n.extensions.empty()) {
-      for (const auto& [ext, v] : n.extensions) {
-        (void)v;
-        warn(idx("nodes", node_index) + ": extension '" + ext + "' ignored");
-      }
+    for (const auto& [ext, v] : n.extensions) {
+      if (ext == "KHR_lights_punctual") light(v, world, node_index);
+      else warn(idx("nodes", node_index) + ": extension '" + ext + "' ignored");
     }
+    if (n.skin >= 0) warn(idx("nodes", node_index) + ": skin ignored (rendered in the bind pose)");
     on_path_.insert(node_index);
     for (int child : n.children) visit(child, world, depth + 1);
     on_path_.erase(node_index);
+  }
+
+  /// A KHR_lights_punctual light placed by its node (position and −z
+  /// direction; the node's scale does not change range or intensity).
+  void light(const tinygltf::Value& ext, const dmat4& world, int node_index) {
+    const std::string f = idx("nodes", node_index) + ".extensions.KHR_lights_punctual";
+    if (!ext.IsObject() || !ext.Has("light") || !ext.Get("light").IsInt()) fail(f + ".light", "expected a light index");
+    const int li = ext.Get("light").Get<int>();
+    if (li < 0 || li >= int(m_.lights.size()))
+      fail(f + ".light", "light index " + std::to_string(li) + " out of range (the file has " +
+                             std::to_string(m_.lights.size()) + " lights)");
+    const tinygltf::Light& g = m_.lights[li];
+    const std::string lf = "extensions.KHR_lights_punctual." + idx("lights", li);
+    PunctualLight pl;
+    pl.name = g.name;
+    vec3 color(1.0f);
+    if (!g.color.empty()) {
+      if (g.color.size() != 3) fail(lf + ".color", "expected 3 numbers");
+      color = vec3(float(g.color[0]), float(g.color[1]), float(g.color[2]));
+    }
+    if (!is_finite(color) || glm::any(glm::lessThan(color, vec3(0.0f)))) fail(lf + ".color", "must be finite and >= 0");
+    if (!std::isfinite(g.intensity) || g.intensity < 0.0) fail(lf + ".intensity", "must be a finite number >= 0");
+    pl.intensity = color * float(g.intensity);
+    if (!std::isfinite(g.range) || g.range < 0.0) fail(lf + ".range", "must be > 0 (or absent for infinite)");
+    pl.range = float(g.range);
+    pl.position = vec3(world[3]);
+    const glm::dvec3 dir = glm::dmat3(world) * glm::dvec3(0.0, 0.0, -1.0);
+    if (!(glm::length(dir) > 0.0)) fail(idx("nodes", node_index), "a light's node transform collapses its direction");
+    pl.direction = vec3(glm::normalize(dir));
+    if (g.type == "point") {
+      pl.type = PunctualLight::Type::Point;
+    } else if (g.type == "spot") {
+      pl.type = PunctualLight::Type::Spot;
+      const double inner = g.spot.innerConeAngle, outer = g.spot.outerConeAngle;
+      if (!std::isfinite(inner) || !std::isfinite(outer) || inner < 0.0 || outer <= 0.0 || outer > 0.5 * kPi + 1e-6 ||
+          inner >= outer)
+        fail(lf + ".spot", "cone angles must satisfy 0 <= innerConeAngle < outerConeAngle <= pi/2");
+      pl.set_cone(float(inner), float(outer));
+    } else if (g.type == "directional") {
+      pl.type = PunctualLight::Type::Directional;
+      if (g.range > 0.0) warn(lf + ": range is ignored for a directional light");
+    } else {
+      fail(lf + ".type", "'" + g.type + "' is not point, spot or directional");
+    }
+    if (pl.intensity == vec3(0.0f)) return;  // emits nothing
+    out_.punctual_lights.push_back(std::move(pl));
   }
 
   void camera(int ci, const dmat4& world, int node_index) {
@@ -159,89 +203,6 @@ class Converter {
     out_.camera = cam;
   }
 
-  AccessorView accessor(int ai, const std::string& field, int want_type) {
-    if (ai < 0 || ai >= int(m_.accessors.size())) fail(field, "accessor index " + std::to_string(ai) + " out of range");
-    const tinygltf::Accessor& a = m_.accessors[ai];
-    const std::string af = idx("accessors", ai);
-    if (a.sparse.isSparse) fail(af, "sparse accessors are not supported yet");
-    if (a.type != want_type) fail(af + ".type", "unexpected accessor type for " + field);
-    if (a.bufferView < 0 || a.bufferView >= int(m_.bufferViews.size())) fail(af + ".bufferView", "missing or out of range");
-    const tinygltf::BufferView& bv = m_.bufferViews[a.bufferView];
-    const std::string bvf = idx("bufferViews", a.bufferView);
-    if (bv.buffer < 0 || bv.buffer >= int(m_.buffers.size())) fail(bvf + ".buffer", "out of range");
-    const tinygltf::Buffer& buf = m_.buffers[bv.buffer];
-    const int csize = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
-    const int ncomp = tinygltf::GetNumComponentsInType(uint32_t(a.type));
-    if (csize <= 0 || ncomp <= 0) fail(af + ".componentType", "invalid component type");
-    const size_t elem = size_t(csize) * size_t(ncomp);
-    const size_t stride = bv.byteStride ? bv.byteStride : elem;
-    if (stride < elem) fail(bvf + ".byteStride", "smaller than one element (" + std::to_string(elem) + " bytes)");
-    // Checked arithmetic: hostile counts must not overflow into a small size.
-    u128 end = u128(a.byteOffset) + elem;
-    if (a.count > 0) end += u128(a.count - 1) * stride;
-    if (a.count == 0) end = a.byteOffset;
-    if (end > bv.byteLength)
-      fail(af, "count " + std::to_string(a.count) + " with offset " + std::to_string(a.byteOffset) +
-                   " overruns " + bvf + " (" + std::to_string(bv.byteLength) + " bytes)");
-    if (u128(bv.byteOffset) + bv.byteLength > buf.data.size())
-      fail(bvf, "overruns " + idx("buffers", bv.buffer) + " (" + std::to_string(buf.data.size()) + " bytes loaded)");
-    AccessorView v;
-    v.data = buf.data.data() + bv.byteOffset + a.byteOffset;
-    v.count = a.count;
-    v.stride = stride;
-    v.component_type = a.componentType;
-    return v;
-  }
-
-  uint32_t material(int gi) {
-    if (gi < 0) {
-      if (default_material_ < 0) {
-        warn("primitives without a material use glTF's default (white; metallic 1 rendered as Lambertian)");
-        Material mat;
-        mat.name = "default";
-        mat.base_color = vec3(1.0f);
-        default_material_ = int(out_.materials.size());
-        out_.materials.push_back(mat);
-      }
-      return uint32_t(default_material_);
-    }
-    if (auto it = material_map_.find(gi); it != material_map_.end()) return it->second;
-    if (gi >= int(m_.materials.size())) fail("materials", "material index " + std::to_string(gi) + " out of range");
-    const tinygltf::Material& g = m_.materials[gi];
-    const std::string f = idx("materials", gi) + (g.name.empty() ? "" : " '" + g.name + "'");
-    Material mat;
-    mat.name = g.name;
-    const auto& pbr = g.pbrMetallicRoughness;
-    if (pbr.baseColorFactor.size() >= 3)
-      mat.base_color = glm::clamp(vec3(float(pbr.baseColorFactor[0]), float(pbr.baseColorFactor[1]), float(pbr.baseColorFactor[2])), 0.0f, 1.0f);
-    if (!std::isfinite(mat.base_color.x + mat.base_color.y + mat.base_color.z)) fail(f + ".baseColorFactor", "not finite");
-    if (pbr.metallicFactor > 0.0) warn(f + ": metallicFactor " + std::to_string(pbr.metallicFactor) + " not supported yet, rendered as Lambertian");
-    if (pbr.baseColorTexture.index >= 0) warn(f + ": baseColorTexture ignored (textures not supported yet)");
-    if (pbr.metallicRoughnessTexture.index >= 0) warn(f + ": metallicRoughnessTexture ignored (textures not supported yet)");
-    if (g.normalTexture.index >= 0) warn(f + ": normalTexture ignored (textures not supported yet)");
-    if (g.occlusionTexture.index >= 0) warn(f + ": occlusionTexture ignored");
-    if (g.emissiveTexture.index >= 0) warn(f + ": emissiveTexture ignored (textures not supported yet)");
-    if (g.alphaMode != "OPAQUE" && !g.alphaMode.empty()) warn(f + ": alphaMode " + g.alphaMode + " not supported, rendered opaque");
-    float strength = 1.0f;
-    for (const auto& [ext, v] : g.extensions) {
-      if (ext == "KHR_materials_emissive_strength") {
-        if (v.Has("emissiveStrength") && v.Get("emissiveStrength").IsNumber()) strength = float(v.Get("emissiveStrength").GetNumberAsDouble());
-        if (!(strength >= 0.0f) || !std::isfinite(strength)) fail(f + ".extensions.KHR_materials_emissive_strength.emissiveStrength", "must be a finite number >= 0");
-      } else {
-        warn(f + ": extension '" + ext + "' not supported, ignored");
-      }
-    }
-    if (g.emissiveFactor.size() == 3) {
-      mat.emission = vec3(float(g.emissiveFactor[0]), float(g.emissiveFactor[1]), float(g.emissiveFactor[2])) * strength;
-      if (!is_finite(mat.emission) || glm::any(glm::lessThan(mat.emission, vec3(0.0f)))) fail(f + ".emissiveFactor", "must be finite and >= 0");
-    }
-    if (mat.emissive() && g.doubleSided) warn(f + ": doubleSided emission is rendered one-sided (front face)");
-    const uint32_t id = uint32_t(out_.materials.size());
-    out_.materials.push_back(mat);
-    material_map_[gi] = id;
-    return id;
-  }
-
   /// Converts a glTF mesh on first use; −1 when it has no renderable triangle.
   int mesh(int gi) {
     if (auto it = mesh_map_.find(gi); it != mesh_map_.end()) return it->second;
@@ -250,6 +211,7 @@ class Converter {
     Mesh mesh;
     mesh.name = gm.name;
     for (size_t pi = 0; pi < gm.primitives.size(); ++pi) primitive(gi, int(pi), gm.primitives[pi], mesh);
+    finish_attributes(mesh);
     int id = -1;
     if (!mesh.triangles.empty()) {
       id = int(out_.meshes.size());
@@ -257,6 +219,29 @@ class Converter {
     }
     mesh_map_[gi] = id;
     return id;
+  }
+
+  /// An optional vertex attribute: one element per vertex of the primitive, or fail.
+  std::vector<float> attribute(const tinygltf::Primitive& p, const std::string& f, const char* name, size_t nv,
+                               int ncomp, int ncomp_alt = 0, int* got = nullptr) {
+    const auto it = p.attributes.find(name);
+    if (it == p.attributes.end()) return {};
+    const std::string field = f + ".attributes." + name;
+    if (reader_.count(it->second, field) != nv)
+      fail(field, "has " + std::to_string(reader_.count(it->second, field)) + " elements for " + std::to_string(nv) +
+                      " vertices");
+    return reader_.floats(it->second, field, ncomp, ncomp_alt, got);
+  }
+
+  /// Appends one primitive's values of an optional attribute: a mesh keeps an
+  /// array only once some primitive has the attribute, earlier and later
+  /// vertices without it hold `fill`.
+  template <typename T, typename Make>
+  static void put_attribute(std::vector<T>& dst, size_t base, size_t nv, bool present, const T& fill, Make&& make) {
+    if (!present && dst.empty()) return;
+    if (dst.size() < base) dst.resize(base, fill);
+    dst.reserve(base + nv);
+    for (size_t i = 0; i < nv; ++i) dst.push_back(present ? make(i) : fill);
   }
 
   void primitive(int mi, int pi, const tinygltf::Primitive& p, Mesh& mesh) {
@@ -267,60 +252,92 @@ class Converter {
     }
     auto pos_it = p.attributes.find("POSITION");
     if (pos_it == p.attributes.end()) fail(f + ".attributes", "POSITION is required");
+    if (!p.targets.empty()) warn(f + ": morph targets ignored (rendered in the base shape)");
+    const std::string posf = f + ".attributes.POSITION";
+    if (reader_.component_type(pos_it->second, posf) != TINYGLTF_COMPONENT_TYPE_FLOAT)
+      fail(idx("accessors", pos_it->second) + ".componentType", "POSITION must be FLOAT (5126)");
+    const std::vector<float> pos = reader_.floats(pos_it->second, posf, 3);
+    const size_t nv = pos.size() / 3;
+    const size_t base = mesh.positions.size();
+    if (base + nv > 0xffffffffull) fail(posf, "too many vertices in one mesh");
+
+    const std::vector<float> nrm = attribute(p, f, "NORMAL", nv, 3);
+    const std::vector<float> tan = attribute(p, f, "TANGENT", nv, 4);
+    const std::vector<float> uv0 = attribute(p, f, "TEXCOORD_0", nv, 2);
+    const std::vector<float> uv1 = attribute(p, f, "TEXCOORD_1", nv, 2);
+    int color_comp = 4;
+    const std::vector<float> col = attribute(p, f, "COLOR_0", nv, 4, 3, &color_comp);
+
+    mesh.positions.reserve(base + nv);
+    for (size_t i = 0; i < nv; ++i) mesh.positions.emplace_back(pos[3 * i], pos[3 * i + 1], pos[3 * i + 2]);
+    // Unusable normals (zero, NaN) become 0: that vertex shades flat, never NaN.
+    put_attribute(mesh.normals, base, nv, !nrm.empty(), vec3(0.0f), [&](size_t i) {
+      const vec3 n(nrm[3 * i], nrm[3 * i + 1], nrm[3 * i + 2]);
+      const float len = glm::length(n);
+      return (std::isfinite(len) && len > 1e-12f) ? n / len : vec3(0.0f);
+    });
+    put_attribute(mesh.tangents, base, nv, !tan.empty(), vec4(0.0f), [&](size_t i) {
+      const vec3 t(tan[4 * i], tan[4 * i + 1], tan[4 * i + 2]);
+      const float len = glm::length(t);
+      if (!(std::isfinite(len) && len > 1e-12f)) return vec4(0.0f);
+      return vec4(t / len, tan[4 * i + 3] < 0.0f ? -1.0f : 1.0f);
+    });
+    auto uv_of = [](const std::vector<float>& uv) {
+      return [&uv](size_t i) {
+        const vec2 t(uv[2 * i], uv[2 * i + 1]);
+        return (std::isfinite(t.x) && std::isfinite(t.y)) ? t : vec2(0.0f);
+      };
+    };
+    put_attribute(mesh.uv[0], base, nv, !uv0.empty(), vec2(0.0f), uv_of(uv0));
+    put_attribute(mesh.uv[1], base, nv, !uv1.empty(), vec2(0.0f), uv_of(uv1));
+    put_attribute(mesh.colors, base, nv, !col.empty(), vec4(1.0f), [&](size_t i) {
+      const size_t c = size_t(color_comp);
+      vec4 v(col[c * i], col[c * i + 1], col[c * i + 2], c == 4 ? col[c * i + 3] : 1.0f);
+      for (int k = 0; k < 4; ++k) v[k] = std::isfinite(v[k]) ? std::max(v[k], 0.0f) : 1.0f;
+      return v;
+    });
     for (const auto& [attr, a] : p.attributes) {
       (void)a;
-      if (attr == "NORMAL") warn("vertex normals (NORMAL) ignored: shading uses geometric normals");
-      else if (attr.rfind("TEXCOORD_", 0) == 0 || attr == "TANGENT") continue;  // unused without textures
-      else if (attr.rfind("COLOR_", 0) == 0) warn("vertex colours (" + attr + ") not supported yet, ignored");
-    }
-    if (!p.targets.empty()) warn(f + ": morph targets ignored");
-    const AccessorView pos = accessor(pos_it->second, f + ".attributes.POSITION", TINYGLTF_TYPE_VEC3);
-    if (pos.component_type != TINYGLTF_COMPONENT_TYPE_FLOAT) fail(idx("accessors", pos_it->second) + ".componentType", "POSITION must be FLOAT (5126)");
-    if (pos.count > 0xffffffffull) fail(idx("accessors", pos_it->second), "too many vertices");
-
-    const uint32_t base = uint32_t(mesh.positions.size());
-    mesh.positions.reserve(base + pos.count);
-    for (size_t i = 0; i < pos.count; ++i) {
-      float v[3];
-      std::memcpy(v, pos.data + i * pos.stride, sizeof v);
-      mesh.positions.emplace_back(v[0], v[1], v[2]);
+      if (attr.rfind("JOINTS_", 0) == 0 || attr.rfind("WEIGHTS_", 0) == 0) warn(f + ": skinning attributes ignored (rendered in the bind pose)");
     }
 
     std::vector<uint32_t> ind;
     if (p.indices >= 0) {
-      const AccessorView iv = accessor(p.indices, f + ".indices", TINYGLTF_TYPE_SCALAR);
-      ind.resize(iv.count);
-      for (size_t i = 0; i < iv.count; ++i) {
-        const uint8_t* src = iv.data + i * iv.stride;
-        uint32_t x;
-        switch (iv.component_type) {
-          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE: x = *src; break;
-          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: { uint16_t s; std::memcpy(&s, src, 2); x = s; break; }
-          case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: std::memcpy(&x, src, 4); break;
-          default: fail(idx("accessors", p.indices) + ".componentType", "indices must be unsigned byte, short or int");
-        }
-        if (x >= pos.count)
-          fail(f + ".indices", "index " + std::to_string(x) + " at position " + std::to_string(i) +
-                                   " out of range (" + std::to_string(pos.count) + " vertices)");
-        ind[i] = x;
+      ind = reader_.indices(p.indices, f + ".indices");
+      for (size_t i = 0; i < ind.size(); ++i) {
+        if (ind[i] >= nv)
+          fail(f + ".indices", "index " + std::to_string(ind[i]) + " at position " + std::to_string(i) +
+                                   " out of range (" + std::to_string(nv) + " vertices)");
       }
     } else {
-      ind.resize(pos.count);
-      for (size_t i = 0; i < pos.count; ++i) ind[i] = uint32_t(i);
+      ind.resize(nv);
+      for (size_t i = 0; i < nv; ++i) ind[i] = uint32_t(i);
     }
 
-    const uint32_t mat = material(p.material);
-    auto emit = [&](uint32_t a, uint32_t b, uint32_t c) {
-      const vec3& p0 = mesh.positions[base + a];
-      const vec3& p1 = mesh.positions[base + b];
-      const vec3& p2 = mesh.positions[base + c];
+    const uint32_t mat = materials_.material(p.material);
+    const bool vertex_alpha = !col.empty() && color_comp == 4;
+    if (materials_.fully_transparent(mat, vertex_alpha)) return;  // alpha below the cutoff everywhere: invisible
+    if (materials_.needs_alpha_test(mat, vertex_alpha)) mesh.alpha_masked = true;
+    {
+      const Material& m = out_.materials[mat];
+      for (const TextureSlot* ts : {&m.base_color_tex, &m.metallic_roughness_tex, &m.emissive_tex, &m.normal_tex}) {
+        if (ts->used() && (ts->texcoord == 0 ? uv0.empty() : uv1.empty()))
+          warn(f + ": its material samples TEXCOORD_" + std::to_string(ts->texcoord) +
+               ", which the primitive lacks: sampled at (0, 0)");
+      }
+    }
+    const uint32_t b = uint32_t(base);
+    auto emit = [&](uint32_t i0, uint32_t i1, uint32_t i2) {
+      const vec3& p0 = mesh.positions[b + i0];
+      const vec3& p1 = mesh.positions[b + i1];
+      const vec3& p2 = mesh.positions[b + i2];
       const vec3 n = glm::cross(p1 - p0, p2 - p0);
       // Zero-area, collinear, repeated-vertex and NaN/Inf triangles never reach the BVH.
       if (!is_finite(p0) || !is_finite(p1) || !is_finite(p2) || !is_finite(n) || glm::dot(n, n) == 0.0f) {
         out_.dropped_triangles++;
         return;
       }
-      mesh.triangles.emplace_back(base + a, base + b, base + c);
+      mesh.triangles.emplace_back(b + i0, b + i1, b + i2);
       mesh.triangle_material.push_back(mat);
     };
     const int mode = p.mode == -1 ? TINYGLTF_MODE_TRIANGLES : p.mode;
@@ -337,13 +354,24 @@ class Converter {
     }
   }
 
+  /// Attribute arrays end where the positions do, even when the mesh's last
+  /// primitives lack an attribute an earlier one had.
+  static void finish_attributes(Mesh& mesh) {
+    const size_t n = mesh.positions.size();
+    if (!mesh.normals.empty()) mesh.normals.resize(n, vec3(0.0f));
+    if (!mesh.tangents.empty()) mesh.tangents.resize(n, vec4(0.0f));
+    for (auto& uv : mesh.uv)
+      if (!uv.empty()) uv.resize(n, vec2(0.0f));
+    if (!mesh.colors.empty()) mesh.colors.resize(n, vec4(1.0f));
+  }
+
   const tinygltf::Model& m_;
   std::string name_;
+  gltf::AccessorReader reader_{m_, name_};
   LoadOptions opt_;
   Scene out_;
   std::map<int, int> mesh_map_;
-  std::map<int, uint32_t> material_map_;
-  int default_material_ = -1;
+  gltf::MaterialConverter materials_{m_, name_, opt_, out_, [this](const std::string& w) { warn(w); }};
   std::set<int> on_path_;
   std::map<std::string, int> warn_counts_;
 };

@@ -15,6 +15,18 @@ struct Mesh {
   std::vector<uvec3> triangles;           ///< vertex indices, counter-clockwise = front
   std::vector<uint32_t> triangle_material;  ///< material index per triangle
 
+  // Optional per-vertex attributes, indexed like `positions`. Each is empty
+  // unless some primitive of the mesh has it; vertices of primitives without
+  // it hold the neutral value noted.
+  std::vector<vec3> normals;   ///< NORMAL, unit (0 = none: that vertex shades flat)
+  std::vector<vec4> tangents;  ///< TANGENT xyz unit, w = ±1 handedness (0 = derive from UVs)
+  std::vector<vec2> uv[2];     ///< TEXCOORD_0, TEXCOORD_1 (0)
+  std::vector<vec4> colors;    ///< COLOR_0 as linear RGBA (1)
+  bool alpha_masked = false;   ///< some triangle needs the alpha test (alphaMode MASK with varying alpha)
+
+  [[nodiscard]] bool has_normals() const { return !normals.empty(); }
+  [[nodiscard]] bool has_colors() const { return !colors.empty(); }
+
   [[nodiscard]] size_t triangle_count() const { return triangles.size(); }
   [[nodiscard]] AABB bounds() const {
     // Over referenced vertices only: unreferenced ones may be anything (even NaN).

@@ -1,11 +1,19 @@
 #pragma once
-/// Unidirectional path tracing with next-event estimation on emissive
-/// triangles and MIS (power heuristic) between BSDF and light sampling.
-/// Knows nothing of threads: it fills the film pixels of one tile and counts.
+/// Unidirectional path tracing with next-event estimation (emissive
+/// triangles and punctual lights) and MIS (power heuristic) between BSDF and
+/// area-light sampling. Knows nothing of threads: it fills the film pixels of
+/// one tile and counts.
+///
+/// The path loop is a template on the scene's feature set (render_features.h):
+/// the constructor compiles the scene into its features and picks the
+/// cheapest compiled render path covering them; render_tile() runs it.
 #include "accel.h"
+#include "alpha_test.h"
 #include "area_lights.h"
 #include "film.h"
+#include "light_sampler.h"
 #include "render_config.h"
+#include "render_features.h"
 #include "scene.h"
 #include "tile.h"
 #include "trace_counters.h"
@@ -14,6 +22,8 @@ namespace tessera {
 
 class PathIntegrator {
  public:
+  /// Lights: `lights` (the emissive triangles) plus the scene's punctual lights.
+  /// Throws InputError when cfg.render_path names a path that lacks a feature the scene needs.
   PathIntegrator(const Scene& scene, const Accel& accel, const AreaLights& lights, const RenderConfig& cfg);
 
   /// Renders samples [first_sample, first_sample + count) of every pixel in
@@ -24,19 +34,30 @@ class PathIntegrator {
     render_tile(tile, film, counters, 0, uint64_t(cfg_.samples_per_pixel()));
   }
 
+  /// One camera path's radiance through the chosen render path.
   template <typename Sampler>
   [[nodiscard]] vec3 radiance(Ray ray, Sampler& sampler, TraceCounters& c) const;
 
+  [[nodiscard]] const SceneFeatures& features() const { return features_; }
+  /// Index into kRenderPaths of the path render_tile() runs.
+  [[nodiscard]] size_t render_path() const { return path_; }
+  [[nodiscard]] const LightSampler& lights() const { return lights_; }
+
  private:
-  template <typename Sampler>
+  template <FeatureSet F, typename Sampler>
+  [[nodiscard]] vec3 radiance_path(Ray ray, Sampler& sampler, TraceCounters& c) const;
+  template <FeatureSet F, typename Sampler>
   void render_tile_with(Sampler sampler, const Tile& tile, Film& film, TraceCounters& c, uint64_t first,
                         uint64_t count) const;
 
   const Scene& scene_;
   const Accel& accel_;
-  const AreaLights& lights_;
+  LightSampler lights_;
   RenderConfig cfg_;
   float aspect_;
+  AlphaTest alpha_;
+  SceneFeatures features_;
+  size_t path_ = kFullRenderPath;
 };
 
 }  // namespace tessera

@@ -9,7 +9,7 @@ using nlohmann::json;
 
 const char* const kKeys[] = {"width",  "height",     "spp",       "light_samples", "max_depth", "nee_at_max_depth",
                              "tlas",   "threads",    "sampler",   "seed",          "tile_size", "tile_order",
-                             "rr_depth", "clamp", "scene_index", "half_float"};
+                             "rr_depth", "clamp", "scene_index", "half_float", "render_path"};
 
 std::string allowed_keys() {
   std::string s;
@@ -111,7 +111,16 @@ void RenderConfig::set(const std::string& key, const json& v) {
     clamp = v.get<float>();
   } else if (key == "scene_index") scene_index = get_int(key, v, -1, 1 << 20);
   else if (key == "half_float") half_float = get_bool(key, v);
-  else
+  else if (key == "render_path") {
+    std::string names = "\"auto\"";
+    for (const RenderPath& p : kRenderPaths) names += std::string(", \"") + p.name + "\"";
+    if (!v.is_string()) bad(key, v, names);
+    const std::string s = v.get<std::string>();
+    bool known = s == "auto";
+    for (const RenderPath& p : kRenderPaths) known = known || s == p.name;
+    if (!known) bad(key, v, names);
+    render_path = s;
+  } else
     throw InputError(InputError::Kind::Invalid, "config." + key, "unknown key (allowed: " + allowed_keys() + ")");
 }
 
@@ -138,7 +147,8 @@ json RenderConfig::to_json() const {
               {"rr_depth", rr_depth},
               {"clamp", clamp},
               {"scene_index", scene_index},
-              {"half_float", half_float}};
+              {"half_float", half_float},
+              {"render_path", render_path}};
 }
 
 }  // namespace tessera

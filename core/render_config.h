@@ -4,6 +4,7 @@
 /// the key, the value and what is allowed.
 #include "accel.h"
 #include "load_error.h"
+#include "render_features.h"
 #include "sampler.h"
 
 #include <nlohmann/json.hpp>
@@ -33,6 +34,9 @@ struct RenderConfig {
   float clamp = 0.0f;  ///< max sample luminance-scaled value; 0 = off
   int scene_index = -1;
   bool half_float = false;  ///< EXR channels as half instead of float
+  /// "auto": the cheapest compiled render path covering the scene's features;
+  /// or a path's name from render_features.h ("full" = every feature).
+  std::string render_path = "auto";
 
   [[nodiscard]] int samples_per_pixel() const { return spp[0] * spp[1]; }
   [[nodiscard]] int light_samples_per_point() const { return light_samples[0] * light_samples[1]; }

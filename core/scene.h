@@ -1,10 +1,13 @@
 #pragma once
-/// A loaded scene: meshes (object space), their instances, materials, the
-/// camera, and what the loader found but could not honour (warnings).
+/// A loaded scene: meshes (object space), their instances, materials and the
+/// textures they use, punctual lights, the camera, and what the loader found
+/// but could not honour (warnings).
 #include "camera.h"
 #include "instance.h"
 #include "material.h"
 #include "mesh.h"
+#include "punctual_lights.h"
+#include "texture.h"
 
 #include <string>
 #include <vector>
@@ -15,6 +18,8 @@ struct Scene {
   std::vector<Mesh> meshes;
   std::vector<Instance> instances;
   std::vector<Material> materials;
+  std::vector<TextureImage> textures;        ///< the scene's texture cache: decoded images its materials use
+  std::vector<PunctualLight> punctual_lights;  ///< KHR_lights_punctual, world space
   Camera camera;
   bool has_camera = false;
   std::vector<std::string> warnings;
@@ -28,6 +33,11 @@ struct Scene {
   [[nodiscard]] uint64_t instanced_triangle_count() const {
     uint64_t n = 0;
     for (const Instance& i : instances) n += meshes[i.mesh].triangle_count();
+    return n;
+  }
+  [[nodiscard]] size_t texture_bytes() const {
+    size_t n = 0;
+    for (const TextureImage& t : textures) n += t.memory_bytes();
     return n;
   }
   /// Adds an instance of `mesh` under `to_world`, filling the derived fields.

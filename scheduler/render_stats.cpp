@@ -32,7 +32,12 @@ nlohmann::json RenderStats::to_json() const {
               {"cancelled", cancelled},
               {"thread_busy_seconds", thread_busy_seconds},
               {"thread_tiles", thread_tiles},
+              {"features_used", features_used},
               {"features_left_out", features_left_out},
+              {"render_path", render_path},
+              {"punctual_lights", punctual_lights},
+              {"textures", textures},
+              {"texture_bytes", texture_bytes},
               {"warnings", warnings}};
 }
 

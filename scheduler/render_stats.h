@@ -28,7 +28,12 @@ struct RenderStats {
   uint64_t samples_per_pixel = 0;
   bool cancelled = false;
   std::vector<std::string> warnings;
+  std::vector<std::string> features_used;      ///< what this scene needs, and why
   std::vector<std::string> features_left_out;  ///< what this scene did not need, and why
+  std::string render_path;                     ///< the compiled path that ran (render_features.h)
+  size_t punctual_lights = 0;
+  size_t textures = 0;        ///< decoded images in the scene's texture cache
+  size_t texture_bytes = 0;   ///< their memory
   std::vector<double> thread_busy_seconds;
   std::vector<size_t> thread_tiles;
 

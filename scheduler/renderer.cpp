@@ -23,13 +23,21 @@ RenderResult render_scene(ArenaPool& pool, const Scene& scene, const RenderConfi
   for (const Mesh& m : scene.meshes) st.triangles += m.triangle_count();
   st.instanced_triangles = scene.instanced_triangle_count();
   st.warnings = scene.warnings;
-  if (!st.accel.tlas_used) st.features_left_out.push_back("tlas: " + st.accel.tlas_reason);
-  if (lights.empty()) st.features_left_out.push_back("next-event estimation: the scene has no emissive triangles");
   if (cfg.clamp > 0.0f) st.warnings.push_back("clamp " + std::to_string(cfg.clamp) + " is on: sample values are clamped (biased)");
 
   out.film = Film(cfg.width, cfg.height);
   const std::vector<Tile> tiles = make_tiles(cfg.width, cfg.height, cfg.tile_size, cfg.tile_order);
   const PathIntegrator integrator(scene, accel, lights, cfg);
+  const SceneFeatures& features = integrator.features();
+  st.features_used = features.used_names;
+  st.features_left_out = features.left_out_names;
+  (st.accel.tlas_used ? st.features_used : st.features_left_out).push_back("tlas: " + st.accel.tlas_reason);
+  if (lights.empty() && scene.punctual_lights.empty())
+    st.features_left_out.push_back("next-event estimation: the scene has no emissive triangles");
+  st.render_path = kRenderPaths[integrator.render_path()].name;
+  st.punctual_lights = scene.punctual_lights.size();
+  st.textures = scene.textures.size();
+  st.texture_bytes = scene.texture_bytes();
   TileScheduler sched(pool);
   const int threads = cfg.resolved_threads();
   ScheduleResult sr = sched.run(

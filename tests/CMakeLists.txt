@@ -4,7 +4,7 @@ include(GoogleTest)
 file(GLOB TESSERA_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_library(tessera_test_support STATIC test_scenes.cpp)
 target_include_directories(tessera_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(tessera_test_support PUBLIC tessera_scheduler GTest::gtest)
+target_link_libraries(tessera_test_support PUBLIC tessera_scheduler GTest::gtest PRIVATE PkgConfig::OIIO)
 target_compile_definitions(tessera_test_support PUBLIC
   TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   TESSERA_BINARY="$<TARGET_FILE:tessera>")

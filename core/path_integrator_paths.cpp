@@ -1,0 +1,25 @@
+/// One render path's instantiation of the path loop, for every sampler.
+/// CMake compiles this file once per entry of kRenderPaths with
+/// TESSERA_RENDER_PATH set to its index (see core/CMakeLists.txt).
+#include "path_integrator_impl.h"
+
+#ifndef TESSERA_RENDER_PATH
+#error "compile with -DTESSERA_RENDER_PATH=<index into kRenderPaths>"
+#endif
+
+namespace tessera {
+
+static_assert(TESSERA_RENDER_PATH < kRenderPaths.size());
+inline constexpr FeatureSet kPathFeatures = kRenderPaths[TESSERA_RENDER_PATH].features;
+
+#define TESSERA_INSTANTIATE(S)                                                                                   \
+  template void PathIntegrator::render_tile_with<kPathFeatures, S>(S, const Tile&, Film&, TraceCounters&, uint64_t, \
+                                                                    uint64_t) const;                            \
+  template vec3 PathIntegrator::radiance_path<kPathFeatures, S>(Ray, S&, TraceCounters&) const;
+TESSERA_INSTANTIATE(HaltonNoneSampler)
+TESSERA_INSTANTIATE(HaltonPermuteSampler)
+TESSERA_INSTANTIATE(HaltonOwenSampler)
+TESSERA_INSTANTIATE(IndependentSampler)
+#undef TESSERA_INSTANTIATE
+
+}  // namespace tessera
