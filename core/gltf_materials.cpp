@@ -265,7 +265,7 @@ int32_t MaterialConverter::image(int ii, const std::string& field) {
   }
   int32_t id = -1;
   if (bytes.empty()) {
-    warn_(f + (img.uri.empty() ? ": no image data" : ": '" + img.uri + "' could not be read (missing, or outside the scene's folder)") +
+    warn_(f + (img.uri.empty() ? ": no image data" : ": '" + img.uri + "' could not be read (missing, outside the scene's folder, or the scene is inline)") +
           ": texture ignored");
   } else {
     TextureImage tex;

@@ -268,6 +268,19 @@ std::vector<uint8_t> encode_png(int width, int height, int channels, const std::
   return std::vector<uint8_t>(buf.begin(), buf.end());
 }
 
+std::vector<uint8_t> encode_jpeg(int width, int height, const std::vector<uint8_t>& rgb) {
+  std::vector<unsigned char> buf;
+  OIIO::Filesystem::IOVecOutput vec(buf);
+  auto out = OIIO::ImageOutput::create("jpeg");
+  if (!out) throw std::runtime_error("no JPEG writer");
+  out->set_ioproxy(&vec);
+  OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
+  spec.attribute("CompressionQuality", 100);
+  if (!out->open("test.jpg", spec) || !out->write_image(OIIO::TypeDesc::UINT8, rgb.data()) || !out->close())
+    throw std::runtime_error("JPEG encoding failed: " + out->geterror());
+  return std::vector<uint8_t>(buf.begin(), buf.end());
+}
+
 std::vector<uint8_t> encode_png16(int width, int height, const std::vector<uint16_t>& grey) {
   std::vector<unsigned char> buf;
   OIIO::Filesystem::IOVecOutput vec(buf);

@@ -98,6 +98,8 @@ class GltfBuilder {
 
 /// PNG bytes of an 8-bit image with 1–4 channels (straight alpha), row-major from the top.
 std::vector<uint8_t> encode_png(int width, int height, int channels, const std::vector<uint8_t>& pixels);
+/// A JPEG (quality 100) of an 8-bit RGB image.
+std::vector<uint8_t> encode_jpeg(int width, int height, const std::vector<uint8_t>& rgb);
 /// A 16-bit PNG of one grey channel.
 std::vector<uint8_t> encode_png16(int width, int height, const std::vector<uint16_t>& grey);
 /// Mean of `fn(pixel)` over the film's pixel means, and the standard error of that mean.
