@@ -43,6 +43,8 @@ class Converter {
     if (si >= int(m_.scenes.size()))
       fail("scene", "scene index " + std::to_string(si) + " out of range (the file has " +
                         std::to_string(m_.scenes.size()) + " scenes)");
+    if (!m_.animations.empty())
+      warn(std::to_string(m_.animations.size()) + " animations ignored: the scene renders in its rest pose");
     if (m_.scenes.size() > 1) warn("the file has " + std::to_string(m_.scenes.size()) + " scenes; rendering scene " + std::to_string(si));
 
     const tinygltf::Scene& scene = m_.scenes[si];
