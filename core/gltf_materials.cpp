@@ -241,6 +241,9 @@ TextureSlot MaterialConverter::slot(int index, int texcoord, const std::map<std:
     s.wrap_s = wrap_mode(smp.wrapS);
     s.wrap_t = wrap_mode(smp.wrapT);
     s.nearest = smp.magFilter == TINYGLTF_TEXTURE_FILTER_NEAREST;
+    if (smp.minFilter >= TINYGLTF_TEXTURE_FILTER_NEAREST_MIPMAP_NEAREST && smp.minFilter <= TINYGLTF_TEXTURE_FILTER_LINEAR_MIPMAP_LINEAR)
+      warn_("mipmapped minification not supported: textures are filtered bilinearly at full resolution "
+            "(minified detail is averaged by the pixel samples instead)");
   }
   s.image = image(t.source, tf + ".source");
   if (s.image < 0) return TextureSlot{};

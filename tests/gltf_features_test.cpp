@@ -397,10 +397,59 @@ TEST(Textures, UnsupportedSourcesAndUvSetsAreWarned) {
   b.node(b.mesh({quad(0)}));
   json doc = b.json();
   doc["textures"].push_back({{"extensions", {{"KHR_texture_basisu", {{"source", 0}}}}}});
+  doc["samplers"] = {{{"minFilter", 9987}}};
+  doc["textures"][0]["sampler"] = 0;
+  doc["materials"][0]["occlusionTexture"] = {{"index", 0}, {"texCoord", 0}};
+  doc["materials"][0]["normalTexture"] = {{"index", 0}};
   const Scene s = load_json(doc);
+  EXPECT_TRUE(has_warning(s, "mipmapped minification not supported"));
   EXPECT_TRUE(has_warning(s, "TEXCOORD_2 not supported"));
   EXPECT_TRUE(has_warning(s, "KHR_texture_basisu"));
-  EXPECT_TRUE(s.textures.empty());
+  EXPECT_EQ(s.textures.size(), 1u);  // the normal map's image, decoded once
+}
+
+TEST(NormalMaps, TangentSpaceFromUvsOrTangents) {
+  // One normal-map texel tilting the normal 60° along the tangent (red) or
+  // the bitangent (green, image-up); a light tilted 60° towards +x. Computed
+  // tangents follow ∂p/∂u = +x and the bitangent −∂p/∂v = +y on this quad,
+  // so a red tilt faces the light (cos 0) and a green tilt does not (cos²60°).
+  // A TANGENT attribute of +y turns the red tilt towards +y instead.
+  const float s60 = std::sin(kPi / 3), c60 = std::cos(kPi / 3);
+  auto code = [](float v) { return uint8_t(std::lround((v * 0.5f + 0.5f) * 255.0f)); };
+  struct Case {
+    vec3 nt;
+    bool tangent_y;
+  };
+  const vec3 light(s60, 0.0f, c60);
+  for (const Case& k : {Case{vec3(s60, 0, c60), false}, Case{vec3(0, s60, c60), false}, Case{vec3(s60, 0, c60), true},
+                        Case{vec3(0, 0, 1), false}}) {
+    // The expected cosine from the 8-bit texel as stored: (T, B, N) = (x, y, z)
+    // from the UVs, or (y, −x, z) from TANGENT +y (B = N × T).
+    const vec3 q = glm::normalize(vec3(code(k.nt.x), code(k.nt.y), code(k.nt.z)) * (2.0f / 255.0f) - vec3(1.0f));
+    const vec3 t = k.tangent_y ? vec3(0, 1, 0) : vec3(1, 0, 0), bt = k.tangent_y ? vec3(-1, 0, 0) : vec3(0, 1, 0);
+    const double cos = glm::dot(glm::normalize(q.x * t + q.y * bt + q.z * vec3(0, 0, 1)), light);
+    EXPECT_NEAR(cos, k.nt.x > 0.5f && !k.tangent_y ? 1.0 : (k.nt.z > 0.99f ? c60 : c60 * c60), 0.01);
+    test::GltfBuilder b;
+    b.image(test::encode_png(1, 1, 3, {code(k.nt.x), code(k.nt.y), code(k.nt.z)}));
+    b.texture(0);
+    json m = lambert(vec3(0.5f));
+    m["normalTexture"] = {{"index", 0}};
+    test::PrimitiveSpec p = quad(b.material_json(m));
+    p.normals.assign(4, vec3(0, 0, 1));
+    if (k.tangent_y) p.tangents.assign(4, vec4(0, 1, 0, 1));
+    b.node(b.mesh({p}));
+    top_camera(b);
+    // Light travels along −(sin60, 0, cos60): the node's −z turned 60° about +y.
+    b.light({{"type", "directional"}, {"intensity", 2.0}}, glm::rotate(mat4(1.0f), kPi / 3, vec3(0, 1, 0)));
+    const Scene sc = b.load();
+    ASSERT_NEAR(sc.punctual_lights[0].direction.x, -s60, 1e-5f);
+    const RenderResult r = render(sc, 4, 1);
+    EXPECT_TRUE(std::any_of(r.stats.features_used.begin(), r.stats.features_used.end(),
+                            [](const std::string& f) { return f.rfind("normal maps:", 0) == 0; }));
+    const double expected = 0.5 / kPi * 2.0 * cos;
+    for (const FilmPixel& px : r.film.pixels())
+      ASSERT_NEAR(px.mean(0), expected, 0.01 * expected) << "normal " << k.nt.x << "," << k.nt.y << " tangent_y " << k.tangent_y;
+  }
 }
 
 // ---------------------------------------------------------------- alpha
