@@ -7,6 +7,7 @@ add_library(tessera_core
   exr_io.cpp
   film.cpp
   gltf_accessors.cpp
+  gltf_image_uris.cpp
   gltf_loader.cpp
   gltf_materials.cpp
   gltf_to_scene.cpp

@@ -1,10 +1,12 @@
 #include "gltf_loader.h"
 
+#include "gltf_image_uris.h"
 #include "gltf_to_scene.h"
 
 #include <tiny_gltf.h>
 
 #include <fstream>
+#include <set>
 #include <system_error>
 
 namespace tessera {
@@ -17,6 +19,9 @@ struct FsSandbox {
   fs::path root;  ///< canonical folder; files must lie strictly inside it
   uint64_t max_bytes = 0;
   std::string refused;  ///< first refused path, for the error message
+  /// External image files: tinygltf is told they do not exist, so it never
+  /// reads them; the converter reads the ones a used material needs.
+  std::set<fs::path> deferred;
 };
 
 bool inside_root(const FsSandbox& box, const std::string& path, fs::path& resolved) {
@@ -34,7 +39,7 @@ bool fs_exists(const std::string& path, void* user) {
   auto* box = static_cast<FsSandbox*>(user);
   fs::path resolved;
   std::error_code ec;
-  return inside_root(*box, path, resolved) && fs::is_regular_file(resolved, ec);
+  return inside_root(*box, path, resolved) && !box->deferred.count(resolved) && fs::is_regular_file(resolved, ec);
 }
 
 std::string fs_expand(const std::string& path, void*) { return path; }  // no ~ or $VAR expansion
@@ -66,15 +71,28 @@ bool fs_read(std::vector<unsigned char>* out, std::string* err, const std::strin
   return true;
 }
 
+/// Reads `path` (already resolved) within the size limit; "" on success.
+std::string read_file(const fs::path& path, uint64_t max_bytes, std::vector<uint8_t>& out) {
+  std::error_code ec;
+  if (!fs::is_regular_file(path, ec)) return "no such file";
+  const auto size = fs::file_size(path, ec);
+  if (ec) return "cannot read it";
+  if (size > max_bytes) return "larger than the limit of " + std::to_string(max_bytes) + " bytes";
+  std::ifstream f(path, std::ios::binary);
+  out.resize(size);
+  if (size > 0 && !f.read(reinterpret_cast<char*>(out.data()), std::streamsize(size))) return "cannot read it";
+  return {};
+}
+
 bool fs_write(std::string* err, const std::string&, const std::vector<unsigned char>&, void*) {
   if (err) *err += "writing files is not allowed\n";
   return false;
 }
 
-/// Images are not decoded while parsing: the encoded bytes of a data: URI or
-/// of a file beside the scene (read through the sandboxed callbacks above)
-/// are kept as they are, and the converter decodes only the images that the
-/// rendered scene's materials use. Images in buffer views stay in their buffer.
+/// Images are not decoded while parsing. A data: URI's bytes are kept as
+/// they are; image files are not even read (FsSandbox::deferred); images in
+/// buffer views stay in their buffer. The converter decodes only the images
+/// that the rendered scene's materials use.
 bool keep_encoded_image(tinygltf::Image* image, const int, std::string*, std::string*, int, int,
                         const unsigned char* bytes, int size, void*) {
   if (image->bufferView >= 0) return true;
@@ -104,6 +122,13 @@ Scene load_model(std::span<const uint8_t> bytes, const std::string& name, const 
   cb.user_data = &box;
   loader.SetFsCallbacks(cb);
   loader.SetImageLoader(keep_encoded_image, nullptr);
+  if (box.allow_files) {
+    for (const std::string& uri : gltf::external_image_uris(bytes)) {
+      std::error_code ec;
+      const fs::path p = fs::weakly_canonical(box.root / gltf::uri_decode(uri), ec);
+      if (!ec) box.deferred.insert(p);
+    }
+  }
 
   tinygltf::Model model;
   std::string err, warn;
@@ -125,7 +150,15 @@ Scene load_model(std::span<const uint8_t> bytes, const std::string& name, const 
     if (msg.empty()) msg = "not a valid glTF 2.0 file";
     throw InputError(InputError::Kind::Malformed, name, "invalid glTF: " + msg);
   }
-  return gltf_to_scene(model, name, opt);
+  // Image files the converter asks for pass the same checks tinygltf's reads do.
+  const ImageFileReader read_image = [&box](const std::string& uri, std::vector<uint8_t>& out) -> std::string {
+    if (!box.allow_files) return "inline scenes may not reference files (use data: URIs or a GLB)";
+    fs::path resolved;
+    if (!inside_root(box, (box.root / gltf::uri_decode(uri)).string(), resolved))
+      return "refused: only files inside the scene's folder may be read";
+    return read_file(resolved, box.max_bytes, out);
+  };
+  return gltf_to_scene(model, name, opt, read_image);
 }
 
 }  // namespace

@@ -2,8 +2,9 @@
 /// glTF 2.0 (.gltf with external or data: buffers, and .glb) into a Scene.
 /// File access is confined: a scene loaded from disk may read only files
 /// inside its own folder; a scene given in memory may read no file at all.
-/// Images are not decoded while parsing: their encoded bytes are kept and
-/// the converter decodes only those the rendered scene's materials use.
+/// Images are neither read nor decoded while parsing: the converter reads
+/// (image files through the same confinement) and decodes only the images
+/// the rendered scene's materials use.
 #include "load_error.h"
 #include "scene.h"
 

@@ -26,8 +26,8 @@ TextureWrap wrap_mode(int gl) {
 }  // namespace
 
 MaterialConverter::MaterialConverter(const tinygltf::Model& m, std::string name, const LoadOptions& opt, Scene& out,
-                                     WarnFn warn)
-    : m_(m), name_(std::move(name)), opt_(opt), out_(out), warn_(std::move(warn)) {}
+                                     WarnFn warn, ReadFn read)
+    : m_(m), name_(std::move(name)), opt_(opt), out_(out), warn_(std::move(warn)), read_(std::move(read)) {}
 
 void MaterialConverter::fail(const std::string& field, const std::string& msg) const {
   throw InputError(InputError::Kind::Invalid, name_ + ": " + field, msg);
@@ -255,6 +255,8 @@ int32_t MaterialConverter::image(int ii, const std::string& field) {
   const tinygltf::Image& img = m_.images[ii];
   const std::string f = idx("images", ii) + (img.name.empty() ? "" : " '" + img.name + "'");
   std::span<const uint8_t> bytes;
+  std::vector<uint8_t> file;
+  std::string why = "no image data";
   if (img.bufferView >= 0) {
     if (img.bufferView >= int(m_.bufferViews.size())) fail(f + ".bufferView", "out of range");
     const tinygltf::BufferView& bv = m_.bufferViews[img.bufferView];
@@ -264,15 +266,18 @@ int32_t MaterialConverter::image(int ii, const std::string& field) {
       fail(idx("bufferViews", img.bufferView), "overruns its buffer");
     bytes = std::span<const uint8_t>(buf.data.data() + bv.byteOffset, bv.byteLength);
   } else if (img.as_is && !img.image.empty()) {
-    bytes = std::span<const uint8_t>(img.image.data(), img.image.size());  // data: URI or a file beside the scene
+    bytes = std::span<const uint8_t>(img.image.data(), img.image.size());  // a data: URI
+  } else if (!img.uri.empty()) {
+    // A file beside the scene, read only now that a used material needs it.
+    why = "'" + img.uri + "' " + (read_ ? read_(img.uri, file) : std::string("cannot be read (no file access)"));
+    if (!file.empty()) bytes = std::span<const uint8_t>(file.data(), file.size());
   }
   int32_t id = -1;
   if (bytes.empty()) {
-    warn_(f + (img.uri.empty() ? ": no image data" : ": '" + img.uri + "' could not be read (missing, outside the scene's folder, or the scene is inline)") +
-          ": texture ignored");
+    warn_(f + ": " + why + ": texture ignored");
   } else {
     TextureImage tex;
-    tex.name = img.name.empty() ? (img.uri.rfind("data:", 0) == 0 ? f : img.uri) : img.name;
+    tex.name = img.name.empty() ? (img.uri.empty() || img.uri.rfind("data:", 0) == 0 ? f : img.uri) : img.name;
     std::string note;
     const ImageLimits limits{opt_.max_texture_dimension, opt_.max_texture_pixels};
     const std::string err = decode_image(bytes, limits, tex, note);

@@ -11,6 +11,7 @@
 #include <functional>
 #include <map>
 #include <string>
+#include <vector>
 
 namespace tinygltf {
 class Model;
@@ -23,7 +24,10 @@ namespace tessera::gltf {
 class MaterialConverter {
  public:
   using WarnFn = std::function<void(const std::string&)>;
-  MaterialConverter(const tinygltf::Model& m, std::string name, const LoadOptions& opt, Scene& out, WarnFn warn);
+  using ReadFn = std::function<std::string(const std::string& uri, std::vector<uint8_t>& out)>;
+  /// `read` fetches an image file by URI ("" on success, else why not); empty: no file access.
+  MaterialConverter(const tinygltf::Model& m, std::string name, const LoadOptions& opt, Scene& out, WarnFn warn,
+                    ReadFn read = {});
 
   /// Scene material index for glTF material `gi` (−1: glTF's default material).
   [[nodiscard]] uint32_t material(int gi);
@@ -48,6 +52,7 @@ class MaterialConverter {
   LoadOptions opt_;
   Scene& out_;
   WarnFn warn_;
+  ReadFn read_;
   std::map<int, uint32_t> material_map_;
   std::map<int, int32_t> image_map_;
   int default_material_ = -1;

@@ -25,8 +25,8 @@ bool supported_extension(const std::string& e) {
 
 class Converter {
  public:
-  Converter(const tinygltf::Model& m, const std::string& name, const LoadOptions& opt)
-      : m_(m), name_(name), opt_(opt) {}
+  Converter(const tinygltf::Model& m, const std::string& name, const LoadOptions& opt, const ImageFileReader& read_image)
+      : m_(m), name_(name), opt_(opt), read_image_(read_image) {}
 
   Scene run() {
     for (const std::string& ext : m_.extensionsRequired) {
@@ -371,17 +371,19 @@ class Converter {
   std::string name_;
   gltf::AccessorReader reader_{m_, name_};
   LoadOptions opt_;
+  ImageFileReader read_image_;
   Scene out_;
   std::map<int, int> mesh_map_;
-  gltf::MaterialConverter materials_{m_, name_, opt_, out_, [this](const std::string& w) { warn(w); }};
+  gltf::MaterialConverter materials_{m_, name_, opt_, out_, [this](const std::string& w) { warn(w); }, read_image_};
   std::set<int> on_path_;
   std::map<std::string, int> warn_counts_;
 };
 
 }  // namespace
 
-Scene gltf_to_scene(const tinygltf::Model& model, const std::string& name, const LoadOptions& opt) {
-  return Converter(model, name, opt).run();
+Scene gltf_to_scene(const tinygltf::Model& model, const std::string& name, const LoadOptions& opt,
+                    const ImageFileReader& read_image) {
+  return Converter(model, name, opt, read_image).run();
 }
 
 }  // namespace tessera

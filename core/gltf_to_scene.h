@@ -4,12 +4,20 @@
 /// converted.
 #include "gltf_loader.h"
 
+#include <functional>
+#include <vector>
+
 namespace tinygltf {
 class Model;
 }
 
 namespace tessera {
 
-[[nodiscard]] Scene gltf_to_scene(const tinygltf::Model& model, const std::string& name, const LoadOptions& opt);
+/// Reads an image file named by a URI for the converter; returns "" on
+/// success, else why not. The loader supplies one bound to its sandbox.
+using ImageFileReader = std::function<std::string(const std::string& uri, std::vector<uint8_t>& out)>;
+
+[[nodiscard]] Scene gltf_to_scene(const tinygltf::Model& model, const std::string& name, const LoadOptions& opt,
+                                  const ImageFileReader& read_image = {});
 
 }  // namespace tessera

@@ -321,7 +321,7 @@ class TextureFiles : public ::testing::Test {
             ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::create_directories(dir_ / "scene");
     const std::vector<uint8_t> png = test::encode_png(4, 4, 4, checker_pixels());
-    for (const auto& p : {dir_ / "scene" / "tex.png", dir_ / "outside.png"}) {
+    for (const auto& p : {dir_ / "scene" / "tex.png", dir_ / "scene" / "my tex.png", dir_ / "outside.png"}) {
       std::ofstream f(p, std::ios::binary);
       f.write(reinterpret_cast<const char*>(png.data()), std::streamsize(png.size()));
     }
@@ -339,6 +339,41 @@ TEST_F(TextureFiles, ImagesBesideTheSceneAreRead) {
   const Scene s = load_gltf_file(dir_ / "scene" / "a.gltf");
   ASSERT_EQ(s.textures.size(), 1u);
   EXPECT_EQ(s.textures[0].width, 4);
+}
+
+TEST_F(TextureFiles, PercentEncodedUris) {
+  test::GltfBuilder q = quad_scene(0);
+  q.image_uri("my%20tex.png");
+  q.texture(0);
+  q.material_json(emissive_textured(0));
+  q.write((dir_ / "scene" / "a.gltf").string());
+  EXPECT_EQ(load_gltf_file(dir_ / "scene" / "a.gltf").textures.size(), 1u);
+}
+
+TEST_F(TextureFiles, UnusedImageFilesAreNeverRead) {
+  // Image 0 is used; image 1 names a file that does not exist and an unused
+  // material refers to it: it is never looked for, so nothing complains.
+  test::GltfBuilder q = quad_scene(0);
+  q.image_uri("tex.png");
+  q.image_uri("missing.png");
+  q.texture(0);
+  q.texture(1);
+  q.material_json(emissive_textured(0));
+  q.material_json(emissive_textured(1));
+  q.write((dir_ / "scene" / "a.gltf").string());
+  const Scene s = load_gltf_file(dir_ / "scene" / "a.gltf");
+  EXPECT_EQ(s.textures.size(), 1u);
+  for (const std::string& w : s.warnings) EXPECT_EQ(w.find("missing.png"), std::string::npos) << w;
+  // Used, it is reported as missing.
+  test::GltfBuilder u = quad_scene(0);
+  u.image_uri("missing.png");
+  u.texture(0);
+  u.material_json(emissive_textured(0));
+  u.write((dir_ / "scene" / "b.gltf").string());
+  const Scene t = load_gltf_file(dir_ / "scene" / "b.gltf");
+  bool named = false;
+  for (const std::string& w : t.warnings) named |= w.find("'missing.png' no such file") != std::string::npos;
+  EXPECT_TRUE(named);
 }
 
 TEST_F(TextureFiles, ImagesOutsideTheSceneFolderAreNeverRead) {
