@@ -10,3 +10,8 @@ endif()
 add_library(tessera_bench_sampler STATIC sampler_bench.cpp)
 target_include_directories(tessera_bench_sampler PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tessera_bench_sampler PUBLIC tessera_scheduler)
+
+# The specialised render path against the full-featured one (render_features.h).
+add_executable(render_path_bench render_path_bench.cpp)
+target_link_libraries(render_path_bench PRIVATE tessera_scheduler)
+target_compile_definitions(render_path_bench PRIVATE TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -4,6 +4,7 @@
 /// the key, the value and what is allowed.
 #include "accel.h"
 #include "load_error.h"
+#include "render_features.h"
 #include "sampler.h"
 
 #include <nlohmann/json.hpp>
@@ -39,6 +40,9 @@ struct RenderConfig {
   double target_relmse = 0.0;  ///< stop once the estimated relMSE is at most this; 0 = off
   uint64_t max_spp = 0;        ///< cap on samples per pixel in progressive mode (whole rounds); 0 = 2^24
   std::string reference;       ///< reference image, a file name inside the scene's folder; "" = none
+  /// "auto": the cheapest compiled render path covering the scene's features;
+  /// or a path's name from render_features.h ("full" = every feature).
+  std::string render_path = "auto";
 
   [[nodiscard]] int samples_per_pixel() const { return spp[0] * spp[1]; }
   [[nodiscard]] bool progressive() const { return time_limit_s > 0.0 || target_relmse > 0.0; }

@@ -44,6 +44,7 @@ nlohmann::json RenderStats::to_json() const {
               {"cancelled", cancelled},
               {"thread_busy_seconds", thread_busy_seconds},
               {"thread_tiles", thread_tiles},
+              {"features_used", features_used},
               {"features_left_out", features_left_out},
               {"relmse_epsilon", relmse_epsilon},
               {"est_relmse", opt(est_relmse)},
@@ -56,6 +57,10 @@ nlohmann::json RenderStats::to_json() const {
               {"progressive", progressive},
               {"stop_reason", stop_reason_name(stop_reason)},
               {"passes", passes_json},
+              {"render_path", render_path},
+              {"punctual_lights", punctual_lights},
+              {"textures", textures},
+              {"texture_bytes", texture_bytes},
               {"warnings", warnings}};
 }
 

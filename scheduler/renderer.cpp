@@ -21,8 +21,16 @@ RenderResult render_scene(ArenaPool& pool, const Scene& scene, const RenderConfi
   for (const Mesh& m : scene.meshes) st.triangles += m.triangle_count();
   st.instanced_triangles = scene.instanced_triangle_count();
   st.warnings = scene.warnings;
-  if (!st.accel.tlas_used) st.features_left_out.push_back("tlas: " + st.accel.tlas_reason);
-  if (session.lights().empty()) st.features_left_out.push_back("next-event estimation: the scene has no emissive triangles");
+  const SceneFeatures& features = session.integrator().features();
+  st.features_used = features.used_names;
+  st.features_left_out = features.left_out_names;
+  (st.accel.tlas_used ? st.features_used : st.features_left_out).push_back("tlas: " + st.accel.tlas_reason);
+  if (session.lights().empty() && scene.punctual_lights.empty())
+    st.features_left_out.push_back("next-event estimation: the scene has no emissive triangles");
+  st.render_path = kRenderPaths[session.integrator().render_path()].name;
+  st.punctual_lights = scene.punctual_lights.size();
+  st.textures = scene.textures.size();
+  st.texture_bytes = scene.texture_bytes();
   if (cfg.clamp > 0.0f) st.warnings.push_back("clamp " + std::to_string(cfg.clamp) + " is on: sample values are clamped (biased)");
 
   const size_t n_tiles = session.tiles().size();

@@ -36,16 +36,6 @@ options:
   -h, --help           this text
 )";
 
-int parse_positive(const std::string& name, const std::string& v) {
-  try {
-    size_t used = 0;
-    const long n = std::stol(v, &used);
-    if (used == v.size() && n > 0 && n < (1L << 30)) return int(n);
-  } catch (const std::exception&) {
-  }
-  throw UsageError(name + " needs a positive integer, got '" + v + "'");
-}
-
 uint64_t parse_seed(const std::string& v) {
   try {
     size_t used = 0;
@@ -88,12 +78,12 @@ int run_bench_sampler(int argc, char** argv) {
       std::fputs(kBenchSamplerHelp, stdout);
       return 0;
     } else if (a == "--samplers") types = parse_samplers(value("--samplers"));
-    else if (a == "--rounds") opt.rounds = parse_positive(a, value("--rounds"));
-    else if (a == "--dims") opt.dims = parse_positive(a, value("--dims"));
-    else if (a == "--spp") opt.samples_per_pixel = parse_positive(a, value("--spp"));
+    else if (a == "--rounds") opt.rounds = parse_int(value("--rounds"), a, 1, (1 << 30) - 1);
+    else if (a == "--dims") opt.dims = parse_int(value("--dims"), a, 1, (1 << 30) - 1);
+    else if (a == "--spp") opt.samples_per_pixel = parse_int(value("--spp"), a, 1, (1 << 30) - 1);
     else if (a == "--seed") opt.seed = parse_seed(value("--seed"));
     else if (a == "--render") render_scene_path = value("--render");
-    else if (a == "--render-rounds") render_rounds = parse_positive(a, value("--render-rounds"));
+    else if (a == "--render-rounds") render_rounds = parse_int(value("--render-rounds"), a, 1, (1 << 30) - 1);
     else if (a == "--config") config_path = value("--config");
     else if (a == "--set") sets.push_back(value("--set"));
     else if (a == "--json") json = true;
