@@ -33,15 +33,18 @@ bool inside_root(const FsSandbox& box, const std::string& path, fs::path& resolv
 bool fs_exists(const std::string& path, void* user) {
   auto* box = static_cast<FsSandbox*>(user);
   fs::path resolved;
+  std::error_code ec;
+  // After the scene's folder tinygltf also tries the URI relative to the
+  // working directory ("./uri"); for a file scene (absolute folder) that
+  // candidate is never allowed and is not the URI's fault.
+  if (box->allow_files && fs::path(path).is_relative()) return false;
+  // tinygltf asks FileExists before ReadWholeFile and reports a plain "File
+  // not found" when told no: record the refusal here, or the error would
+  // hide that the URI was forbidden rather than missing.
   if (!inside_root(*box, path, resolved)) {
-    // tinygltf probes <base dir>/<uri>, then ./<uri>; a probe outside the
-    // folder is a refusal (reported as such, not as "file not found"), except
-    // that ./ fallback of a scene on disk, which is not the scene's own path.
-    const bool fallback = box->allow_files && path.rfind(box->root.string(), 0) != 0;
-    if (!fallback && box->refused.empty()) box->refused = path;
+    if (box->refused.empty()) box->refused = path;
     return false;
   }
-  std::error_code ec;
   return fs::is_regular_file(resolved, ec);
 }
 
