@@ -146,10 +146,12 @@ int main(int argc, char** argv) {
   cfg.threads = 1;
   cfg.spp = {1, 1};
   cfg.width = cfg.height = 64;
+  double last_inner = 0.0;  // build + render seconds of the last library call
   auto library = [&](bool encode) {
     const auto t0 = Clock::now();
     RenderResult r = render_scene(pool, scene, cfg);
     if (encode) (void)encode_exr(film_image(r.film), film_exr_options(r.stats, cfg));
+    last_inner = r.stats.build_seconds + r.stats.render_seconds;
     return since(t0);
   };
   // Grow the image until one render takes about the target time (a render
@@ -168,25 +170,45 @@ int main(int argc, char** argv) {
   c.set_tcp_nodelay(true);
   const std::string body = nlohmann::json{{"scene", {{"name", "cornell-bunny"}}}, {"config", cfg.to_json()}}.dump();
   (void)c.Post("/v1/render", body, "application/json");  // warm the scene cache, as the library side has its scene loaded
-  std::vector<double> lib, lib_render, svc;
+  // Each round runs the three in a rotated order, so neither side always
+  // goes first. Besides wall times, the part outside build + render (the
+  // render's own stats) is kept: on a loaded machine the render time
+  // wanders by more than the service costs, the rest does not.
+  std::vector<double> lib, lib_render, svc, lib_outside, svc_outside;
   for (int i = 0; i < a.pairs; ++i) {
-    lib_render.push_back(library(false));
-    lib.push_back(library(true));
-    const auto t0 = Clock::now();
-    auto r = c.Post("/v1/render", body, "application/json");
-    svc.push_back(since(t0));
-    if (!r || r->status != 200) {
-      std::fprintf(stderr, "service render failed\n");
-      return 1;
+    for (int k = 0; k < 3; ++k) {
+      switch ((i + k) % 3) {
+        case 0: lib_render.push_back(library(false)); break;
+        case 1:
+          lib.push_back(library(true));
+          lib_outside.push_back(lib.back() - last_inner);
+          break;
+        case 2: {
+          const auto t0 = Clock::now();
+          auto r = c.Post("/v1/render", body, "application/json");
+          svc.push_back(since(t0));
+          if (!r || r->status != 200) {
+            std::fprintf(stderr, "service render failed\n");
+            return 1;
+          }
+          const nlohmann::json st = nlohmann::json::parse(r->get_header_value("X-Tessera-Stats"));
+          svc_outside.push_back(svc.back() - st["build_seconds"].get<double>() - st["render_seconds"].get<double>());
+          break;
+        }
+      }
     }
   }
   const double ml = median(lib), ms = median(svc), mr = median(lib_render);
-  std::printf("service overhead, cornell-bunny %dx%d, spp 1, 1 thread, %d interleaved pairs (medians):\n", cfg.width, cfg.height, a.pairs);
+  std::printf("service overhead, cornell-bunny %dx%d, spp 1, 1 thread, %d rounds (medians):\n", cfg.width, cfg.height, a.pairs);
   std::printf("  library render_scene                 %8.4f s\n", mr);
   std::printf("  library render_scene + encode_exr    %8.4f s\n", ml);
   std::printf("  POST /v1/render (EXR back)           %8.4f s\n", ms);
   std::printf("  ratio service / library (+encode)    %8.4f\n", ms / ml);
-  std::printf("  ratio service / library render only  %8.4f\n\n", ms / mr);
+  std::printf("  ratio service / library render only  %8.4f\n", ms / mr);
+  std::printf("  outside build+render: library %.2f ms (EXR encode), service %.2f ms (HTTP, JSON, queue, encode, transfer)\n",
+              1e3 * median(lib_outside), 1e3 * median(svc_outside));
+  std::printf("  ratio from those: (library + service extra) / library = %.4f\n\n",
+              (ml + median(svc_outside) - median(lib_outside)) / ml);
 
   // --- 2. requests/s for tiny renders ----------------------------------------
   auto tiny = [](const nlohmann::json& scene, const char* sampler) {
