@@ -9,6 +9,7 @@
 #include "render_config.h"
 #include "scene.h"
 
+#include <algorithm>
 #include <functional>
 #include <string>
 #include <vector>
@@ -52,7 +53,14 @@ struct ModelCheck {
   double predicted = 0.0;      ///< from the baseline run's tile costs (the projection's model)
   double predicted_own = 0.0;  ///< from this run's own tile costs: the queue model alone
   double cost_ratio = 1.0;     ///< this run's total tile CPU / the baseline's (sharing caches, memory, turbo)
+  /// The prediction stretched by the share of a core each thread got
+  /// (cores_got / threads): what a fair-share scheduler does to a run on a
+  /// busy machine. Equals `predicted` when every thread had its own core.
+  [[nodiscard]] double predicted_adjusted() const {
+    return cores_got > 0.0 ? predicted * std::max(1.0, double(threads) / cores_got) : predicted;
+  }
   [[nodiscard]] double error() const { return predicted / measured - 1.0; }
+  [[nodiscard]] double error_adjusted() const { return predicted_adjusted() / measured - 1.0; }
   [[nodiscard]] double error_own() const { return predicted_own / measured - 1.0; }
 };
 

@@ -89,3 +89,23 @@ TEST(ScalingStudy, DoublingUpTo) {
 
 }  // namespace
 }  // namespace tessera
+
+namespace tessera {
+namespace {
+
+TEST(ModelCheck, AdjustsThePredictionByTheCoreShareEachThreadGot) {
+  ModelCheck m;
+  m.threads = 2;
+  m.measured = 40.0;
+  m.predicted = 6.0;
+  m.cores_got = 0.5;  // each thread ran a quarter of the time
+  EXPECT_DOUBLE_EQ(m.predicted_adjusted(), 24.0);
+  EXPECT_DOUBLE_EQ(m.error_adjusted(), 24.0 / 40.0 - 1.0);
+  m.cores_got = 2.0;  // a core each: no stretch
+  EXPECT_DOUBLE_EQ(m.predicted_adjusted(), 6.0);
+  m.cores_got = 2.2;  // more than a core each cannot be: still none
+  EXPECT_DOUBLE_EQ(m.predicted_adjusted(), 6.0);
+}
+
+}  // namespace
+}  // namespace tessera

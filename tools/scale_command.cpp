@@ -124,11 +124,15 @@ int run_scale(int argc, char** argv) {
   std::printf("\nqueue overhead %.3g us per tile, start %.3g us (measured with empty tiles); %zu tiles of %d px, %s order\n",
               rep.overhead.per_tile * 1e6, rep.overhead.startup * 1e6, rep.tile_count, cfg.tile_size,
               std::string(tile_order_name(cfg.tile_order)).c_str());
-  for (const ModelCheck& m : rep.checks)
+  for (const ModelCheck& m : rep.checks) {
     std::printf("model check, %d threads: measured %.3f s with %.2f cores got; simulated %.3f s from the %d-thread "
                 "tile costs (%+.1f%%), %.3f s from its own tile costs (%+.1f%%); its tiles cost %.3fx the CPU time\n",
                 m.threads, m.measured, m.cores_got, m.predicted, rep.runs.front().threads, 100.0 * m.error(),
                 m.predicted_own, 100.0 * m.error_own(), m.cost_ratio);
+    if (m.predicted_adjusted() != m.predicted)
+      std::printf("  with each thread on %.2f of a core (cores got / threads): simulated %.3f s (%+.1f%%)\n",
+                  m.cores_got / m.threads, m.predicted_adjusted(), 100.0 * m.error_adjusted());
+  }
   if (!rep.checks.empty() && rep.checks.front().cores_got < 0.9 * rep.checks.front().threads)
     std::printf("note: the runs got fewer cores than threads (other processes share this machine): wall-clock "
                 "speed-ups here say little; the projection uses per-tile CPU time, which preemption does not inflate\n");
