@@ -48,6 +48,12 @@ def main(argv):
         t = [p[0] for p in pts]
         a1.plot(t, [p[1] for p in pts], label=LABEL[source], **STYLE[source])
         a2.plot(t, [100 * p[2] for p in pts], label=LABEL[source], **STYLE[source])
+    # A measured point is only as good as the cores the run got: say so beside it.
+    for r in rows:
+        if r["source"] == "measured" and r.get("cpu_cores"):
+            note = f"{float(r['cpu_cores']):.2f} cores got"
+            a1.annotate(note, (int(r["threads"]), float(r["speedup"])), textcoords="offset points", xytext=(6, 6), fontsize=7)
+            a2.annotate(note, (int(r["threads"]), 100 * float(r["efficiency"])), textcoords="offset points", xytext=(6, -10), fontsize=7)
     for a in (a1, a2):
         a.set_xscale("log", base=2)
         a.set_xlabel("threads")
