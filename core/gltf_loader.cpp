@@ -43,6 +43,10 @@ bool fs_exists(const std::string& path, void* user) {
   // working directory ("./uri"); for a file scene (absolute folder) that
   // candidate is never allowed and is not the URI's fault.
   if (box->allow_files && fs::path(path).is_relative()) return false;
+  {
+    const fs::path canon = fs::weakly_canonical(fs::path(path.rfind("./", 0) == 0 ? path.substr(2) : path), ec);
+    if (!ec && box->deferred.count(canon)) return false;  // an image: see load_model
+  }
   // tinygltf asks FileExists before ReadWholeFile and reports a plain "File
   // not found" when told no: record the refusal here, or the error would
   // hide that the URI was forbidden rather than missing.
@@ -59,6 +63,14 @@ std::string fs_expand(const std::string& path, void*) { return path; }  // no ~ 
 bool fs_read(std::vector<unsigned char>* out, std::string* err, const std::string& path, void* user) {
   auto* box = static_cast<FsSandbox*>(user);
   fs::path resolved;
+  {
+    std::error_code ec;
+    const fs::path canon = fs::weakly_canonical(fs::path(path.rfind("./", 0) == 0 ? path.substr(2) : path), ec);
+    if (!ec && box->deferred.count(canon)) {  // an image: the converter decides (see load_model)
+      if (err) *err += "image '" + path + "' is read by the converter\n";
+      return false;
+    }
+  }
   if (!inside_root(*box, path, resolved)) {
     if (box->refused.empty()) box->refused = path;
     if (err) *err += "refused to read '" + path + "': outside the scene's folder or not allowed\n";
@@ -134,6 +146,9 @@ Scene load_model(std::span<const uint8_t> bytes, const std::string& name, const 
   cb.user_data = &box;
   loader.SetFsCallbacks(cb);
   loader.SetImageLoader(keep_encoded_image, nullptr);
+  // Image files of a scene on disk are the converter's to read (or, outside
+  // the folder, to refuse with a warning), never tinygltf's. An in-memory
+  // scene that names a file is refused outright.
   if (box.allow_files) {
     for (const std::string& uri : gltf::external_image_uris(bytes)) {
       std::error_code ec;

@@ -366,25 +366,26 @@ TEST(GltfLoader, UnsupportedFeaturesAreWarnedByName) {
   d.node({{"mesh", d.mesh({Doc::primitive(pos, -1, 0), Doc::primitive(pos, -1, 1), Doc::primitive(pos, -1, 2)})}});
   d.node({{"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}, {"translation", {0.0, 1.0, 0.0}}});
   const Scene s = d.load();
-  EXPECT_TRUE(has_warning(s, "baseColorTexture")) << warnings_of(s);
-  EXPECT_TRUE(has_warning(s, "textured")) << warnings_of(s);
-  EXPECT_TRUE(has_warning(s, "metallicFactor")) << warnings_of(s);
-  EXPECT_TRUE(has_warning(s, "metal")) << warnings_of(s);
+  // Textures, metals and punctual lights are rendered since issue 6: no
+  // warning for them; clearcoat still is not, and must be named.
+  EXPECT_FALSE(has_warning(s, "baseColorTexture")) << warnings_of(s);
+  EXPECT_FALSE(has_warning(s, "metallicFactor")) << warnings_of(s);
+  EXPECT_EQ(s.punctual_lights.size(), 1u);
+  EXPECT_EQ(s.textures.size(), 1u);
   EXPECT_TRUE(has_warning(s, "KHR_materials_clearcoat")) << warnings_of(s);
-  EXPECT_TRUE(has_warning(s, "KHR_lights_punctual")) << warnings_of(s);
   // The unsupported material still renders (as Lambertian), nothing dropped.
   EXPECT_EQ(s.meshes[0].triangle_count(), 3u);
 }
 
-// Punctual lights even without extensionsUsed (an invalid but real-world file):
-// the lights are still not rendered, so they must still be reported.
-TEST(GltfLoader, PunctualLightsWithoutExtensionsUsedAreWarned) {
+// Punctual lights even without extensionsUsed (an invalid but real-world file)
+// are loaded and rendered.
+TEST(GltfLoader, PunctualLightsWithoutExtensionsUsedAreLoaded) {
   Doc d;
   d.node({{"mesh", d.unit_triangle_mesh()}});
   d.j()["extensions"] = {{"KHR_lights_punctual", {{"lights", {{{"type", "point"}, {"intensity", 10.0}}}}}}};
   d.node({{"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}});
   const Scene s = d.load();
-  EXPECT_TRUE(has_warning(s, "KHR_lights_punctual")) << warnings_of(s);
+  EXPECT_EQ(s.punctual_lights.size(), 1u) << warnings_of(s);
 }
 
 TEST(GltfLoader, PrimitiveWithoutMaterialUsesTheDefaultAndWarns) {

@@ -390,17 +390,20 @@ TEST_F(TextureFiles, ImagesOutsideTheSceneFolderAreNeverRead) {
 }
 
 TEST_F(TextureFiles, InMemoryScenesReadNoImageFile) {
-  // The file exists and is readable, yet an inline scene gets no texture from it.
+  // The file exists and is readable, yet an inline scene naming it is refused
+  // (as for any file URI in an inline scene), naming the URI.
   const std::string path = (dir_ / "scene" / "tex.png").string();
   test::GltfBuilder q = quad_scene(0);
   q.image_uri(path);
   q.texture(0);
   q.material_json(emissive_textured(0));
-  const Scene s = q.load();
-  EXPECT_TRUE(s.textures.empty());
-  bool named = false;
-  for (const std::string& w : s.warnings) named |= w.find(path) != std::string::npos;
-  EXPECT_TRUE(named);
+  try {
+    (void)q.load();
+    FAIL() << "an inline scene read an image file";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << e.what();
+    EXPECT_EQ(e.kind(), InputError::Kind::Forbidden);
+  }
 }
 
 }  // namespace
