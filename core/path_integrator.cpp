@@ -29,8 +29,8 @@ class DenormalsOff {
 PathIntegrator::PathIntegrator(const Scene& scene, const Accel& accel, const AreaLights& lights, const RenderConfig& cfg)
     : scene_(scene), accel_(accel), lights_(lights), cfg_(cfg), aspect_(float(cfg.width) / float(cfg.height)) {}
 
-template <typename Sampler>
-vec3 PathIntegrator::radiance(Ray ray, Sampler& sampler, TraceCounters& c) const {
+template <typename Sampler, typename Recorder>
+vec3 PathIntegrator::radiance(Ray ray, Sampler& sampler, TraceCounters& c, Recorder& rec) const {
   vec3 L(0.0f);
   vec3 beta(1.0f);
   const bool has_lights = !lights_.empty();
@@ -87,6 +87,7 @@ vec3 PathIntegrator::radiance(Ray ray, Sampler& sampler, TraceCounters& c) const
           const vec3 target = offset_ray_origin(ls.p, ls.p_error, ls.normal, -wi);
           Ray shadow(o, target - o, 1.0f);
           ++c.shadow_rays;
+          rec.on_shadow(shadow);
           if (accel_.occluded(shadow, c)) continue;
           const float light_pdf = ls.pdf_area * dist2 / cos_l;  // solid angle
           const float bsdf_pdf = cos_s * kInvPi;
@@ -119,13 +120,14 @@ vec3 PathIntegrator::radiance(Ray ray, Sampler& sampler, TraceCounters& c) const
 
     ray = Ray(offset_ray_origin(si.p, si.p_error, n, wi), wi);
     ++c.bounce_rays;
+    rec.on_bounce(ray);
   }
   return L;
 }
 
-template <typename Sampler>
-void PathIntegrator::render_tile_with(Sampler sampler, const Tile& tile, Film& film, TraceCounters& c, uint64_t first,
-                                      uint64_t count) const {
+template <typename Sampler, typename Recorder>
+void PathIntegrator::render_tile_with(Sampler sampler, const Tile& tile, Film* film, TraceCounters& c, uint64_t first,
+                                      uint64_t count, Recorder& rec) const {
   const int sx = cfg_.spp[0];
   const int sy = cfg_.spp[1];
   const float inv_w = 1.0f / float(cfg_.width);
@@ -143,7 +145,8 @@ void PathIntegrator::render_tile_with(Sampler sampler, const Tile& tile, Film& f
         const float fy = (float(y) + (float(stratum / sx) + jitter.y) / float(sy)) * inv_h;
         const Ray ray = scene_.camera.generate_ray(fx, fy, aspect_);
         ++c.camera_rays;
-        vec3 L = radiance(ray, sampler, c);
+        rec.on_camera(ray);
+        vec3 L = radiance(ray, sampler, c, rec);
         if (!is_finite(L)) {  // last line of defence: never written, always counted
           ++c.nonfinite_samples;
           continue;
@@ -154,7 +157,7 @@ void PathIntegrator::render_tile_with(Sampler sampler, const Tile& tile, Film& f
         }
         acc.add(L);
       }
-      film.at(x, y).merge(acc);
+      if (film) film->at(x, y).merge(acc);
     }
   }
 }
@@ -163,7 +166,17 @@ void PathIntegrator::render_tile(const Tile& tile, Film& film, TraceCounters& co
                                  uint64_t count) const {
   DenormalsOff denormals_off;
   const SamplerSetup setup{cfg_.sampler, cfg_.seed, cfg_.width, cfg_.height};
-  with_sampler(setup, [&](auto& sampler) { render_tile_with(sampler, tile, film, counters, first_sample, count); });
+  NoRayRecorder none;
+  with_sampler(setup,
+               [&](auto& sampler) { render_tile_with(sampler, tile, &film, counters, first_sample, count, none); });
+}
+
+void PathIntegrator::record_tile(const Tile& tile, RayRecorder& rec, TraceCounters& counters, uint64_t first_sample,
+                                 uint64_t count) const {
+  DenormalsOff denormals_off;
+  const SamplerSetup setup{cfg_.sampler, cfg_.seed, cfg_.width, cfg_.height};
+  with_sampler(setup,
+               [&](auto& sampler) { render_tile_with(sampler, tile, nullptr, counters, first_sample, count, rec); });
 }
 
 }  // namespace tessera

@@ -5,6 +5,7 @@
 #include "accel.h"
 #include "area_lights.h"
 #include "film.h"
+#include "ray_recorder.h"
 #include "render_config.h"
 #include "scene.h"
 #include "tile.h"
@@ -24,13 +25,23 @@ class PathIntegrator {
     render_tile(tile, film, counters, 0, uint64_t(cfg_.samples_per_pixel()));
   }
 
+  /// Traces the same paths as render_tile but writes no film: every ray goes
+  /// to `rec` (for the traversal benchmark).
+  void record_tile(const Tile& tile, RayRecorder& rec, TraceCounters& counters, uint64_t first_sample,
+                   uint64_t count) const;
+
+  template <typename Sampler, typename Recorder = NoRayRecorder>
+  [[nodiscard]] vec3 radiance(Ray ray, Sampler& sampler, TraceCounters& c, Recorder& rec) const;
   template <typename Sampler>
-  [[nodiscard]] vec3 radiance(Ray ray, Sampler& sampler, TraceCounters& c) const;
+  [[nodiscard]] vec3 radiance(Ray ray, Sampler& sampler, TraceCounters& c) const {
+    NoRayRecorder none;
+    return radiance(ray, sampler, c, none);
+  }
 
  private:
-  template <typename Sampler>
-  void render_tile_with(Sampler sampler, const Tile& tile, Film& film, TraceCounters& c, uint64_t first,
-                        uint64_t count) const;
+  template <typename Sampler, typename Recorder>
+  void render_tile_with(Sampler sampler, const Tile& tile, Film* film, TraceCounters& c, uint64_t first,
+                        uint64_t count, Recorder& rec) const;
 
   const Scene& scene_;
   const Accel& accel_;

@@ -8,7 +8,7 @@ namespace {
 using nlohmann::json;
 
 const char* const kKeys[] = {"width",  "height",     "spp",       "light_samples", "max_depth", "nee_at_max_depth",
-                             "tlas",   "threads",    "sampler",   "seed",          "tile_size", "tile_order",
+                             "tlas",   "accel",   "threads",    "sampler",   "seed",          "tile_size", "tile_order",
                              "rr_depth", "clamp", "scene_index", "half_float"};
 
 std::string allowed_keys() {
@@ -91,6 +91,10 @@ void RenderConfig::set(const std::string& key, const json& v) {
     else if (v == "on") tlas = TlasMode::On;
     else if (v == "auto") tlas = TlasMode::Auto;
     else bad(key, v, "\"off\", \"on\" or \"auto\"");
+  } else if (key == "accel") {
+    const auto a = v.is_string() ? parse_accel_type(v.get<std::string>()) : std::nullopt;
+    if (!a) bad(key, v, "\"bvh2\", \"bvh4\" or \"bvh8\"");
+    accel = *a;
   } else if (key == "threads") threads = get_int(key, v, 0, 1024);
   else if (key == "sampler") {
     const auto t = v.is_string() ? parse_sampler_type(v.get<std::string>()) : std::nullopt;
@@ -130,6 +134,7 @@ json RenderConfig::to_json() const {
               {"max_depth", max_depth},
               {"nee_at_max_depth", nee_at_max_depth},
               {"tlas", tlas_mode_name(tlas)},
+              {"accel", accel_type_name(accel)},
               {"threads", threads},
               {"sampler", sampler_type_name(sampler)},
               {"seed", seed},

@@ -2,7 +2,7 @@
 /// The render configuration: every key optional, defaults are the seed's
 /// profiling setup. Parsing validates each key and throws InputError naming
 /// the key, the value and what is allowed.
-#include "accel.h"
+#include "accel_info.h"
 #include "load_error.h"
 #include "sampler.h"
 
@@ -24,6 +24,7 @@ struct RenderConfig {
   int max_depth = 10;                      ///< scattering events (pbrt's convention)
   bool nee_at_max_depth = true;
   TlasMode tlas = TlasMode::Off;
+  AccelType accel = kDefaultAccel;  ///< ray-query layout: "bvh2", "bvh4", "bvh8"
   int threads = 1;  ///< 0 = all cores
   SamplerType sampler = SamplerType::HaltonOwen;
   uint64_t seed = 0;

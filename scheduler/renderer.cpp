@@ -14,7 +14,7 @@ RenderResult render_scene(ArenaPool& pool, const Scene& scene, const RenderConfi
   RenderResult out;
   RenderStats& st = out.stats;
   const auto tb = Clock::now();
-  const Accel accel(scene, cfg.tlas);
+  const Accel accel(scene, cfg.tlas, cfg.accel);
   const AreaLights lights(scene);
   st.build_seconds = std::chrono::duration<double>(Clock::now() - tb).count();
   st.accel = accel.info();
