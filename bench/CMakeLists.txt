@@ -3,6 +3,7 @@
 # the product builds and runs without it.
 add_library(tessera_bench STATIC
   bench_util.cpp
+  build_bench.cpp
   ray_set.cpp
   render_bench.cpp
   tlas_model_bench.cpp

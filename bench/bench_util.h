@@ -11,6 +11,13 @@ namespace tessera::bench {
 
 [[nodiscard]] double median(std::vector<double> v);
 
+/// CPU seconds of the calling thread. On a shared machine a descheduled
+/// thread's wall clock runs on while its CPU clock stops, so single-thread
+/// benchmarks time with this one.
+[[nodiscard]] double thread_cpu_seconds();
+/// CPU seconds of the whole process (all threads).
+[[nodiscard]] double process_cpu_seconds();
+
 /// Flush-to-zero and denormals-are-zero while alive, as render_tile sets
 /// them, so timed loops see the renderer's floating-point mode.
 class RendererFpMode {

@@ -47,15 +47,20 @@ struct Config {
   std::vector<double> seconds;
   std::vector<Result> results;
   double build_seconds = 0.0;
+  TraceCounters counters;  ///< of the last run
 };
 
-/// One timed pass of `accel` over the rays (not inlined, so a profiler such as
-/// callgrind --toggle-collect='*time_accel*' sees exactly the timed loop).
-[[gnu::noinline]] double time_accel(const Accel& accel, const std::vector<RecordedRay>& rays, bool closest,
-                                    std::vector<Result>& results) {
-  TraceCounters tc;
-  const auto t0 = Clock::now();
-  for (size_t i = 0; i < rays.size(); ++i) {
+/// Rays per interleaving chunk: every config runs one chunk in turn, so load
+/// from other processes falls on all of them alike.
+constexpr size_t kChunk = 8192;
+
+/// One timed pass of `accel` over rays [begin, end), in thread CPU seconds
+/// (not inlined, so callgrind --toggle-collect='*time_accel*' sees exactly
+/// the timed loop).
+[[gnu::noinline]] double time_accel(const Accel& accel, const std::vector<RecordedRay>& rays, size_t begin,
+                                    size_t end, bool closest, std::vector<Result>& results, TraceCounters& tc) {
+  const double t0 = thread_cpu_seconds();
+  for (size_t i = begin; i < end; ++i) {
     Ray r(rays[i].origin, rays[i].direction, rays[i].tmax);
     if (closest) {
       SurfaceHit h;
@@ -65,8 +70,22 @@ struct Config {
       results[i] = {accel.occluded(r, tc), 0.0f};
     }
   }
-  return std::chrono::duration<double>(Clock::now() - t0).count();
+  return thread_cpu_seconds() - t0;
 }
+
+#if defined(TESSERA_HAVE_EMBREE)
+/// The same for Embree (callgrind --toggle-collect='*time_embree*').
+[[gnu::noinline]] double time_embree(const EmbreeTracer& embree, const std::vector<RecordedRay>& rays, size_t begin,
+                                     size_t end, bool closest, std::vector<Result>& results) {
+  const double t0 = thread_cpu_seconds();
+  for (size_t i = begin; i < end; ++i) {
+    float t = 0.0f;
+    const bool hit = closest ? embree.intersect(rays[i], t) : embree.occluded(rays[i]);
+    results[i] = {hit, hit && closest ? t : 0.0f};
+  }
+  return thread_cpu_seconds() - t0;
+}
+#endif
 
 }  // namespace
 
@@ -88,7 +107,7 @@ nlohmann::json run_traverse_bench(const std::string& scene_path, const Scene& sc
   std::vector<Config> configs;
   for (AccelType a : opt.accels)
     for (TlasMode m : opt.tlas) {
-      Config c{a, m, nullptr, {}, std::vector<Result>(n), 0.0};
+      Config c{a, m, nullptr, {}, std::vector<Result>(n), 0.0, {}};
       const auto t0 = Clock::now();
       c.accel = std::make_unique<Accel>(scene, m, a);
       c.build_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
@@ -105,23 +124,25 @@ nlohmann::json run_traverse_bench(const std::string& scene_path, const Scene& sc
   std::vector<Result> embree_results(n);
 #endif
 
-  // Runs interleave the configs, so a slow spell on a shared machine hits
-  // all of them alike; each config's figure is its median run.
+  // Runs interleave the configs chunk by chunk, so a slow spell on a shared
+  // machine hits all of them alike; each config's figure is its median run.
   {
     RendererFpMode fp;
     for (int run = 0; run < opt.runs; ++run) {
-      for (Config& c : configs) c.seconds.push_back(time_accel(*c.accel, rays, closest, c.results));
-#if defined(TESSERA_HAVE_EMBREE)
-      if (embree) {
-        const auto t0 = Clock::now();
-        for (size_t i = 0; i < n; ++i) {
-          float t = 0.0f;
-          const bool hit = closest ? embree->intersect(rays[i], t) : embree->occluded(rays[i]);
-          embree_results[i] = {hit, hit && closest ? t : 0.0f};
-        }
-        embree_seconds.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+      for (Config& c : configs) {
+        c.seconds.push_back(0.0);
+        c.counters = TraceCounters{};
       }
+#if defined(TESSERA_HAVE_EMBREE)
+      if (embree) embree_seconds.push_back(0.0);
 #endif
+      for (size_t begin = 0; begin < n; begin += kChunk) {
+        const size_t end = std::min(n, begin + kChunk);
+        for (Config& c : configs) c.seconds.back() += time_accel(*c.accel, rays, begin, end, closest, c.results, c.counters);
+#if defined(TESSERA_HAVE_EMBREE)
+        if (embree) embree_seconds.back() += time_embree(*embree, rays, begin, end, closest, embree_results);
+#endif
+      }
     }
   }
 
@@ -131,6 +152,7 @@ nlohmann::json run_traverse_bench(const std::string& scene_path, const Scene& sc
   out["count"] = n;
   out["runs"] = opt.runs;
   out["threads"] = 1;
+  out["clock"] = "thread CPU time";
   out["cpu"] = cpu_model();
   out["query"] = closest ? "closest" : "any";
   out["record_config"] = opt.cfg.to_json();
@@ -171,6 +193,8 @@ nlohmann::json run_traverse_bench(const std::string& scene_path, const Scene& sc
            {"mrays_per_second", mrays},
            {"ratio_vs_first", first_mrays > 0 ? mrays / first_mrays : 0.0},
            {"hits", hits},
+           {"box_tests_per_ray", double(c.counters.box_tests) / double(std::max<size_t>(1, n))},
+           {"triangle_tests_per_ray", double(c.counters.triangle_tests) / double(std::max<size_t>(1, n))},
            {"build_ms", info.build_seconds * 1e3},
            {"blas_build_ms", info.blas_build_seconds * 1e3},
            {"nodes", info.bvh_nodes},

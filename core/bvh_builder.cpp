@@ -4,6 +4,10 @@
 #include <tbb/parallel_reduce.h>
 #include <tbb/task_group.h>
 
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
+
 #include <algorithm>
 #include <atomic>
 #include <bit>
@@ -17,12 +21,24 @@ namespace {
 using v4f = float __attribute__((vector_size(16)));
 using v4i = int32_t __attribute__((vector_size(16)));
 
+#if defined(__SSE2__)
+inline v4f vmin(v4f a, v4f b) { return (v4f)_mm_min_ps((__m128)a, (__m128)b); }
+inline v4f vmax(v4f a, v4f b) { return (v4f)_mm_max_ps((__m128)a, (__m128)b); }
+#else
 inline v4f vmin(v4f a, v4f b) { return a < b ? a : b; }
 inline v4f vmax(v4f a, v4f b) { return a > b ? a : b; }
+#endif
 
+/// No default member initialisers: the bin arrays must not construct every
+/// box on creation (Box::empty() makes an empty one).
 struct Box {
-  v4f lo{kInfinity, kInfinity, kInfinity, 0.0f};
-  v4f hi{-kInfinity, -kInfinity, -kInfinity, 0.0f};
+  v4f lo, hi;
+  static Box empty() {
+    Box b;
+    b.lo = v4f{kInfinity, kInfinity, kInfinity, 0.0f};
+    b.hi = v4f{-kInfinity, -kInfinity, -kInfinity, 0.0f};
+    return b;
+  }
   void extend(v4f l, v4f h) {
     lo = vmin(lo, l);
     hi = vmax(hi, h);
@@ -56,9 +72,17 @@ constexpr uint32_t kParallelBinThreshold = 32768;
 /// count each level: depth stays below kBvhStackSize for any count < 2^31.
 constexpr uint32_t kMedianSplitDepth = kBvhStackSize / 2;
 
+/// Per-axis bins; only the first `n` of each axis are initialised and used.
 struct Bins {
   Box box[3][kMaxBins];
-  uint32_t count[3][kMaxBins] = {};
+  uint32_t count[3][kMaxBins];
+  explicit Bins(int n) {
+    for (int a = 0; a < 3; ++a)
+      for (int i = 0; i < n; ++i) {
+        box[a][i] = Box::empty();
+        count[a][i] = 0;
+      }
+  }
   void merge(const Bins& o, int n) {
     for (int a = 0; a < 3; ++a)
       for (int i = 0; i < n; ++i) {
@@ -75,11 +99,20 @@ struct Binner {
   v4f scale;   // bins / extent, 0 on axes without extent
   int bins;
   [[nodiscard]] v4i index(v4f c2) const {
+#if defined(__SSE4_1__)
+    const __m128i i = _mm_cvttps_epi32((__m128)((c2 - origin) * scale));
+    return (v4i)_mm_min_epi32(_mm_max_epi32(i, _mm_setzero_si128()), _mm_set1_epi32(bins - 1));
+#else
     v4i i = __builtin_convertvector((c2 - origin) * scale, v4i);
     i = i < 0 ? 0 : i;
     return i > bins - 1 ? bins - 1 : i;
+#endif
   }
-  [[nodiscard]] int index(v4f c2, int axis) const { return index(c2)[axis]; }
+  /// The same arithmetic on one axis (the partition's test).
+  [[nodiscard]] int index(v4f c2, int axis) const {
+    const int i = int((c2[axis] - origin[axis]) * scale[axis]);
+    return std::clamp(i, 0, bins - 1);
+  }
 };
 
 struct Split {
@@ -92,6 +125,9 @@ class Builder {
  public:
   Builder(std::span<const AABB> bounds, const BvhBuildOptions& opt, Bvh& out)
       : opt_(opt), bins_(std::clamp(opt.bins, 2, kMaxBins)), out_(out) {
+    // Leaf blocks are a power of two, so a leaf's cost is a shift.
+    while ((2u << block_shift_) <= uint32_t(std::max(1, opt.leaf_block))) ++block_shift_;
+    block_mask_ = (1u << block_shift_) - 1;
     const uint32_t n = uint32_t(bounds.size());
     refs_.resize(n);
     for (uint32_t i = 0; i < n; ++i) {
@@ -104,7 +140,7 @@ class Builder {
 
   void run() {
     const uint32_t n = uint32_t(refs_.size());
-    Box bounds, cbounds;
+    Box bounds = Box::empty(), cbounds = Box::empty();
     for (const PrimRef& r : refs_) {
       bounds.extend(r.lo(), r.hi);
       cbounds.extend(r.centroid2());
@@ -114,10 +150,7 @@ class Builder {
   }
 
  private:
-  [[nodiscard]] float leaf_cost(uint32_t n) const {
-    const uint32_t b = uint32_t(std::max(1, opt_.leaf_block));
-    return float((n + b - 1) / b);
-  }
+  [[nodiscard]] float leaf_cost(uint32_t n) const { return float((n + block_mask_) >> block_shift_); }
 
   void make_leaf(uint32_t node, uint32_t begin, uint32_t count, const Box& b) {
     BvhNode& nd = nodes_[node];
@@ -139,27 +172,25 @@ class Builder {
     }
   }
 
-  [[nodiscard]] Split find_split(const Bins& bins, v4f cext) const {
+  [[nodiscard]] Split find_split(const Bins& bins, v4f cext, int nbins) const {
     Split best;
-    Box right[kMaxBins];
-    uint32_t rcount[kMaxBins];
+    float rcost[kMaxBins];  // suffix: leaf cost × half area of bins [i, bins)
     for (int a = 0; a < 3; ++a) {
       if (!(cext[a] > 0.0f)) continue;
-      Box acc;
+      Box acc = Box::empty();
       uint32_t rc = 0;
-      for (int i = bins_ - 1; i > 0; --i) {
+      for (int i = nbins - 1; i > 0; --i) {
         acc.extend(bins.box[a][i]);
         rc += bins.count[a][i];
-        right[i] = acc;
-        rcount[i] = rc;
+        rcost[i] = rc ? leaf_cost(rc) * acc.half_area() : kInfinity;
       }
-      Box left;
+      Box left = Box::empty();
       uint32_t lc = 0;
-      for (int i = 0; i < bins_ - 1; ++i) {
+      for (int i = 0; i < nbins - 1; ++i) {
         left.extend(bins.box[a][i]);
         lc += bins.count[a][i];
-        if (lc == 0 || rcount[i + 1] == 0) continue;
-        const float cost = leaf_cost(lc) * left.half_area() + leaf_cost(rcount[i + 1]) * right[i + 1].half_area();
+        if (lc == 0) continue;
+        const float cost = leaf_cost(lc) * left.half_area() + rcost[i + 1];
         if (cost < best.cost) best = {a, i, cost};
       }
     }
@@ -201,37 +232,43 @@ class Builder {
     while (seen < depth && !max_depth_.compare_exchange_weak(seen, depth, std::memory_order_relaxed)) {
     }
     const uint32_t count = end - begin;
-    if (count == 1) return make_leaf(node, begin, count, bounds);
+    // Up to one block per leaf no split can pay: it costs at least the
+    // traversal step (1) on top, and the leaf costs 1.
+    const bool fits = count <= uint32_t(std::max(1, opt_.max_leaf_size));
+    if (count == 1 || (fits && leaf_cost(count) <= 1.0f && opt_.traversal_cost >= 1.0f))
+      return make_leaf(node, begin, count, bounds);
 
     const v4f cext = cbounds.hi - cbounds.lo;
     Split split;
-    Binner binner{cbounds.lo, v4f{0, 0, 0, 0}, bins_};
+    // A small node needs no more bins than primitives: the per-node cost of
+    // clearing and sweeping the bins dominates the build's lower levels.
+    const int nbins = int(std::min<uint32_t>(uint32_t(bins_), std::max<uint32_t>(2, count)));
+    Binner binner{cbounds.lo, v4f{0, 0, 0, 0}, nbins};
     if (depth < kMedianSplitDepth) {
-      for (int a = 0; a < 3; ++a) binner.scale[a] = cext[a] > 0.0f ? float(bins_) / cext[a] : 0.0f;
-      Bins bins;
+      for (int a = 0; a < 3; ++a) binner.scale[a] = cext[a] > 0.0f ? float(nbins) / cext[a] : 0.0f;
+      Bins bins(nbins);
       if (count >= kParallelBinThreshold) {
         bins = tbb::parallel_reduce(
-            tbb::blocked_range<uint32_t>(begin, end, 8192), Bins{},
+            tbb::blocked_range<uint32_t>(begin, end, 8192), Bins(nbins),
             [&](const tbb::blocked_range<uint32_t>& r, Bins acc) {
               bin_range(acc, binner, r.begin(), r.end());
               return acc;
             },
             [&](Bins x, const Bins& y) {
-              x.merge(y, bins_);
+              x.merge(y, nbins);
               return x;
             });
       } else {
         bin_range(bins, binner, begin, end);
       }
-      split = find_split(bins, cext);
+      split = find_split(bins, cext, nbins);
     }
 
     const float parent_area = bounds.half_area();
     const float split_cost = parent_area > 0.0f ? opt_.traversal_cost + split.cost / parent_area : kInfinity;
-    const bool fits = count <= uint32_t(std::max(1, opt_.max_leaf_size));
     if (fits && (split.axis < 0 || split_cost >= leaf_cost(count))) return make_leaf(node, begin, count, bounds);
 
-    Box cb[2], cc[2];
+    Box cb[2] = {Box::empty(), Box::empty()}, cc[2] = {Box::empty(), Box::empty()};
     uint32_t mid = begin;
     if (split.axis >= 0) mid = partition(begin, end, binner, split, cb, cc);
     if (split.axis < 0 || mid == begin || mid == end) {
@@ -240,7 +277,7 @@ class Builder {
       mid = begin + count / 2;
       std::nth_element(refs_.begin() + begin, refs_.begin() + mid, refs_.begin() + end,
                        [axis](const PrimRef& x, const PrimRef& y) { return x.centroid2()[axis] < y.centroid2()[axis]; });
-      cb[0] = cb[1] = cc[0] = cc[1] = Box{};
+      cb[0] = cb[1] = cc[0] = cc[1] = Box::empty();
       bounds_of(begin, mid, cb[0], cc[0]);
       bounds_of(mid, end, cb[1], cc[1]);
     }
@@ -292,6 +329,7 @@ class Builder {
 
   const BvhBuildOptions& opt_;
   const int bins_;
+  uint32_t block_shift_ = 0, block_mask_ = 0;
   Bvh& out_;
   std::vector<PrimRef> refs_;
   std::unique_ptr<BvhNode[]> nodes_;  // not zeroed: every used node is written

@@ -1,5 +1,6 @@
 /// `tessera bench`: argument parsing only; the benchmarks live in bench/.
 #include "cli_common.h"
+#include "build_bench.h"
 #include "gltf_loader.h"
 #include "render_bench.h"
 #include "tlas_model_bench.h"
@@ -21,13 +22,14 @@ kinds:
   render [SCENE]   the seed setup (config defaults, 1 thread) per accel and
                    sampler, with time ratios (default scene:
                    scenes/cornell-bunny.gltf)
+  build SCENE      accel build time per layout, 1 thread and all cores
   tlas-model       measure the TLAS cost model's constants
 
 options:
   --rays KIND        traverse: primary | bounce | shadow (default primary)
   --count N          traverse: rays in the set (default 250000); tlas-model: rays
   --runs R           timed runs, interleaved; the median is reported (default:
-                     traverse 5, render 1, tlas-model 5)
+                     traverse 5, render 1, build 9, tlas-model 5)
   --accel LIST       comma-separated: bvh2,bvh4,bvh8 (default all)
   --tlas MODE        traverse: off | on | auto | both (off and on) (default auto)
   --embree LAYOUT    traverse: auto | flat | instanced | off (default auto:
@@ -81,7 +83,7 @@ int run_bench(int argc, char** argv) {
     return argc < 1 ? 2 : 0;
   }
   const std::string kind = argv[0];
-  if (kind != "traverse" && kind != "render" && kind != "tlas-model")
+  if (kind != "traverse" && kind != "render" && kind != "build" && kind != "tlas-model")
     throw UsageError("unknown benchmark '" + kind + "' (see tessera bench --help)");
   std::string scene_path, config_path, out_path, save_rays, rays = "primary", tlas = "auto", embree = "auto";
   std::vector<std::string> sets, accels, samplers;
@@ -120,7 +122,7 @@ int run_bench(int argc, char** argv) {
     return 0;
   }
   if (scene_path.empty()) {
-    if (kind == "traverse") throw UsageError("missing the scene file (see tessera bench --help)");
+    if (kind != "render") throw UsageError("missing the scene file (see tessera bench --help)");
     scene_path = "scenes/cornell-bunny.gltf";
   }
   std::vector<AccelType> accel_types;
@@ -134,6 +136,17 @@ int run_bench(int argc, char** argv) {
   lo.scene_index = cfg.scene_index;
   const Scene scene = load_gltf_file(scene_path, lo);
 
+  if (kind == "build") {
+    TlasMode mode = TlasMode::Auto;
+    if (tlas == "off") mode = TlasMode::Off;
+    else if (tlas == "on") mode = TlasMode::On;
+    else if (tlas != "auto") throw UsageError("--tlas for build expects off, on or auto, got '" + tlas + "'");
+    const nlohmann::json j = bench::run_build_bench(
+        scene_path, scene, accel_types.empty() ? std::vector<AccelType>{AccelType::Bvh2, AccelType::Bvh4, AccelType::Bvh8} : accel_types,
+        mode, runs ? runs : 9);
+    emit(j, bench::build_table(j), json, out_path);
+    return 0;
+  }
   if (kind == "traverse") {
     bench::TraverseOptions opt;
     const auto k = bench::parse_ray_kind(rays);
