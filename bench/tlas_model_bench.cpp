@@ -17,6 +17,7 @@ struct Sample {
   size_t boxes;
   double visits_predicted;
   double visits_measured;
+  double entries_predicted;  ///< instance boxes a ray pierces: Σ area / root area
   double list_ns, tlas_ns;
 };
 
@@ -43,18 +44,19 @@ Sample measure(size_t k, const std::vector<Ray>& rays, int runs, uint64_t seed) 
   }
   const Tlas tlas(boxes);
   std::vector<double> list_s, tlas_s;
-  size_t sink = 0;
+  uint64_t sink = 0;
   uint64_t node_tests = 0;
   for (int run = 0; run < runs; ++run) {
-    auto t0 = Clock::now();
+    // The list loop as InstanceAccel runs it: every box, entering the hit ones.
+    double t0 = thread_cpu_seconds();
     for (const Ray& r : rays)
-      for (const AABB& b : boxes) {
+      for (uint32_t i = 0; i < boxes.size(); ++i) {
         float te;
-        sink += slab_test(b, r, te);
+        if (slab_test(boxes[i], r, te)) sink += i;
       }
-    list_s.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    list_s.push_back(thread_cpu_seconds() - t0);
     TraversalCounters tc;
-    t0 = Clock::now();
+    t0 = thread_cpu_seconds();
     for (const Ray& r : rays) {
       float tmax = r.tmax;
       tlas_closest<Isa>(tlas, r, tmax, tc, [&](uint32_t i, float&) {
@@ -62,12 +64,17 @@ Sample measure(size_t k, const std::vector<Ray>& rays, int runs, uint64_t seed) 
         return false;
       });
     }
-    tlas_s.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    tlas_s.push_back(thread_cpu_seconds() - t0);
     node_tests = tc.box_tests;
   }
   const double nr = double(rays.size());
-  (void)sink;
-  return {k, tlas.expected_node_visits(), double(node_tests) / nr, median(list_s) / nr * 1e9,
+  // Keep the loops observable so the compiler cannot drop them.
+  asm volatile("" : : "r"(sink) : "memory");
+  AABB root;
+  for (const AABB& b : boxes) root.extend(b);
+  double entries = 0.0;
+  for (const AABB& b : boxes) entries += double(b.half_area()) / double(root.half_area());
+  return {k, tlas.expected_node_visits(), double(node_tests) / nr, entries, median(list_s) / nr * 1e9,
           median(tlas_s) / nr * 1e9};
 }
 
@@ -75,7 +82,9 @@ template <class Tlas, class Isa>
 nlohmann::json fit(const char* name, int width, const std::vector<Ray>& rays, int runs) {
   std::vector<Sample> samples;
   for (size_t k : {2, 4, 7, 16, 64, 256, 1024}) samples.push_back(measure<Tlas, Isa>(k, rays, runs, 7 + k));
-  // list: ns per box (total over all box counts); TLAS: y = a + b·visits.
+  // list: ns per box (over all box counts); TLAS: y = a + b·visits by least
+  // squares. (The instances a ray reaches cost both sides alike, and across
+  // box counts they grow with the visits, so they are not a separate term.)
   double box_sum = 0, n_sum = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
   for (const Sample& s : samples) {
     box_sum += s.list_ns;
@@ -93,6 +102,7 @@ nlohmann::json fit(const char* name, int width, const std::vector<Ray>& rays, in
     pts.push_back({{"boxes", s.boxes},
                    {"visits_predicted", s.visits_predicted},
                    {"visits_measured", s.visits_measured / double(width)},
+                   {"entries_predicted", s.entries_predicted},
                    {"list_ns", s.list_ns},
                    {"tlas_ns", s.tlas_ns},
                    {"tlas_ns_model", a + b * s.visits_predicted}});
@@ -113,7 +123,9 @@ nlohmann::json run_tlas_model_bench(size_t count, int runs) {
     const float z = 1.0f - 2.0f * rng.next_float();
     const float phi = 2.0f * kPi * rng.next_float();
     const float s = std::sqrt(std::max(0.0f, 1.0f - z * z));
-    r = Ray(o, vec3(s * std::cos(phi), s * std::sin(phi), z));
+    // Rays end where a real ray would find geometry: at a random distance up
+    // to the box's diagonal (so the TLAS's culling by the closest hit counts).
+    r = Ray(o, vec3(s * std::cos(phi), s * std::sin(phi), z), 0.05f + 1.7f * rng.next_float());
   }
   RendererFpMode fp;
   nlohmann::json out{{"cpu", cpu_model()}, {"rays", count}, {"runs", runs}};
@@ -136,8 +148,10 @@ std::string tlas_model_table(const nlohmann::json& j) {
                   e["compiled_in"]["tlas_ray_ns"].get<double>(), e["compiled_in"]["tlas_node_ns"].get<double>());
     s += buf;
     for (const auto& p : e["samples"]) {
-      std::snprintf(buf, sizeof buf, "  %5zu boxes: visits %.2f (measured %.2f), list %.1f ns, tlas %.1f ns (model %.1f)\n",
+      std::snprintf(buf, sizeof buf,
+                    "  %5zu boxes: visits %.2f (measured %.2f), entries %.2f, list %.1f ns, tlas %.1f ns (fit %.1f)\n",
                     p["boxes"].get<size_t>(), p["visits_predicted"].get<double>(), p["visits_measured"].get<double>(),
+                    p["entries_predicted"].get<double>(),
                     p["list_ns"].get<double>(), p["tlas_ns"].get<double>(), p["tlas_ns_model"].get<double>());
       s += buf;
     }

@@ -41,19 +41,27 @@ std::string fmt(const char* f, double a, double b, double c) {
 }  // namespace
 
 // Cost model constants, ns per ray, measured with `tessera bench tlas-model`
-// (single thread, Intel Xeon Sapphire-Rapids-class "Intel(R) Xeon(R)
-// Processor", 2 cores, g++ 12 -O3 -march=native). The list pays one scalar
-// slab test per instance; the TLAS pays a fixed setup (broadcasts, stack)
-// plus one node test per visit, visits estimated by the SAH probabilities.
-// The cost of entering BLASes is left out of both: the TLAS enters at most
-// as many as the list does, so leaving it out only favours the list.
+// (synthetic instance boxes, 50k random rays of random length, thread CPU
+// time, median of 5, two runs agreeing within 5%; "Intel(R) Xeon(R)
+// Processor" (Sapphire-Rapids class), 1 thread, g++ 12 -O3 -march=native).
+// The list pays one scalar slab test per instance: 4.9 ns. The TLAS pays a
+// fixed part plus a cost per node visit, the visits estimated by the SAH
+// probabilities (node area over root area, summed); least-squares fits over
+// 2-1,024 boxes: bvh2 4.6 + 21.3/visit, bvh4 −5.2 + 17.3/visit, bvh8
+// −4.4 + 18.6/visit (a visit includes pushing the children it reaches). The
+// cost of entering BLASes is left out of both: the TLAS, nearest first with
+// culling, enters at most as many as the list, so leaving it out only
+// favours the list. Checked with `tessera bench traverse --tlas both`:
+// cornell-bunny (7 instances) — list faster for bvh2, TLAS for bvh8, and for
+// bvh4 the TLAS 0-20% faster while the model still picks the list (its one
+// miss); bunny-field (1,026) — TLAS faster by far for all three.
 TlasCostModel tlas_cost_model(AccelType type) {
   switch (type) {
-    case AccelType::Bvh2: return {2.0, 4.0, 4.0};
-    case AccelType::Bvh4: return {2.0, 5.0, 3.0};
-    case AccelType::Bvh8: return {2.0, 5.0, 4.0};
+    case AccelType::Bvh2: return {4.9, 4.6, 21.3};
+    case AccelType::Bvh4: return {4.9, -5.2, 17.3};
+    case AccelType::Bvh8: return {4.9, -4.4, 18.6};
   }
-  return {2.0, 5.0, 4.0};
+  return {4.9, 0.0, 20.0};
 }
 
 bool tlas_cost_model_prefers_tlas(AccelType type, size_t n, double node_visits, AccelInfo& info) {

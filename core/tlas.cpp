@@ -5,16 +5,19 @@
 namespace tessera {
 namespace {
 
-/// Instances are few and each costs a BLAS traversal: small leaves.
-BvhBuildOptions tlas_options() {
+/// Instances are few and each costs a BLAS traversal: small leaves. The
+/// seed's binary TLAS keeps two per leaf; the wide ones one, so every
+/// instance has its own box in a node and is entered only when the ray
+/// enters that box (a wide node tests all its boxes at once anyway).
+BvhBuildOptions tlas_options(int max_leaf) {
   BvhBuildOptions opt;
-  opt.max_leaf_size = 2;
+  opt.max_leaf_size = max_leaf;
   return opt;
 }
 
 }  // namespace
 
-Bvh2Tlas::Bvh2Tlas(std::span<const AABB> boxes) : bvh_(build_bvh(boxes, tlas_options())) {}
+Bvh2Tlas::Bvh2Tlas(std::span<const AABB> boxes) : bvh_(build_bvh(boxes, tlas_options(2))) {}
 
 double Bvh2Tlas::expected_node_visits() const {
   if (bvh_.nodes.empty()) return 0.0;
@@ -27,7 +30,7 @@ double Bvh2Tlas::expected_node_visits() const {
 
 template <int N>
 WideTlas<N>::WideTlas(std::span<const AABB> boxes) {
-  const Bvh bin = build_bvh(boxes, tlas_options());
+  const Bvh bin = build_bvh(boxes, tlas_options(1));
   items_.push_back(kNoInstance);
   const auto make_leaf = [&](uint32_t first, uint32_t count) {
     const uint32_t begin = uint32_t(items_.size());
