@@ -40,10 +40,14 @@ nlohmann::json compare(const std::vector<Result>& ref, const std::vector<Result>
   return {{"hit_miss", hit_miss}, {"t", t_diff}, {"max_rel_t", max_rel}, {"t_tolerance", rel_tol}};
 }
 
+using MollerAccel = WideAccel<8, BestIsa<8>, MollerTest>;
+
 struct Config {
   AccelType type;
   TlasMode tlas;
   std::unique_ptr<Accel> accel;
+  std::unique_ptr<MollerAccel> moller;  ///< set instead of `accel` for the Möller–Trumbore row
+  AccelInfo moller_info;
   std::vector<double> seconds;
   std::vector<Result> results;
   double build_seconds = 0.0;
@@ -57,8 +61,9 @@ constexpr size_t kChunk = 8192;
 /// One timed pass of `accel` over rays [begin, end), in thread CPU seconds
 /// (not inlined, so callgrind --toggle-collect='*time_accel*' sees exactly
 /// the timed loop).
-[[gnu::noinline]] double time_accel(const Accel& accel, const std::vector<RecordedRay>& rays, size_t begin,
-                                    size_t end, bool closest, std::vector<Result>& results, TraceCounters& tc) {
+template <class A>
+[[gnu::noinline]] double time_accel(const A& accel, const std::vector<RecordedRay>& rays, size_t begin, size_t end,
+                                    bool closest, std::vector<Result>& results, TraceCounters& tc) {
   const double t0 = thread_cpu_seconds();
   for (size_t i = begin; i < end; ++i) {
     Ray r(rays[i].origin, rays[i].direction, rays[i].tmax);
@@ -107,10 +112,20 @@ nlohmann::json run_traverse_bench(const std::string& scene_path, const Scene& sc
   std::vector<Config> configs;
   for (AccelType a : opt.accels)
     for (TlasMode m : opt.tlas) {
-      Config c{a, m, nullptr, {}, std::vector<Result>(n), 0.0, {}};
+      Config c{a, m, nullptr, nullptr, {}, {}, std::vector<Result>(n), 0.0, {}};
       const auto t0 = Clock::now();
       c.accel = std::make_unique<Accel>(scene, m, a);
       c.build_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+      configs.push_back(std::move(c));
+    }
+  if (opt.moller)
+    for (TlasMode m : opt.tlas) {
+      Config c{AccelType::Bvh8, m, nullptr, nullptr, {}, {}, std::vector<Result>(n), 0.0, {}};
+      c.moller_info.accel = AccelType::Bvh8;
+      c.moller_info.isa = BestIsa<8>::name;
+      const auto t0 = Clock::now();
+      c.moller = std::make_unique<MollerAccel>(scene, m, c.moller_info);
+      c.moller_info.build_seconds = std::chrono::duration<double>(Clock::now() - t0).count();
       configs.push_back(std::move(c));
     }
 
@@ -138,7 +153,9 @@ nlohmann::json run_traverse_bench(const std::string& scene_path, const Scene& sc
 #endif
       for (size_t begin = 0; begin < n; begin += kChunk) {
         const size_t end = std::min(n, begin + kChunk);
-        for (Config& c : configs) c.seconds.back() += time_accel(*c.accel, rays, begin, end, closest, c.results, c.counters);
+        for (Config& c : configs)
+          c.seconds.back() += c.accel ? time_accel(*c.accel, rays, begin, end, closest, c.results, c.counters)
+                                      : time_accel(*c.moller, rays, begin, end, closest, c.results, c.counters);
 #if defined(TESSERA_HAVE_EMBREE)
         if (embree) embree_seconds.back() += time_embree(*embree, rays, begin, end, closest, embree_results);
 #endif
@@ -178,12 +195,13 @@ nlohmann::json run_traverse_bench(const std::string& scene_path, const Scene& sc
   const double first_mrays =
       configs.empty() ? 0.0 : double(n) / std::max(1e-12, median(configs[0].seconds)) * 1e-6;
   for (const Config& c : configs) {
-    const AccelInfo& info = c.accel->info();
+    const AccelInfo& info = c.accel ? c.accel->info() : c.moller_info;
     const double s = median(c.seconds);
     const double mrays = s > 0 ? double(n) / s * 1e-6 : 0.0;
     size_t hits = 0;
     for (const Result& r : c.results) hits += r.hit;
-    json e{{"accel", accel_type_name(c.type)},
+    json e{{"accel", std::string(accel_type_name(c.type)) + (c.moller ? "-moller" : "")},
+           {"triangle_test", c.moller ? MollerTest::name : WatertightTest::name},
            {"isa", info.isa},
            {"tlas_mode", tlas_mode_name(c.tlas)},
            {"tlas", info.tlas_used ? "on" : "off"},
@@ -201,7 +219,7 @@ nlohmann::json run_traverse_bench(const std::string& scene_path, const Scene& sc
            {"blas_leaves", info.bvh_leaves},
            {"bytes_per_triangle", info.bytes_per_triangle()},
            {"accel_bytes", info.memory_bytes},
-           {"disagreement_vs_first", compare(configs[0].results, c.results, closest, 1e-6)}};
+           {"disagreement_vs_first", compare(configs[0].results, c.results, closest, c.moller ? 1e-4 : 1e-6)}};
     if (embree_mrays > 0) e["ratio_vs_embree"] = mrays / embree_mrays;
     list.push_back(e);
   }
@@ -216,12 +234,12 @@ std::string traverse_table(const nlohmann::json& j) {
                 j["scene"].get<std::string>().c_str(), j["count"].get<size_t>(), j["rays"].get<std::string>().c_str(),
                 j["query"].get<std::string>().c_str(), j["runs"].get<int>(), j["cpu"].get<std::string>().c_str());
   s += buf;
-  std::snprintf(buf, sizeof buf, "%-6s %-7s %-5s %9s %8s %8s %9s %8s %8s %10s\n", "accel", "isa", "tlas", "Mrays/s",
+  std::snprintf(buf, sizeof buf, "%-12s %-7s %-5s %9s %8s %8s %9s %8s %8s %10s\n", "accel", "isa", "tlas", "Mrays/s",
                 "vs 1st", "vs embree", "build ms", "B/tri", "hits", "disagree");
   s += buf;
   for (const auto& e : j["accels"]) {
     const auto& d = e["disagreement_vs_first"];
-    std::snprintf(buf, sizeof buf, "%-6s %-7s %-5s %9.3f %8.3f %9s %9.2f %8.1f %8zu %5zu/%-4zu\n",
+    std::snprintf(buf, sizeof buf, "%-12s %-7s %-5s %9.3f %8.3f %9s %9.2f %8.1f %8zu %5zu/%-4zu\n",
                   e["accel"].get<std::string>().c_str(), e["isa"].get<std::string>().c_str(),
                   e["tlas"].get<std::string>().c_str(), e["mrays_per_second"].get<double>(),
                   e["ratio_vs_first"].get<double>(),
@@ -233,13 +251,13 @@ std::string traverse_table(const nlohmann::json& j) {
   if (j.contains("embree")) {
     const auto& e = j["embree"];
     const auto& d = e["disagreement_vs_first"];
-    std::snprintf(buf, sizeof buf, "%-6s %-7s %-5s %9.3f %8s %9s %9.2f %8s %8zu %5zu/%-4zu  (Embree %s, %s)\n",
+    std::snprintf(buf, sizeof buf, "%-12s %-7s %-5s %9.3f %8s %9s %9.2f %8s %8zu %5zu/%-4zu  (Embree %s, %s)\n",
                   "embree", "native", "-", e["mrays_per_second"].get<double>(), "", "1", e["build_ms"].get<double>(),
                   "-", e["hits"].get<size_t>(), d["hit_miss"].get<size_t>(), d["t"].get<size_t>(),
                   e["version"].get<std::string>().c_str(), e["layout"].get<std::string>().c_str());
     s += buf;
   }
-  s += "disagree = hit/miss / closest-t differences against the first row (Embree: t tolerance 1e-4)\n";
+  s += "disagree = hit/miss / closest-t differences against the first row (Embree and Moller: t tolerance 1e-4)\n";
   return s;
 }
 

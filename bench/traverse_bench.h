@@ -23,6 +23,9 @@ struct TraverseOptions {
   std::string embree = "auto";  ///< auto (flat below 20 M instanced triangles) | flat | instanced | off
   RenderConfig cfg;             ///< the render whose rays are recorded
   std::string save_rays;        ///< write the ray set here when not empty
+  /// Also time bvh8 with Möller–Trumbore instead of the watertight test (not
+  /// watertight; shows what watertightness costs).
+  bool moller = false;
 };
 
 [[nodiscard]] bool embree_compiled_in();

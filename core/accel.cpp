@@ -76,8 +76,8 @@ bool tlas_cost_model_prefers_tlas(AccelType type, size_t n, double node_visits, 
   return tlas;
 }
 
-template <class BlasT, class TlasT, class Isa>
-InstanceAccel<BlasT, TlasT, Isa>::InstanceAccel(const Scene& scene, TlasMode mode, AccelInfo& info)
+template <class BlasT, class TlasT, class Isa, class Test>
+InstanceAccel<BlasT, TlasT, Isa, Test>::InstanceAccel(const Scene& scene, TlasMode mode, AccelInfo& info)
     : instances_(scene.instances) {
   const auto t0 = Clock::now();
   // Only meshes some instance references get a BLAS built.
@@ -146,6 +146,8 @@ template class InstanceAccel<WideBlas<8>, WideTlas<8>, isa::Avx2>;
 #if defined(__AVX512F__) && defined(__AVX512VL__)
 template class InstanceAccel<WideBlas<8>, WideTlas<8>, isa::Avx512>;
 #endif
+// Bench only: what the watertight test costs against Möller–Trumbore.
+template class InstanceAccel<WideBlas<8>, WideTlas<8>, BestIsa<8>, MollerTest>;
 
 Accel::Accel(const Scene& scene, TlasMode mode, AccelType type) {
   const auto t0 = Clock::now();

@@ -19,11 +19,11 @@ namespace tessera {
 
 /// How InstanceAccel queries one BLAS type: the per-ray data it precomputes
 /// once per space (world, or an instance's object space) and the calls.
-template <class BlasT, class Isa>
+template <class BlasT, class Isa, class Test>
 struct BlasQuery;
 
-template <class Isa>
-struct BlasQuery<Blas, Isa> {
+template <class Isa, class Test>
+struct BlasQuery<Blas, Isa, Test> {
   struct RayData {
     vec3 o, d, inv_d;
     RayData(const vec3& o_, const vec3& d_, const vec3& inv_d_) : o(o_), d(d_), inv_d(inv_d_) {}
@@ -36,20 +36,21 @@ struct BlasQuery<Blas, Isa> {
   }
 };
 
-template <int N, class Isa>
-struct BlasQuery<WideBlas<N>, Isa> {
-  using RayData = WideRay<N, Isa>;
+template <int N, class Isa, class Test>
+struct BlasQuery<WideBlas<N>, Isa, Test> {
+  using RayData = WideRay<N, Isa, Test>;
   static bool closest(const WideBlas<N>& b, const RayData& r, float& tmax, SurfaceHit& hit, TraceCounters& c) {
-    return b.template intersect<Isa>(r, tmax, hit, c);
+    return b.template intersect<Isa, Test>(r, tmax, hit, c);
   }
   static bool any(const WideBlas<N>& b, const RayData& r, float tmax, TraceCounters& c) {
-    return b.template occluded<Isa>(r, tmax, c);
+    return b.template occluded<Isa, Test>(r, tmax, c);
   }
 };
 
-template <class BlasT, class TlasT, class Isa>
+/// `Test` is the wide BLASes' triangle test (the seed's BLAS has its own).
+template <class BlasT, class TlasT, class Isa, class Test = WatertightTest>
 class InstanceAccel {
-  using Query = BlasQuery<BlasT, Isa>;
+  using Query = BlasQuery<BlasT, Isa, Test>;
   using RayData = typename Query::RayData;
 
  public:
@@ -144,11 +145,12 @@ class InstanceAccel {
 };
 
 using Bvh2Accel = InstanceAccel<Blas, Bvh2Tlas, isa::Scalar>;
-template <int N, class Isa = BestIsa<N>>
-using WideAccel = InstanceAccel<WideBlas<N>, WideTlas<N>, Isa>;
+template <int N, class Isa = BestIsa<N>, class Test = WatertightTest>
+using WideAccel = InstanceAccel<WideBlas<N>, WideTlas<N>, Isa, Test>;
 
 extern template class InstanceAccel<Blas, Bvh2Tlas, isa::Scalar>;
 extern template class InstanceAccel<WideBlas<4>, WideTlas<4>, BestIsa<4>>;
 extern template class InstanceAccel<WideBlas<8>, WideTlas<8>, BestIsa<8>>;
+extern template class InstanceAccel<WideBlas<8>, WideTlas<8>, BestIsa<8>, MollerTest>;
 
 }  // namespace tessera

@@ -9,6 +9,7 @@
 #include "surface_hit.h"
 #include "trace_counters.h"
 #include "triangle_packet.h"
+#include "triangle_tests.h"
 #include "wide_traversal.h"
 
 #include <vector>
@@ -17,12 +18,13 @@ namespace tessera {
 
 /// Everything a wide query needs from one ray in one space, computed once:
 /// the world-space ray serves the TLAS and every identity instance.
-template <int N, class Isa>
+template <int N, class Isa, class Test = WatertightTest>
 struct WideRay {
   using PI = PacketIsa<Isa>;
   NodeRay<N, Isa> node;
-  PacketRay<PI> packet;
-  WideRay(const vec3& o, const vec3& d, const vec3& inv_d) : node(o, inv_d, 0.0f), packet(WatertightRay(o, d)) {}
+  typename Test::template RayData<PI> packet;
+  WideRay(const vec3& o, const vec3& d, const vec3& inv_d)
+      : node(o, inv_d, 0.0f), packet(Test::template make<PI>(o, d)) {}
 };
 
 /// Build parameters of the binary tree that the wide BVHs collapse (chosen by
@@ -39,8 +41,8 @@ class WideBlas {
   explicit WideBlas(const Mesh& mesh, const WideBuildParams& params = {});
 
   /// Closest hit in object space; `tmax` shrinks on a hit.
-  template <class Isa = BestIsa<N>>
-  bool intersect(const WideRay<N, Isa>& r, float& tmax, SurfaceHit& hit, TraceCounters& c) const {
+  template <class Isa = BestIsa<N>, class Test = WatertightTest>
+  bool intersect(const WideRay<N, Isa, Test>& r, float& tmax, SurfaceHit& hit, TraceCounters& c) const {
     using PI = PacketIsa<Isa>;
     uint32_t slot = 0;
     float b1 = 0.0f, b2 = 0.0f;
@@ -49,7 +51,7 @@ class WideBlas {
       c.triangle_tests += TrianglePacket::kLanes * count;
       for (uint32_t k = first; k < first + count; ++k) {
         PacketHit ph;
-        if (intersect_packet<PI>(r.packet, packets_[k], tm, ph)) {
+        if (Test::template closest<PI>(r.packet, packets_[k], tm, ph)) {
           tm = ph.t;
           slot = k * TrianglePacket::kLanes + uint32_t(ph.lane);
           b1 = ph.b1;
@@ -77,13 +79,13 @@ class WideBlas {
   }
 
   /// Any hit in (0, tmax).
-  template <class Isa = BestIsa<N>>
-  bool occluded(const WideRay<N, Isa>& r, float tmax, TraceCounters& c) const {
+  template <class Isa = BestIsa<N>, class Test = WatertightTest>
+  bool occluded(const WideRay<N, Isa, Test>& r, float tmax, TraceCounters& c) const {
     using PI = PacketIsa<Isa>;
     auto leaf = [&](uint32_t first, uint32_t count) {
       for (uint32_t k = first; k < first + count; ++k) {
         c.triangle_tests += TrianglePacket::kLanes;
-        if (occluded_packet<PI>(r.packet, packets_[k], tmax)) return true;
+        if (Test::template any<PI>(r.packet, packets_[k], tmax)) return true;
       }
       return false;
     };

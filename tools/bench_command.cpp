@@ -38,6 +38,8 @@ options:
   --config FILE      the render config (JSON) used to record rays / to render
   --set KEY=JSON     override one config key (repeatable)
   --save-rays FILE   traverse: also write the ray set (7 floats per ray)
+  --moller           traverse: also time bvh8 with Moller-Trumbore triangles
+                     (not watertight: what the watertight test costs)
   --json             print the JSON document instead of the table
   --out FILE         also write the JSON document to FILE
   -h, --help         this text
@@ -89,7 +91,7 @@ int run_bench(int argc, char** argv) {
   std::vector<std::string> sets, accels, samplers;
   size_t count = 0;
   int runs = 0;
-  bool json = false;
+  bool json = false, moller = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&]() -> std::string {
@@ -110,6 +112,7 @@ int run_bench(int argc, char** argv) {
     else if (a == "--set") sets.push_back(value());
     else if (a == "--save-rays") save_rays = value();
     else if (a == "--json") json = true;
+    else if (a == "--moller") moller = true;
     else if (a == "--out") out_path = value();
     else if (!a.empty() && a[0] == '-') throw UsageError("unknown option '" + a + "' (see tessera bench --help)");
     else if (scene_path.empty() && kind != "tlas-model") scene_path = a;
@@ -167,6 +170,7 @@ int run_bench(int argc, char** argv) {
     opt.embree = embree;
     opt.cfg = cfg;
     opt.save_rays = save_rays;
+    opt.moller = moller;
     const nlohmann::json j = bench::run_traverse_bench(scene_path, scene, opt);
     emit(j, bench::traverse_table(j), json, out_path);
     return 0;
