@@ -13,8 +13,14 @@ enum class TlasMode { Off, On, Auto };
 /// The ray-query layout: the seed's binary BVH, or the 4- and 8-wide SoA BVHs.
 enum class AccelType { Bvh2, Bvh4, Bvh8 };
 
-/// The fastest layout measured on this project's machines (see README, "Performance").
+/// The fastest layout measured (bench/README.md): 8 wide where the build
+/// may use AVX2 or AVX-512, else 4 wide (SSE), since 8 wide in scalar lanes
+/// would be slower.
+#if defined(__AVX2__)
 inline constexpr AccelType kDefaultAccel = AccelType::Bvh8;
+#else
+inline constexpr AccelType kDefaultAccel = AccelType::Bvh4;
+#endif
 
 [[nodiscard]] constexpr std::string_view accel_type_name(AccelType a) {
   switch (a) {
