@@ -15,6 +15,11 @@ namespace tessera {
 
 struct LoadOptions {
   int scene_index = -1;                    ///< −1: the file's default scene (or scene 0)
+  /// Move the world origin to the camera (in double, before the transforms
+  /// are rounded to float) when the camera is far from the origin compared to
+  /// the scene's size: float precision then follows the distance from the
+  /// camera, not from the file's origin.
+  bool rebase = true;
   uint64_t max_file_bytes = 1ull << 31;    ///< any single file read (scene, buffer)
 };
 

@@ -1,5 +1,7 @@
 #include "gltf_to_scene.h"
 
+#include "geometric_normal.h"
+
 #include <tiny_gltf.h>
 
 #include <glm/gtc/quaternion.hpp>
@@ -314,9 +316,10 @@ class Converter {
       const vec3& p0 = mesh.positions[base + a];
       const vec3& p1 = mesh.positions[base + b];
       const vec3& p2 = mesh.positions[base + c];
-      const vec3 n = glm::cross(p1 - p0, p2 - p0);
-      // Zero-area, collinear, repeated-vertex and NaN/Inf triangles never reach the BVH.
-      if (!is_finite(p0) || !is_finite(p1) || !is_finite(p2) || !is_finite(n) || glm::dot(n, n) == 0.0f) {
+      // Zero-area, collinear, repeated-vertex and NaN/Inf triangles never reach
+      // the BVH. The cross product is taken in double: exactly zero only when
+      // the triangle is (FMA contraction of a float one is not).
+      if (!is_finite(p0) || !is_finite(p1) || !is_finite(p2) || triangle_cross(p0, p1, p2) == dvec3(0.0)) {
         out_.dropped_triangles++;
         return;
       }

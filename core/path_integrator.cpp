@@ -1,30 +1,11 @@
 #include "path_integrator.h"
 
+#include "denormals.h"
 #include "sampler.h"
 #include "sampling.h"
 #include "surface_interaction.h"
 
-#include <xmmintrin.h>
-
 namespace tessera {
-namespace {
-
-/// Flush-to-zero and denormals-are-zero for the render thread while a tile
-/// runs: denormal arithmetic takes a microcode slow path (tens of cycles per
-/// operation) and never matters for radiance. Restored afterwards, since the
-/// thread belongs to TBB's pool.
-class DenormalsOff {
- public:
-  DenormalsOff() : saved_(_mm_getcsr()) { _mm_setcsr(saved_ | 0x8040); }
-  ~DenormalsOff() { _mm_setcsr(saved_); }
-  DenormalsOff(const DenormalsOff&) = delete;
-  DenormalsOff& operator=(const DenormalsOff&) = delete;
-
- private:
-  unsigned saved_;
-};
-
-}  // namespace
 
 PathIntegrator::PathIntegrator(const Scene& scene, const Accel& accel, const AreaLights& lights, const RenderConfig& cfg)
     : scene_(scene), accel_(accel), lights_(lights), cfg_(cfg), aspect_(float(cfg.width) / float(cfg.height)) {}
@@ -89,6 +70,7 @@ vec3 PathIntegrator::radiance(Ray ray, Sampler& sampler, TraceCounters& c) const
           ++c.shadow_rays;
           if (accel_.occluded(shadow, c)) continue;
           const float light_pdf = ls.pdf_area * dist2 / cos_l;  // solid angle
+          if (!(light_pdf > 0.0f)) continue;  // underflow: nothing to divide by
           const float bsdf_pdf = cos_s * kInvPi;
           const float w = power_heuristic(float(n_light), light_pdf, 1.0f, bsdf_pdf);
           Ld += f * ls.radiance * (cos_s * w / light_pdf);
@@ -111,7 +93,10 @@ vec3 PathIntegrator::radiance(Ray ray, Sampler& sampler, TraceCounters& c) const
 
     if (cfg_.rr_depth > 0 && depth + 1 >= cfg_.rr_depth) {
       const float u_rr = sampler.get1d();
-      const float q = std::max(0.05f, 1.0f - max_component(beta));
+      // Survival probability = the throughput (pbrt-v4), so a surviving path
+      // carries weight ~1. A floor on q (pbrt-v3's 0.05) instead lets beta
+      // grow by ρ/0.95 per bounce: infinite variance once ρ² > 0.95.
+      const float q = std::max(0.0f, 1.0f - max_component(beta));
       if (u_rr < q) break;
       beta /= 1.0f - q;
     }

@@ -3,10 +3,11 @@
 /// pbrt-v4's form: translate to the ray origin, permute so the ray's largest
 /// direction component is z, shear so the ray is +z, then test the signs of
 /// three 2D edge functions. No absolute epsilon anywhere: an edge shared by
-/// two triangles is evaluated with the same operands for both, so a ray can
-/// not slip through; the edge functions are recomputed in double when one is
-/// exactly 0, and t carries a conservative error bound so a hit at t ≈ 0
-/// (the surface the ray left) is rejected at any scale.
+/// two triangles is evaluated with the same operands for both, in double so
+/// its sign is exact, so a ray can not slip through; a ray exactly on an edge
+/// or vertex is given to exactly one triangle by a tie rule; and t carries a
+/// conservative error bound so a hit at t ≈ 0 (the surface the ray left) is
+/// rejected at any scale.
 #include "math.h"
 #include "ray.h"
 
@@ -33,6 +34,21 @@ struct WatertightRay {
   }
 };
 
+namespace detail {
+/// Whether a triangle owns a ray that passes exactly through its edge a→b
+/// (edge function exactly 0), decided as if the ray's origin were moved by
+/// the infinitesimal (ε, ε²) in the sheared plane (a symbolic perturbation;
+/// `positive`: the triangle's edge functions are positive inside). The two
+/// triangles of a shared edge see it in opposite directions, so exactly one
+/// owns it; at a shared vertex, exactly one triangle of a consistently
+/// oriented fan owns both of its edges there. A tie rule, like the top-left
+/// rule of rasterisers: no double counts, no misses.
+inline bool owns_zero_edge(const vec3& a, const vec3& b, bool positive) {
+  const float dx = b.x - a.x, dy = b.y - a.y;  // exact signs: a difference of floats is 0 only if they are equal
+  return positive ? (dy < 0.0f || (dy == 0.0f && dx > 0.0f)) : (dy > 0.0f || (dy == 0.0f && dx < 0.0f));
+}
+}  // namespace detail
+
 struct TriangleHit {
   float t;
   float b1, b2;  ///< barycentrics of p1 and p2 (b0 = 1 − b1 − b2)
@@ -54,46 +70,59 @@ struct TriangleHit {
   p2t.x += wr.sx * p2t.z;
   p2t.y += wr.sy * p2t.z;
 
-  float e0 = p1t.x * p2t.y - p1t.y * p2t.x;
-  float e1 = p2t.x * p0t.y - p2t.y * p0t.x;
-  float e2 = p0t.x * p1t.y - p0t.y * p1t.x;
-  if (e0 == 0.0f || e1 == 0.0f || e2 == 0.0f) [[unlikely]] {
-    // An exact zero may be a rounding accident on a shared edge: decide it in double.
-    e0 = float(double(p1t.x) * double(p2t.y) - double(p1t.y) * double(p2t.x));
-    e1 = float(double(p2t.x) * double(p0t.y) - double(p2t.y) * double(p0t.x));
-    e2 = float(double(p0t.x) * double(p1t.y) - double(p0t.y) * double(p1t.x));
-  }
+  // Edge functions in double: a product of two floats is exact there, so each
+  // edge function is its exact value rounded once, whatever FMA contraction
+  // the compiler applies. An edge shared by two triangles therefore gets
+  // exactly opposite values in them (no ray slips between), and a zero is a
+  // true zero: the ray passes exactly through the edge.
+  const double x0 = p0t.x, y0 = p0t.y, x1 = p1t.x, y1 = p1t.y, x2 = p2t.x, y2 = p2t.y;
+  const double e0 = x1 * y2 - y1 * x2;
+  const double e1 = x2 * y0 - y2 * x0;
+  const double e2 = x0 * y1 - y0 * x1;
   if ((e0 < 0 || e1 < 0 || e2 < 0) && (e0 > 0 || e1 > 0 || e2 > 0)) return false;
-  const float det = e0 + e1 + e2;
-  if (det == 0.0f || !std::isfinite(det)) return false;
+  const double det = e0 + e1 + e2;
+  if (det == 0.0) return false;
+  if (e0 == 0.0 || e1 == 0.0 || e2 == 0.0) [[unlikely]] {
+    const bool positive = det > 0.0;
+    if ((e0 == 0.0 && !detail::owns_zero_edge(p1t, p2t, positive)) ||
+        (e1 == 0.0 && !detail::owns_zero_edge(p2t, p0t, positive)) ||
+        (e2 == 0.0 && !detail::owns_zero_edge(p0t, p1t, positive)))
+      return false;
+  }
 
+  // The shear error is in the units of the translated z, before z is scaled
+  // by 1/d_z: pbrt-v4 takes the scaled z here, which inflates the bound for a
+  // short direction (a ray to a nearby vertex then misses) and shrinks it for
+  // a long one (a shadow ray across a large scene then hits the surface it
+  // left).
+  const float max_zu = max_component(glm::abs(vec3(p0t.z, p1t.z, p2t.z)));
   p0t.z *= wr.sz;
   p1t.z *= wr.sz;
   p2t.z *= wr.sz;
-  const float t_scaled = e0 * p0t.z + e1 * p1t.z + e2 * p2t.z;
-  if (det < 0 && (t_scaled >= 0 || t_scaled < tmax * det)) return false;
-  if (det > 0 && (t_scaled <= 0 || t_scaled > tmax * det)) return false;
+  const double t_scaled = e0 * double(p0t.z) + e1 * double(p1t.z) + e2 * double(p2t.z);
+  if (det < 0 && (t_scaled >= 0 || t_scaled < double(tmax) * det)) return false;
+  if (det > 0 && (t_scaled <= 0 || t_scaled > double(tmax) * det)) return false;
 
-  const float inv_det = 1.0f / det;
-  const float t = t_scaled * inv_det;
+  const double inv_det = 1.0 / det;
+  const float t = float(t_scaled * inv_det);
 
   // Conservative bound on t's rounding error (pbrt-v4, section 6.8.4).
   const float max_zt = max_component(glm::abs(vec3(p0t.z, p1t.z, p2t.z)));
   const float delta_z = gamma(3) * max_zt;
   const float max_xt = max_component(glm::abs(vec3(p0t.x, p1t.x, p2t.x)));
   const float max_yt = max_component(glm::abs(vec3(p0t.y, p1t.y, p2t.y)));
-  const float delta_x = gamma(5) * (max_xt + max_zt);
-  const float delta_y = gamma(5) * (max_yt + max_zt);
+  const float delta_x = gamma(5) * (max_xt + max_zu);
+  const float delta_y = gamma(5) * (max_yt + max_zu);
   const float delta_e = 2 * (gamma(2) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
-  const float max_e = max_component(glm::abs(vec3(e0, e1, e2)));
+  const float max_e = float(std::max(std::abs(e0), std::max(std::abs(e1), std::abs(e2))));
   const float delta_t =
-      3 * (gamma(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * std::abs(inv_det);
+      3 * (gamma(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * float(std::abs(inv_det));
   if (t <= delta_t) return false;
   if (t >= tmax) return false;
 
   hit.t = t;
-  hit.b1 = e1 * inv_det;
-  hit.b2 = e2 * inv_det;
+  hit.b1 = float(e1 * inv_det);
+  hit.b2 = float(e2 * inv_det);
   return true;
 }
 

@@ -42,5 +42,6 @@ class ProgressBar {
 };
 
 int run_render(int argc, char** argv);
+int run_stability(int argc, char** argv);
 
 }  // namespace tessera::cli

@@ -15,6 +15,7 @@ Tessera: a multi-threaded path tracer for glTF 2.0 scenes, writing OpenEXR.
 
 commands:
   render    render one scene to an EXR        (tessera render --help)
+  stability run the numerical-stability cases (tessera stability --help)
 
 options:
   -h, --help  this text
@@ -30,6 +31,7 @@ int main(int argc, char** argv) {
   const std::string cmd = argv[1];
   try {
     if (cmd == "render") return tessera::cli::run_render(argc - 2, argv + 2);
+    if (cmd == "stability") return tessera::cli::run_stability(argc - 2, argv + 2);
     throw tessera::cli::UsageError("unknown command '" + cmd + "' (see tessera --help)");
   } catch (const tessera::cli::UsageError& e) {
     std::fprintf(stderr, "tessera: %s\n", e.what());

@@ -1,0 +1,97 @@
+// Shading cases: the furnace's geometric series at stiff albedos and deep
+// paths, and a tiny, very bright light against the plain one.
+#include "stability_cases.h"
+#include "stability_format.h"
+#include "stability_scenes.h"
+
+namespace tessera::stability {
+
+double furnace_expected(double albedo, int depth, double le) {
+  double sum = 0.0, term = le;
+  for (int k = 0; k <= depth; ++k, term *= albedo) sum += term;
+  return sum;
+}
+
+FurnaceResult furnace(float albedo, const RenderConfig& cfg) {
+  const float le = 1.0f;
+  const RenderOutcome o = render(furnace_box(albedo, le), cfg);
+  FurnaceResult r;
+  r.albedo = albedo;
+  r.depth = cfg.max_depth;
+  r.rr_depth = cfg.rr_depth;
+  double mean = 0.0, var = 0.0;
+  for (const FilmPixel& p : o.film.pixels()) {
+    mean += p.mean(1);
+    var += p.variance_of_mean(1);
+  }
+  const double n = double(o.film.pixels().size());
+  r.mean = mean / n;
+  r.expected = furnace_expected(albedo, cfg.max_depth, le);
+  r.rel_err = rel_diff(r.mean, r.expected);
+  r.rel_se = std::sqrt(var) / n / r.expected;
+  r.samples = uint64_t(n) * uint64_t(cfg.samples_per_pixel());
+  r.nonfinite = o.nonfinite();
+  r.seconds = o.stats.render_seconds;
+  return r;
+}
+
+FurnaceResult furnace(float albedo, int depth, int rr_depth, int size, int spp, int threads) {
+  RenderConfig cfg;
+  cfg.width = size;
+  cfg.height = size;
+  cfg.spp = {spp, spp};
+  cfg.max_depth = depth;
+  cfg.rr_depth = rr_depth;
+  cfg.threads = threads;
+  cfg.tile_size = 16;
+  return furnace(albedo, cfg);
+}
+
+Row FurnaceResult::row() const {
+  return {"furnace, albedo " + num(albedo) + ", max_depth " + std::to_string(depth) +
+              (rr_depth > 0 ? ", Russian roulette from depth " + std::to_string(rr_depth) : ", no Russian roulette"),
+          "within 0.5% of the closed form",
+          num(mean, 6) + " vs " + num(expected, 6) + ": " + pct(rel_err, 3) + " off (standard error " + pct(rel_se, 3) +
+              ", " + count(samples) + " samples), " + count(nonfinite) + " non-finite",
+          pass()};
+}
+
+TinyLightResult tiny_light(const CornellSettings& s, float factor) {
+  const Scene plain = cornell_bunny(s.scene_dir);
+  Scene tiny = plain;
+  shrink_light(tiny, light_instance(tiny), factor);
+  RenderConfig cfg = s.config();
+  RenderConfig direct = cfg;
+  direct.max_depth = 0;
+  const RenderOutcome seen = render(plain, direct);  // which pixels see the plain light itself
+  const RenderOutcome p = render(plain, cfg);
+  const RenderOutcome t = render(tiny, cfg);
+  double sp = 0.0, st = 0.0;
+  size_t kept = 0;
+  const auto& px = seen.film.pixels();
+  for (size_t i = 0; i < px.size(); ++i) {
+    if (px[i].sum[0] + px[i].sum[1] + px[i].sum[2] > 0.0) continue;
+    const FilmPixel& a = p.film.pixels()[i];
+    const FilmPixel& b = t.film.pixels()[i];
+    sp += luminance(vec3(a.mean(0), a.mean(1), a.mean(2)));
+    st += luminance(vec3(b.mean(0), b.mean(1), b.mean(2)));
+    ++kept;
+  }
+  TinyLightResult r;
+  r.plain = kept ? sp / double(kept) : 0.0;
+  r.mean = kept ? st / double(kept) : 0.0;
+  r.diff = rel_diff(r.mean, r.plain);
+  r.masked_fraction = 1.0 - double(kept) / double(px.size());
+  r.nonfinite = p.nonfinite() + t.nonfinite();
+  return r;
+}
+
+Row TinyLightResult::row() const {
+  return {"tiny bright light (1e-4 the size, 1e8× the radiance, same power) vs the plain light",
+          "means within 1%",
+          "mean " + num(mean) + " vs " + num(plain) + ": " + pct(diff, 2) + " off (" + pct(masked_fraction, 1) +
+              " of pixels, those seeing the plain light itself, left out), " + count(nonfinite) + " non-finite",
+          pass()};
+}
+
+}  // namespace tessera::stability
