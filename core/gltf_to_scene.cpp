@@ -7,7 +7,9 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -50,6 +52,7 @@ class Converter {
 
     const tinygltf::Scene& scene = m_.scenes[si];
     for (int root : scene.nodes) visit(root, dmat4(1.0), 0);
+    place_instances();
     if (!out_.has_camera) default_camera();
     if (out_.instances.empty()) warn("the scene has no triangles: the image is black");
     if (out_.dropped_triangles > 0)
@@ -107,7 +110,7 @@ class Converter {
         if (std::abs(glm::determinant(glm::dmat3(world))) == 0.0)
           warn(idx("nodes", node_index) + ": singular transform (zero scale); the instance is skipped");
         else
-          out_.add_instance(uint32_t(mi), mat4(world), n.name);
+          pending_.push_back({uint32_t(mi), world, n.name});
       }
     }
     if (n.camera >= 0 && !out_.has_camera) camera(n.camera, world, node_index);
@@ -137,6 +140,7 @@ class Converter {
     rigid[2] = glm::dvec4(z, 0.0);
     rigid[3] = world[3];
     cam.to_world = mat4(rigid);
+    camera_world_ = rigid;
     if (c.type == "orthographic") {
       cam.type = Camera::Type::Orthographic;
       cam.ymag = float(c.orthographic.ymag);
@@ -148,6 +152,46 @@ class Converter {
     }
     out_.camera = cam;
     out_.has_camera = true;
+  }
+
+  /// Adds the instances found by visit(), in double until each transform is
+  /// final. A scene whose centre lies far from the file's origin compared to
+  /// its size (e.g. placed at 1e5 by its nodes) is moved, camera included, so
+  /// its centre is the world origin: float world coordinates then carry
+  /// precision in proportion to the scene, not to the offset (a 2-unit box at
+  /// 1e5 would otherwise round positions to 1/128). Only done when it gains at
+  /// least 3 bits, since it turns identity instances into translated ones.
+  void place_instances() {
+    dvec3 origin(0.0);
+    if (opt_.rebase && !pending_.empty()) {
+      std::map<uint32_t, AABB> mesh_bounds;
+      glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
+      for (const PendingInstance& p : pending_) {
+        auto [it, fresh] = mesh_bounds.try_emplace(p.mesh);
+        if (fresh) it->second = out_.meshes[p.mesh].bounds();
+        const AABB& b = it->second;
+        for (int i = 0; i < 8; ++i) {
+          const dvec3 c((i & 1) ? b.hi.x : b.lo.x, (i & 2) ? b.hi.y : b.lo.y, (i & 4) ? b.hi.z : b.lo.z);
+          const dvec3 w = dvec3(p.world * glm::dvec4(c, 1.0));
+          lo = glm::min(lo, w);
+          hi = glm::max(hi, w);
+        }
+      }
+      const dvec3 centre = 0.5 * (lo + hi);
+      const double size = std::max(hi.x - lo.x, std::max(hi.y - lo.y, hi.z - lo.z));
+      const double offset = std::max(std::abs(centre.x), std::max(std::abs(centre.y), std::abs(centre.z)));
+      if (offset > 4.0 * size) {
+        origin = centre;
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "the scene lies far from its origin (centre at %.6g, %.6g, %.6g): rendered around its centre for float precision",
+                      centre.x, centre.y, centre.z);
+        warn(buf);
+      }
+    }
+    const dmat4 shift = glm::translate(dmat4(1.0), -origin);
+    for (const PendingInstance& p : pending_) out_.add_instance(p.mesh, origin == dvec3(0.0) ? p.world : shift * p.world, p.name);
+    if (out_.has_camera) out_.camera.to_world = mat4(shift * camera_world_);
+    out_.origin_in_file = origin;
   }
 
   void default_camera() {
@@ -348,6 +392,13 @@ class Converter {
   std::map<int, uint32_t> material_map_;
   int default_material_ = -1;
   std::set<int> on_path_;
+  struct PendingInstance {
+    uint32_t mesh;
+    dmat4 world;
+    std::string name;
+  };
+  std::vector<PendingInstance> pending_;
+  dmat4 camera_world_{1.0};
   std::map<std::string, int> warn_counts_;
 };
 

@@ -47,6 +47,45 @@ inline bool owns_zero_edge(const vec3& a, const vec3& b, bool positive) {
   const float dx = b.x - a.x, dy = b.y - a.y;  // exact signs: a difference of floats is 0 only if they are equal
   return positive ? (dy < 0.0f || (dy == 0.0f && dx > 0.0f)) : (dy > 0.0f || (dy == 0.0f && dx < 0.0f));
 }
+
+/// Relative error bound after n rounded double operations.
+constexpr double gamma_d(int n) {
+  constexpr double eps = 0x1p-53;
+  return n * eps / (1 - n * eps);
+}
+
+/// The hit distance recomputed in double from the same ray (its float shear
+/// taken as exact) and vertices: the translated coordinates are exact there
+/// and the same error analysis as in float gives a bound ~1e-15 relative.
+/// Returns t when it exceeds that bound, else 0 (too close to call even in
+/// double: treated as the surface the ray left).
+inline double refined_t(const WatertightRay& wr, const vec3& p0, const vec3& p1, const vec3& p2) {
+  const vec3* p[3] = {&p0, &p1, &p2};
+  dvec3 q[3];
+  double max_xy[2] = {0.0, 0.0}, max_zu = 0.0, max_z = 0.0;
+  for (int k = 0; k < 3; ++k) {
+    const dvec3 d = dvec3(*p[k]) - dvec3(wr.origin);
+    const double x = d[wr.kx], y = d[wr.ky], z = d[wr.kz];
+    q[k] = dvec3(x + double(wr.sx) * z, y + double(wr.sy) * z, z * double(wr.sz));
+    max_xy[0] = std::max(max_xy[0], std::abs(q[k].x));
+    max_xy[1] = std::max(max_xy[1], std::abs(q[k].y));
+    max_zu = std::max(max_zu, std::abs(z));
+    max_z = std::max(max_z, std::abs(q[k].z));
+  }
+  const double e0 = q[1].x * q[2].y - q[1].y * q[2].x;
+  const double e1 = q[2].x * q[0].y - q[2].y * q[0].x;
+  const double e2 = q[0].x * q[1].y - q[0].y * q[1].x;
+  const double det = e0 + e1 + e2;
+  if (!(std::abs(det) > 0.0)) return 0.0;
+  const double t = (e0 * q[0].z + e1 * q[1].z + e2 * q[2].z) / det;
+  const double dx = gamma_d(5) * (max_xy[0] + std::abs(double(wr.sx)) * max_zu);
+  const double dy = gamma_d(5) * (max_xy[1] + std::abs(double(wr.sy)) * max_zu);
+  const double dz = gamma_d(3) * max_z;
+  const double de = 2 * (gamma_d(2) * max_xy[0] * max_xy[1] + dy * max_xy[0] + dx * max_xy[1]);
+  const double max_e = std::max(std::abs(e0), std::max(std::abs(e1), std::abs(e2)));
+  const double dt = 3 * (gamma_d(3) * max_e * max_z + de * max_z + dz * max_e) / std::abs(det);
+  return t > dt ? t : 0.0;
+}
 }  // namespace detail
 
 struct TriangleHit {
@@ -90,11 +129,12 @@ struct TriangleHit {
       return false;
   }
 
-  // The shear error is in the units of the translated z, before z is scaled
-  // by 1/d_z: pbrt-v4 takes the scaled z here, which inflates the bound for a
-  // short direction (a ray to a nearby vertex then misses) and shrinks it for
-  // a long one (a shadow ray across a large scene then hits the surface it
-  // left).
+  // The error of the sheared x = x_t + s_x·z_t is below γ5·(|x| + |s_x·z_t|)
+  // in the units of the translated z, before z is scaled by 1/d_z. pbrt-v4
+  // takes γ5·(|x| + |z|) with the scaled z: too large for a ray from far away
+  // (|z| ≫ |s_x·z|: a camera 1e6 away then hit nothing) or with a short
+  // direction (a ray to a nearby vertex slipped through), too small for a
+  // long one (a shadow ray across a large scene hit the surface it left).
   const float max_zu = max_component(glm::abs(vec3(p0t.z, p1t.z, p2t.z)));
   p0t.z *= wr.sz;
   p1t.z *= wr.sz;
@@ -104,20 +144,28 @@ struct TriangleHit {
   if (det > 0 && (t_scaled <= 0 || t_scaled > double(tmax) * det)) return false;
 
   const double inv_det = 1.0 / det;
-  const float t = float(t_scaled * inv_det);
+  float t = float(t_scaled * inv_det);
 
   // Conservative bound on t's rounding error (pbrt-v4, section 6.8.4).
   const float max_zt = max_component(glm::abs(vec3(p0t.z, p1t.z, p2t.z)));
   const float delta_z = gamma(3) * max_zt;
   const float max_xt = max_component(glm::abs(vec3(p0t.x, p1t.x, p2t.x)));
   const float max_yt = max_component(glm::abs(vec3(p0t.y, p1t.y, p2t.y)));
-  const float delta_x = gamma(5) * (max_xt + max_zu);
-  const float delta_y = gamma(5) * (max_yt + max_zu);
+  const float delta_x = gamma(5) * (max_xt + std::abs(wr.sx) * max_zu);
+  const float delta_y = gamma(5) * (max_yt + std::abs(wr.sy) * max_zu);
   const float delta_e = 2 * (gamma(2) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
   const float max_e = float(std::max(std::abs(e0), std::max(std::abs(e1), std::abs(e2))));
   const float delta_t =
       3 * (gamma(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * float(std::abs(inv_det));
-  if (t <= delta_t) return false;
+  if (t <= delta_t) [[unlikely]] {
+    // Too close to call in float: a surface crossed right after the ray left
+    // another one (say near the edge of two walls) would be lost as a
+    // possible self-hit. Decide it in double, where the bound is ~1e-15.
+    const double td = detail::refined_t(wr, p0, p1, p2);
+    if (!(td > 0.0)) return false;
+    t = float(td);
+    if (!(t > 0.0f)) return false;
+  }
   if (t >= tmax) return false;
 
   hit.t = t;

@@ -65,12 +65,10 @@ std::vector<Row> run_all(const std::string& scene_dir, bool slow) {
   add(camera_far_away(cs).row());
 
   for (float a : {0.5f, 0.9f, 0.99f, 0.999f})
-    for (int d : {0, 1, 10, 100, 1000}) add(furnace(a, d, 0, 8, 2).row());
+    for (int d : {0, 1, 10, 100, 1000}) add(furnace_fixed_depth(a, d).row());
   if (slow)
-    for (float a : {0.5f, 0.9f, 0.99f, 0.999f}) add(furnace(a, 1000, 1, 64, 8).row());
-  CornellSettings tl = cs;
-  tl.spp = 8;
-  add(tiny_light(tl).row());
+    for (float a : {0.5f, 0.9f, 0.99f, 0.999f}) add(furnace_roulette(a, 1000).row());
+  add(tiny_light(cs).row());
 
   for (const LimitResult& l : depth_limits()) add(l.row());
   add(spp_on_one_pixel(20).row());

@@ -176,6 +176,14 @@ struct FurnaceResult {
 [[nodiscard]] FurnaceResult furnace(float albedo, int depth, int rr_depth, int size, int spp, int threads = 2);
 /// The same with any config (image size, spp, depth, RR, light samples …).
 [[nodiscard]] FurnaceResult furnace(float albedo, const RenderConfig& cfg);
+/// The table's fixed-depth furnace: 32x32, 9 spp, no Russian roulette
+/// (halton-owen up to depth 10; deeper paths use the independent sampler,
+/// whose cost does not grow with the dimension).
+[[nodiscard]] FurnaceResult furnace_fixed_depth(float albedo, int depth);
+/// The table's Russian-roulette furnace at max_depth `depth`: RR from depth
+/// 5, enough samples for a standard error near 0.15% (path lengths, hence
+/// the variance, grow as 1/(1 − ρ)). Slow for ρ ≥ 0.99: seconds each.
+[[nodiscard]] FurnaceResult furnace_roulette(float albedo, int depth);
 /// Closed form Le·Σ_{k=0..depth} ρ^k.
 [[nodiscard]] double furnace_expected(double albedo, int depth, double le);
 

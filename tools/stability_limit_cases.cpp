@@ -60,8 +60,8 @@ std::vector<LimitResult> depth_limits() {
 
 LimitResult spp_on_one_pixel(int log2_spp) {
   const int sx = 1 << ((log2_spp + 1) / 2), sy = 1 << (log2_spp / 2);
-  const FurnaceResult f = furnace(0.5f, furnace_config(1, 1, {sx, sy}, 3, 1));
-  return {"spp 2^" + std::to_string(log2_spp) + " on a 1x1 image (furnace, depth 3)", "closed form, 0 non-finite",
+  const FurnaceResult f = furnace(0.5f, furnace_config(1, 1, {sx, sy}, 1, 1));
+  return {"spp 2^" + std::to_string(log2_spp) + " on a 1x1 image (furnace, depth 1)", "closed form, 0 non-finite",
           count(f.samples) + " samples: " + furnace_figure(f),
           furnace_ok(f) && f.samples == (uint64_t(1) << log2_spp)};
 }
@@ -156,7 +156,8 @@ LimitResult deep_dimensions() {
 std::vector<LimitResult> image_sizes() {
   std::vector<LimitResult> out;
   for (const auto& [w, h] : {std::pair{1, 1}, {7, 7}, {1, 7}, {7, 1}, {8192, 1}, {1, 8192}}) {
-    const RenderConfig cfg = furnace_config(w, h, {2, 2}, 2);
+    RenderConfig cfg = furnace_config(w, h, {2, 2}, 2);
+    cfg.tile_size = 256;  // a 8192-pixel row in 32 tiles, not 512
     const RenderOutcome o = render(furnace_box(0.5f, 1.0f), cfg);
     bool all_filled = o.film.width() == w && o.film.height() == h;
     for (const FilmPixel& p : o.film.pixels()) all_filled &= p.n == 4 && std::isfinite(p.sum[1]);

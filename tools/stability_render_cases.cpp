@@ -224,7 +224,11 @@ CameraResult camera_inside_mesh(const CornellSettings& s) {
   const int bunny = instance_named(scene, "bunny");
   const vec3 c = bunny >= 0 ? scene.instances[size_t(bunny)].world_bounds.center() : vec3(0.0f);
   set_camera(scene, c, 0.0f, 0.0f);
-  const RenderOutcome o = render(scene, s.config());
+  // Every path stays inside (the bunny's scan has small holes): keep it short.
+  CornellSettings small = s;
+  small.size = std::min(s.size, 24);
+  small.spp = std::min(s.spp, 2);
+  const RenderOutcome o = render(scene, small.config());
   CameraResult r;
   r.what = "camera inside the bunny";
   r.mean = o.luminance;

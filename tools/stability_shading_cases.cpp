@@ -47,6 +47,31 @@ FurnaceResult furnace(float albedo, int depth, int rr_depth, int size, int spp, 
   return furnace(albedo, cfg);
 }
 
+FurnaceResult furnace_fixed_depth(float albedo, int depth) {
+  RenderConfig cfg;
+  cfg.width = cfg.height = 32;
+  cfg.spp = {3, 3};
+  cfg.max_depth = depth;
+  cfg.threads = 2;
+  cfg.tile_size = 16;
+  if (depth > 10) cfg.sampler = SamplerType::Independent;
+  return furnace(albedo, cfg);
+}
+
+FurnaceResult furnace_roulette(float albedo, int depth) {
+  // Relative variance of one sample ~ρ (a path survives each bounce with
+  // probability ρ and carries weight 1): n ≈ (3·0.5% / 1.5%)² … chosen per ρ.
+  RenderConfig cfg;
+  cfg.width = cfg.height = 64;
+  cfg.spp = albedo >= 0.99f ? std::array<int, 2>{8, 8} : std::array<int, 2>{4, 4};
+  cfg.max_depth = depth;
+  cfg.rr_depth = 5;
+  cfg.threads = 2;
+  cfg.tile_size = 16;
+  cfg.sampler = SamplerType::Independent;
+  return furnace(albedo, cfg);
+}
+
 Row FurnaceResult::row() const {
   return {"furnace, albedo " + num(albedo) + ", max_depth " + std::to_string(depth) +
               (rr_depth > 0 ? ", Russian roulette from depth " + std::to_string(rr_depth) : ", no Russian roulette"),
