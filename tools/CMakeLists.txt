@@ -4,9 +4,12 @@ add_library(tessera_stability STATIC stability_cases.cpp stability_geometry_case
 target_include_directories(tessera_stability PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tessera_stability PUBLIC tessera_scheduler)
 
-add_library(tessera_cli STATIC cli_common.cpp render_command.cpp stability_command.cpp)
+add_library(tessera_cli STATIC cli_common.cpp converge_command.cpp render_command.cpp scale_command.cpp
+  stability_command.cpp)
 target_include_directories(tessera_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tessera_cli PUBLIC tessera_scheduler tessera_stability)
+target_sources(tessera_cli PRIVATE serve_command.cpp)
+target_link_libraries(tessera_cli PUBLIC tessera_server)
 
 add_executable(tessera tessera.cpp)
 target_link_libraries(tessera PRIVATE tessera_cli)

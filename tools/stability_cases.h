@@ -188,15 +188,23 @@ struct FurnaceResult {
 [[nodiscard]] double furnace_expected(double albedo, int depth, double le);
 
 struct TinyLightResult {
-  double mean = 0.0, plain = 0.0, diff = 0.0;
+  float factor = 1e-4f;
+  double mean = 0.0;   ///< the tiny light
+  double plain = 0.0;  ///< the scene's own light
+  double small = 0.0;  ///< a light 1e-2 the size (same power): physically a point light too
+  double diff = 0.0, diff_small = 0.0;
   double masked_fraction = 0.0;  ///< pixels left out: they see the plain light itself
   uint64_t nonfinite = 0;
-  [[nodiscard]] bool pass() const { return diff <= 0.01 && nonfinite == 0; }
+  [[nodiscard]] bool pass() const { return diff <= 0.01 && diff_small <= 0.0025 && nonfinite == 0; }
   [[nodiscard]] Row row() const;
 };
-/// The ceiling light shrunk to 1e-4 of its size with 1e8 times the radiance
-/// (same power) against the plain light, over the pixels that do not see the
-/// plain light directly (a sub-pixel light cannot be seen by a camera ray).
+/// The ceiling light shrunk to `factor` of its size with 1/factor² times the
+/// radiance (same power) against the plain light, over the pixels that do not
+/// see the plain light directly (a sub-pixel light is never seen by a camera
+/// ray). A small light differs from the plain one physically (it is nearly a
+/// point source: harder shadows, ~0.7% brighter here); against a light 1e-2
+/// the size, which is the same point source to 1e-4, the difference is
+/// numerical only.
 [[nodiscard]] TinyLightResult tiny_light(const CornellSettings& s, float factor = 1e-4f);
 
 // --- limits -----------------------------------------------------------------

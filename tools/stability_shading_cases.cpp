@@ -83,39 +83,45 @@ Row FurnaceResult::row() const {
 
 TinyLightResult tiny_light(const CornellSettings& s, float factor) {
   const Scene plain = cornell_bunny(s.scene_dir);
-  Scene tiny = plain;
+  Scene tiny = plain, small = plain;
   shrink_light(tiny, light_instance(tiny), factor);
+  shrink_light(small, light_instance(small), 1e-2f);
   RenderConfig cfg = s.config();
   RenderConfig direct = cfg;
   direct.max_depth = 0;
   const RenderOutcome seen = render(plain, direct);  // which pixels see the plain light itself
-  const RenderOutcome p = render(plain, cfg);
-  const RenderOutcome t = render(tiny, cfg);
-  double sp = 0.0, st = 0.0;
+  const RenderOutcome outcomes[3] = {render(plain, cfg), render(tiny, cfg), render(small, cfg)};
+  double sum[3] = {0.0, 0.0, 0.0};
   size_t kept = 0;
   const auto& px = seen.film.pixels();
   for (size_t i = 0; i < px.size(); ++i) {
     if (px[i].sum[0] + px[i].sum[1] + px[i].sum[2] > 0.0) continue;
-    const FilmPixel& a = p.film.pixels()[i];
-    const FilmPixel& b = t.film.pixels()[i];
-    sp += luminance(vec3(a.mean(0), a.mean(1), a.mean(2)));
-    st += luminance(vec3(b.mean(0), b.mean(1), b.mean(2)));
+    for (int k = 0; k < 3; ++k) {
+      const FilmPixel& p = outcomes[k].film.pixels()[i];
+      sum[k] += luminance(vec3(p.mean(0), p.mean(1), p.mean(2)));
+    }
     ++kept;
   }
   TinyLightResult r;
-  r.plain = kept ? sp / double(kept) : 0.0;
-  r.mean = kept ? st / double(kept) : 0.0;
+  r.factor = factor;
+  const double n = kept ? double(kept) : 1.0;
+  r.plain = sum[0] / n;
+  r.mean = sum[1] / n;
+  r.small = sum[2] / n;
   r.diff = rel_diff(r.mean, r.plain);
+  r.diff_small = rel_diff(r.mean, r.small);
   r.masked_fraction = 1.0 - double(kept) / double(px.size());
-  r.nonfinite = p.nonfinite() + t.nonfinite();
+  for (const RenderOutcome& o : outcomes) r.nonfinite += o.nonfinite();
   return r;
 }
 
 Row TinyLightResult::row() const {
-  return {"tiny bright light (1e-4 the size, 1e8× the radiance, same power) vs the plain light",
-          "means within 1%",
-          "mean " + num(mean) + " vs " + num(plain) + ": " + pct(diff, 2) + " off (" + pct(masked_fraction, 1) +
-              " of pixels, those seeing the plain light itself, left out), " + count(nonfinite) + " non-finite",
+  return {"tiny bright light (" + sci(factor) + " the size, " + sci(1.0 / (double(factor) * factor)) +
+              "× the radiance, same power) vs the plain light",
+          "means within 1% (and within 0.25% of a 1e-2-size light: the same point source)",
+          "mean " + num(mean) + " vs " + num(plain) + ": " + pct(diff, 2) + " off; vs the 1e-2 light " + num(small) +
+              ": " + pct(diff_small, 3) + " off (" + pct(masked_fraction, 1) +
+              " of pixels, those seeing the plain light itself, left out); " + count(nonfinite) + " non-finite",
           pass()};
 }
 

@@ -15,6 +15,9 @@ Tessera: a multi-threaded path tracer for glTF 2.0 scenes, writing OpenEXR.
 
 commands:
   render    render one scene to an EXR        (tessera render --help)
+  serve     the HTTP render service           (tessera serve --help)
+  converge  error against time per sampler    (tessera converge --help)
+  scale     thread scaling and its projection (tessera scale --help)
   stability run the numerical-stability cases (tessera stability --help)
 
 options:
@@ -31,6 +34,9 @@ int main(int argc, char** argv) {
   const std::string cmd = argv[1];
   try {
     if (cmd == "render") return tessera::cli::run_render(argc - 2, argv + 2);
+    if (cmd == "serve") return tessera::cli::run_serve(argc - 2, argv + 2);
+    if (cmd == "converge") return tessera::cli::run_converge(argc - 2, argv + 2);
+    if (cmd == "scale") return tessera::cli::run_scale(argc - 2, argv + 2);
     if (cmd == "stability") return tessera::cli::run_stability(argc - 2, argv + 2);
     throw tessera::cli::UsageError("unknown command '" + cmd + "' (see tessera --help)");
   } catch (const tessera::cli::UsageError& e) {
