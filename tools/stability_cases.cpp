@@ -11,7 +11,7 @@ namespace tessera::stability {
 std::string sci(double v) {
   if (v != 0.0 && std::isfinite(v)) {
     const double e = std::round(std::log10(std::abs(v)));
-    if (std::abs(e) >= 3 && std::abs(v - std::copysign(std::pow(10.0, e), v)) <= 1e-9 * std::abs(v))
+    if (std::abs(e) >= 3 && std::abs(v - std::copysign(std::pow(10.0, e), v)) <= 1e-6 * std::abs(v))
       return std::string(v < 0 ? "-" : "") + "1e" + std::to_string(int(e));
   }
   return num(v, 6);

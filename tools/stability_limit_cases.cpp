@@ -199,7 +199,9 @@ LimitResult threads_over_tiles() {
 
 LimitResult big_image(int n) {
   const double rss_before = peak_rss_bytes();
-  const RenderConfig cfg = furnace_config(n, n, {1, 1}, 1);
+  RenderConfig cfg = furnace_config(n, n, {1, 1}, 1);
+  cfg.sampler = SamplerType::Independent;  // memory is the point here, not sample quality
+  cfg.tile_size = 64;
   const RenderOutcome o = render(furnace_box(0.5f, 1.0f), cfg);
   const double rss = peak_rss_bytes();
   const double film_bytes = double(n) * double(n) * double(Film::bytes_per_pixel());
@@ -207,7 +209,7 @@ LimitResult big_image(int n) {
   const double err = rel_diff(o.mean.y, expected);
   // Bounded: the film plus a fixed overhead, nothing per sample or per tile.
   const bool bounded = rss <= film_bytes + 512.0 * (1 << 20);
-  return {"image " + std::to_string(n) + "x" + std::to_string(n) + " at 1 spp (furnace, depth 1)",
+  return {"image " + std::to_string(n) + "x" + std::to_string(n) + " at 1 spp (furnace, depth 1, independent sampler)",
           "bounded memory (film + < 512 MB), closed form",
           "peak RSS " + num(rss / double(1 << 30), 3) + " GiB (before: " + num(rss_before / double(1 << 30), 3) +
               " GiB; film " + num(film_bytes / double(1 << 30), 3) + " GiB = " + std::to_string(Film::bytes_per_pixel()) +

@@ -59,11 +59,15 @@ FurnaceResult furnace_fixed_depth(float albedo, int depth) {
 }
 
 FurnaceResult furnace_roulette(float albedo, int depth) {
-  // Relative variance of one sample ~ρ (a path survives each bounce with
-  // probability ρ and carries weight 1): n ≈ (3·0.5% / 1.5%)² … chosen per ρ.
+  // With survival = throughput every surviving path carries weight ~1, so a
+  // sample is ~Le·(path length): relative deviation ~0.7 (ρ = 0.5) … 1 (0.99),
+  // 0.57 at 0.999 (truncated at 1000). Samples for a standard error ~0.15%.
   RenderConfig cfg;
   cfg.width = cfg.height = 64;
-  cfg.spp = albedo >= 0.99f ? std::array<int, 2>{8, 8} : std::array<int, 2>{4, 4};
+  cfg.spp = albedo >= 0.999f ? std::array<int, 2>{6, 6}
+          : albedo >= 0.99f  ? std::array<int, 2>{11, 10}
+          : albedo >= 0.9f   ? std::array<int, 2>{10, 10}
+                             : std::array<int, 2>{8, 7};
   cfg.max_depth = depth;
   cfg.rr_depth = 5;
   cfg.threads = 2;

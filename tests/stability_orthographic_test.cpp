@@ -1,0 +1,25 @@
+// An orthographic camera looking straight down −z: every primary ray is
+// axis-parallel (1/d = ±inf on two axes, origins on slab planes at the
+// image border). It must render what a twin tilted by 1e-4 rad renders, at
+// the same traversal cost.
+#include "stability_report.h"
+#include "test_scenes.h"
+
+namespace tessera::stability {
+namespace {
+
+TEST(StabilityOrthographic, AxisParallelRaysMatchATiltedTwin) {
+  CornellSettings s;
+  s.scene_dir = test::source_path("scenes");
+  const OrthoResult r = orthographic_cornell(s);
+  report(r.row());
+  EXPECT_LE(r.diff, 0.01);
+  EXPECT_EQ(r.nonfinite, 0u);
+  EXPECT_GT(r.mean, 0.05) << "the box is in view";
+  // No stall: the same number of box tests per primary ray, give or take.
+  EXPECT_LE(r.box_tests_per_ray, 1.25 * r.twin_box_tests_per_ray);
+  EXPECT_GE(r.box_tests_per_ray, 0.8 * r.twin_box_tests_per_ray);
+}
+
+}  // namespace
+}  // namespace tessera::stability
