@@ -140,8 +140,11 @@ struct TriangleHit {
   p1t.z *= wr.sz;
   p2t.z *= wr.sz;
   const double t_scaled = e0 * double(p0t.z) + e1 * double(p1t.z) + e2 * double(p2t.z);
-  if (det < 0 && (t_scaled >= 0 || t_scaled < double(tmax) * det)) return false;
-  if (det > 0 && (t_scaled <= 0 || t_scaled > double(tmax) * det)) return false;
+  if (det < 0 ? t_scaled >= 0 : t_scaled <= 0) return false;  // behind the origin
+  // Beyond tmax: only when t is certainly positive, or the t decided in
+  // double below is compared with tmax instead (so closest- and any-hit
+  // queries agree on every hit).
+  const bool beyond_tmax = det < 0 ? t_scaled < double(tmax) * det : t_scaled > double(tmax) * det;
 
   const double inv_det = 1.0 / det;
   float t = float(t_scaled * inv_det);
@@ -157,6 +160,7 @@ struct TriangleHit {
   const float max_e = float(std::max(std::abs(e0), std::max(std::abs(e1), std::abs(e2))));
   const float delta_t =
       3 * (gamma(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * float(std::abs(inv_det));
+  if (t > delta_t && beyond_tmax) return false;
   if (t <= delta_t) [[unlikely]] {
     // Too close to call in float: a surface crossed right after the ray left
     // another one (say near the edge of two walls) would be lost as a
