@@ -11,7 +11,7 @@ using nlohmann::json;
 const char* const kKeys[] = {"width",  "height",     "spp",       "light_samples", "max_depth", "nee_at_max_depth",
                              "tlas",   "threads",    "sampler",   "seed",          "tile_size", "tile_order",
                              "rr_depth", "clamp", "scene_index", "half_float", "time_limit_s", "target_relmse",
-                             "max_spp", "reference"};
+                             "max_spp", "reference", "render_path"};
 
 std::string allowed_keys() {
   std::string s;
@@ -130,8 +130,16 @@ void RenderConfig::set(const std::string& key, const json& v) {
   else if (key == "reference") {
     if (!v.is_string()) bad(key, v, "a file name inside the scene's folder, or \"\" for none");
     reference = v.get<std::string>();
-  }
-  else
+  } else if (key == "render_path") {
+    std::string names = "\"auto\"";
+    for (const RenderPath& p : kRenderPaths) names += std::string(", \"") + p.name + "\"";
+    if (!v.is_string()) bad(key, v, names);
+    const std::string s = v.get<std::string>();
+    bool known = s == "auto";
+    for (const RenderPath& p : kRenderPaths) known = known || s == p.name;
+    if (!known) bad(key, v, names);
+    render_path = s;
+  } else
     throw InputError(InputError::Kind::Invalid, "config." + key, "unknown key (allowed: " + allowed_keys() + ")");
 }
 
@@ -162,7 +170,8 @@ json RenderConfig::to_json() const {
               {"time_limit_s", time_limit_s},
               {"target_relmse", target_relmse},
               {"max_spp", max_spp},
-              {"reference", reference}};
+              {"reference", reference},
+              {"render_path", render_path}};
 }
 
 }  // namespace tessera

@@ -33,6 +33,7 @@ class RenderSession {
   [[nodiscard]] const std::vector<Tile>& tiles() const { return tiles_; }
   [[nodiscard]] const Accel& accel() const { return accel_; }
   [[nodiscard]] const AreaLights& lights() const { return lights_; }
+  [[nodiscard]] const PathIntegrator& integrator() const { return integrator_; }
   [[nodiscard]] double build_seconds() const { return build_seconds_; }
   [[nodiscard]] int threads() const { return threads_; }
 

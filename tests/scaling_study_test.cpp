@@ -40,6 +40,7 @@ TEST(ScalingStudy, ThreadCountsGiveIdenticalImagesAndAProjection) {
     EXPECT_EQ(run.tile_costs.size(), 30u);
     EXPECT_GE(run.imbalance, 1.0);
     EXPECT_GT(run.mrays_per_second, 0.0);
+    EXPECT_GT(run.cpu_cores, 0.0);
   }
   EXPECT_DOUBLE_EQ(r.runs[0].speedup, 1.0);
   EXPECT_EQ(r.tile_count, 30u);
@@ -72,7 +73,11 @@ TEST(ScalingStudy, TileLayoutsDoNotChangeTheImage) {
     EXPECT_TRUE(r.difference.identical) << r.tile_size << " " << tile_order_name(r.order) << ": " << r.difference.reason;
     EXPECT_EQ(r.tiles, r.tile_size == 8 ? 30u : 16u);
     ASSERT_EQ(r.projection.size(), 1u);
+    ASSERT_EQ(r.projection_same_costs.size(), 1u);
   }
+  // The first order of each size replays its own costs: the same projection.
+  EXPECT_DOUBLE_EQ(runs[0].projection_same_costs[0].greedy_seconds, runs[0].projection[0].greedy_seconds);
+  EXPECT_DOUBLE_EQ(runs[3].projection_same_costs[0].greedy_seconds, runs[3].projection[0].greedy_seconds);
 }
 
 TEST(ScalingStudy, DoublingUpTo) {
@@ -80,6 +85,26 @@ TEST(ScalingStudy, DoublingUpTo) {
   EXPECT_EQ(doubling_up_to(2), (std::vector<int>{1, 2}));
   EXPECT_EQ(doubling_up_to(6), (std::vector<int>{1, 2, 4, 6}));
   EXPECT_EQ(doubling_up_to(256).back(), 256);
+}
+
+}  // namespace
+}  // namespace tessera
+
+namespace tessera {
+namespace {
+
+TEST(ModelCheck, AdjustsThePredictionByTheCoreShareEachThreadGot) {
+  ModelCheck m;
+  m.threads = 2;
+  m.measured = 40.0;
+  m.predicted = 6.0;
+  m.cores_got = 0.5;  // each thread ran a quarter of the time
+  EXPECT_DOUBLE_EQ(m.predicted_adjusted(), 24.0);
+  EXPECT_DOUBLE_EQ(m.error_adjusted(), 24.0 / 40.0 - 1.0);
+  m.cores_got = 2.0;  // a core each: no stretch
+  EXPECT_DOUBLE_EQ(m.predicted_adjusted(), 6.0);
+  m.cores_got = 2.2;  // more than a core each cannot be: still none
+  EXPECT_DOUBLE_EQ(m.predicted_adjusted(), 6.0);
 }
 
 }  // namespace

@@ -10,6 +10,8 @@ target_include_directories(tessera_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tessera_cli PUBLIC tessera_scheduler tessera_stability)
 target_sources(tessera_cli PRIVATE serve_command.cpp)
 target_link_libraries(tessera_cli PUBLIC tessera_server)
+target_sources(tessera_cli PRIVATE bench_sampler_command.cpp)
+target_link_libraries(tessera_cli PRIVATE tessera_bench_sampler)
 
 add_executable(tessera tessera.cpp)
 target_link_libraries(tessera PRIVATE tessera_cli)
