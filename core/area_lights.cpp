@@ -1,5 +1,7 @@
 #include "area_lights.h"
 
+#include "geometric_normal.h"
+
 #include <algorithm>
 
 namespace tessera {
@@ -35,11 +37,11 @@ AreaLights::AreaLights(const Scene& scene) {
       et.e2 = p2 - p0;
       // Front face follows the object-space winding through the normal matrix,
       // which stays right when the node mirrors (negative determinant).
-      const vec3 obj_n = glm::cross(mesh.positions[v.y] - mesh.positions[v.x], mesh.positions[v.z] - mesh.positions[v.x]);
-      const vec3 wn = inst.normal_to_world * obj_n;
-      const float len = glm::length(wn);
-      et.normal = len > 0.0f ? wn / len : vec3(0.0f, 0.0f, 1.0f);
-      et.area = 0.5f * glm::length(glm::cross(et.e1, et.e2));
+      // The same normal shading computes at a hit on this triangle.
+      vec3 obj_n = geometric_normal(mesh.positions[v.x], mesh.positions[v.y], mesh.positions[v.z]);
+      if (obj_n == vec3(0.0f)) obj_n = vec3(0.0f, 0.0f, 1.0f);
+      et.normal = inst.identity ? obj_n : transform_normal(inst.normal_to_world, obj_n);
+      et.area = float(0.5 * glm::length(triangle_cross(p0, p1, p2)));
       et.radiance = scene.materials[mesh.triangle_material[t]].emission;
       et.instance = uint32_t(i);
       et.prim = uint32_t(t);

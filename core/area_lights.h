@@ -47,7 +47,7 @@ class AreaLights {
     const int32_t local = mesh_local_[instance_mesh_[instance]][prim];
     if (local < 0) return 0.0f;
     const uint32_t li = uint32_t(base + local);
-    return pmf_[li] / tris_[li].area;
+    return tris_[li].area > 0.0f ? pmf_[li] / tris_[li].area : 0.0f;  // an underflowed area was never sampled
   }
 
   [[nodiscard]] double total_power() const { return total_power_; }

@@ -16,6 +16,11 @@ namespace tessera {
 
 struct LoadOptions {
   int scene_index = -1;                    ///< −1: the file's default scene (or scene 0)
+  /// Move the world origin to the scene's centre (in double, before the
+  /// transforms are rounded to float) when that centre lies farther from the
+  /// file's origin than 4× the scene's size: float precision then follows the
+  /// scene's size, not its offset (Scene::origin_in_file records the move).
+  bool rebase = true;
   uint64_t max_file_bytes = 1ull << 31;    ///< any single file read (scene, buffer, image)
   int max_texture_dimension = 16384;       ///< width or height of one decoded image
   uint64_t max_texture_pixels = 1ull << 26;  ///< pixels of one decoded image (64 Mpixel)

@@ -1,5 +1,6 @@
 #include "gltf_to_scene.h"
 
+#include "geometric_normal.h"
 #include "gltf_accessors.h"
 #include "gltf_materials.h"
 
@@ -8,7 +9,9 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <set>
 
@@ -62,6 +65,7 @@ class Converter {
 
     const tinygltf::Scene& scene = m_.scenes[si];
     for (int root : scene.nodes) visit(root, dmat4(1.0), 0);
+    place_instances();
     if (!out_.has_camera) default_camera();
     if (out_.instances.empty()) warn("the scene has no triangles: the image is black");
     if (out_.dropped_triangles > 0)
@@ -124,7 +128,7 @@ class Converter {
         if (std::abs(glm::determinant(glm::dmat3(world))) == 0.0 || !finite(glm::inverse(wf)))
           warn(idx("nodes", node_index) + ": singular transform (zero scale); the instance is skipped");
         else
-          out_.add_instance(uint32_t(mi), wf, n.name);
+          pending_.push_back({uint32_t(mi), world, n.name});
       }
     }
     if (n.camera >= 0 && !out_.has_camera) camera(n.camera, world, node_index);
@@ -182,6 +186,7 @@ class Converter {
     }
     if (pl.intensity == vec3(0.0f)) return;  // emits nothing
     out_.punctual_lights.push_back(std::move(pl));
+    light_positions_.push_back(dvec3(world[3]));  // rebased with the instances
   }
 
   void camera(int ci, const dmat4& world, int node_index) {
@@ -199,6 +204,7 @@ class Converter {
     rigid[2] = glm::dvec4(z, 0.0);
     rigid[3] = world[3];
     cam.to_world = mat4(rigid);
+    camera_world_ = rigid;
     if (!finite(cam.to_world)) fail(idx("nodes", node_index), "the camera's world transform is not finite in single precision");
     if (c.type == "orthographic") {
       cam.type = Camera::Type::Orthographic;
@@ -211,6 +217,48 @@ class Converter {
     }
     out_.camera = cam;
     out_.has_camera = true;
+  }
+
+  /// Adds the instances found by visit(), in double until each transform is
+  /// final (and moves the camera and punctual lights with them). A scene whose centre lies far from the file's origin compared to
+  /// its size (e.g. placed at 1e5 by its nodes) is moved, camera included, so
+  /// its centre is the world origin: float world coordinates then carry
+  /// precision in proportion to the scene, not to the offset (a 2-unit box at
+  /// 1e5 would otherwise round positions to 1/128). Only done when it gains at
+  /// least 3 bits, since it turns identity instances into translated ones.
+  void place_instances() {
+    dvec3 origin(0.0);
+    if (opt_.rebase && !pending_.empty()) {
+      std::map<uint32_t, AABB> mesh_bounds;
+      glm::dvec3 lo(std::numeric_limits<double>::infinity()), hi(-std::numeric_limits<double>::infinity());
+      for (const PendingInstance& p : pending_) {
+        auto [it, fresh] = mesh_bounds.try_emplace(p.mesh);
+        if (fresh) it->second = out_.meshes[p.mesh].bounds();
+        const AABB& b = it->second;
+        for (int i = 0; i < 8; ++i) {
+          const dvec3 c((i & 1) ? b.hi.x : b.lo.x, (i & 2) ? b.hi.y : b.lo.y, (i & 4) ? b.hi.z : b.lo.z);
+          const dvec3 w = dvec3(p.world * glm::dvec4(c, 1.0));
+          lo = glm::min(lo, w);
+          hi = glm::max(hi, w);
+        }
+      }
+      const dvec3 centre = 0.5 * (lo + hi);
+      const double size = std::max(hi.x - lo.x, std::max(hi.y - lo.y, hi.z - lo.z));
+      const double offset = std::max(std::abs(centre.x), std::max(std::abs(centre.y), std::abs(centre.z)));
+      if (offset > 4.0 * size) {
+        origin = centre;
+        char buf[160];
+        std::snprintf(buf, sizeof buf, "the scene lies far from its origin (centre at %.6g, %.6g, %.6g): rendered around its centre for float precision",
+                      centre.x, centre.y, centre.z);
+        warn(buf);
+      }
+    }
+    const dmat4 shift = glm::translate(dmat4(1.0), -origin);
+    for (const PendingInstance& p : pending_) out_.add_instance(p.mesh, origin == dvec3(0.0) ? p.world : shift * p.world, p.name);
+    if (out_.has_camera) out_.camera.to_world = mat4(shift * camera_world_);
+    for (size_t i = 0; i < out_.punctual_lights.size(); ++i)
+      out_.punctual_lights[i].position = vec3(light_positions_[i] - origin);
+    out_.origin_in_file = origin;
   }
 
   void default_camera() {
@@ -352,9 +400,10 @@ class Converter {
       const vec3& p0 = mesh.positions[b + i0];
       const vec3& p1 = mesh.positions[b + i1];
       const vec3& p2 = mesh.positions[b + i2];
-      const vec3 n = glm::cross(p1 - p0, p2 - p0);
-      // Zero-area, collinear, repeated-vertex and NaN/Inf triangles never reach the BVH.
-      if (!is_finite(p0) || !is_finite(p1) || !is_finite(p2) || !is_finite(n) || glm::dot(n, n) == 0.0f) {
+      // Zero-area, collinear, repeated-vertex and NaN/Inf triangles never reach
+      // the BVH. The cross product is taken in double: exactly zero only when
+      // the triangle is (FMA contraction of a float one is not).
+      if (!is_finite(p0) || !is_finite(p1) || !is_finite(p2) || triangle_cross(p0, p1, p2) == dvec3(0.0)) {
         out_.dropped_triangles++;
         return;
       }
@@ -395,6 +444,14 @@ class Converter {
   std::map<int, int> mesh_map_;
   gltf::MaterialConverter materials_{m_, name_, opt_, out_, [this](const std::string& w) { warn(w); }, read_image_};
   std::set<int> on_path_;
+  struct PendingInstance {
+    uint32_t mesh;
+    dmat4 world;
+    std::string name;
+  };
+  std::vector<PendingInstance> pending_;
+  dmat4 camera_world_{1.0};
+  std::vector<dvec3> light_positions_;  ///< punctual lights' positions in the file's coordinates
   std::map<std::string, int> warn_counts_;
 };
 

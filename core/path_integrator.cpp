@@ -1,26 +1,10 @@
 #include "path_integrator.h"
 
+#include "denormals.h"
 #include "sampler.h"
-
-#include <xmmintrin.h>
 
 namespace tessera {
 namespace {
-
-/// Flush-to-zero and denormals-are-zero for the render thread while a tile
-/// runs: denormal arithmetic takes a microcode slow path (tens of cycles per
-/// operation) and never matters for radiance. Restored afterwards, since the
-/// thread belongs to TBB's pool.
-class DenormalsOff {
- public:
-  DenormalsOff() : saved_(_mm_getcsr()) { _mm_setcsr(saved_ | 0x8040); }
-  ~DenormalsOff() { _mm_setcsr(saved_); }
-  DenormalsOff(const DenormalsOff&) = delete;
-  DenormalsOff& operator=(const DenormalsOff&) = delete;
-
- private:
-  unsigned saved_;
-};
 
 float scene_radius(const Scene& scene) {
   const AABB b = scene.world_bounds();

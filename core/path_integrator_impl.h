@@ -203,7 +203,10 @@ vec3 PathIntegrator::radiance_path(Ray ray, Sampler& sampler, TraceCounters& c) 
 
     if (cfg_.rr_depth > 0 && depth + 1 >= cfg_.rr_depth) {
       const float u_rr = sampler.get1d();
-      const float q = std::max(0.05f, 1.0f - max_component(beta));
+      // Survival probability = the throughput (pbrt-v4), so a surviving path
+      // carries weight ~1. A floor on q (pbrt-v3's 0.05) instead lets beta
+      // grow by ρ/0.95 per bounce: infinite variance once ρ² > 0.95.
+      const float q = std::max(0.0f, 1.0f - max_component(beta));
       if (u_rr < q) break;
       beta /= 1.0f - q;
     }

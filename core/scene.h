@@ -24,6 +24,10 @@ struct Scene {
   bool has_camera = false;
   std::vector<std::string> warnings;
   uint64_t dropped_triangles = 0;  ///< degenerate or non-finite triangles removed at load
+  /// Where the scene's world origin lies in the file's coordinates: the loader
+  /// moves it to the centre of a scene far from the file's origin (see
+  /// LoadOptions::rebase), so float precision follows the scene's size.
+  dvec3 origin_in_file{0.0};
 
   [[nodiscard]] AABB world_bounds() const {
     AABB b;
@@ -40,8 +44,13 @@ struct Scene {
     for (const TextureImage& t : textures) n += t.memory_bytes();
     return n;
   }
-  /// Adds an instance of `mesh` under `to_world`, filling the derived fields.
-  void add_instance(uint32_t mesh, const mat4& to_world, std::string name = {});
+  /// Adds an instance of `mesh` under `to_world`, filling the derived fields:
+  /// the inverse and normal matrices are computed in double before rounding,
+  /// and the world box is rounded outwards so it always contains the mesh.
+  void add_instance(uint32_t mesh, const dmat4& to_world, std::string name = {});
+  void add_instance(uint32_t mesh, const mat4& to_world, std::string name = {}) {
+    add_instance(mesh, dmat4(to_world), std::move(name));
+  }
 };
 
 }  // namespace tessera

@@ -2,6 +2,7 @@
 /// The shading point of a hit, with a bound on its floating-point error so a
 /// spawned ray can leave the surface without a scene-dependent epsilon
 /// (pbrt-v4's error bounds, Physically Based Rendering 4th ed., 6.8).
+#include "geometric_normal.h"
 #include "instance.h"
 #include "mesh.h"
 #include "ray.h"
@@ -24,13 +25,17 @@ struct SurfaceInteraction {
   const float b0 = 1.0f - h.b1 - h.b2;
   const vec3 po = b0 * p0 + h.b1 * p1 + h.b2 * p2;
   vec3 err = gamma(7) * (glm::abs(b0 * p0) + glm::abs(h.b1 * p1) + glm::abs(h.b2 * p2));
-  const vec3 n_obj = glm::cross(p1 - p0, p2 - p0);
+  // Robust to tiny and huge triangles (a float cross product would under- or
+  // overflow there and normalise to NaN). Loaded triangles are never
+  // degenerate; a hand-built one gets an arbitrary finite normal.
+  vec3 n_obj = geometric_normal(p0, p1, p2);
+  if (n_obj == vec3(0.0f)) n_obj = vec3(0.0f, 0.0f, 1.0f);
   SurfaceInteraction si;
   si.material = mesh.triangle_material[h.prim];
   if (inst.identity) {
     si.p = po;
     si.p_error = err;
-    si.ng = glm::normalize(n_obj);
+    si.ng = n_obj;
   } else {
     const mat3 m3(inst.to_world);
     const mat3 am(glm::abs(m3[0]), glm::abs(m3[1]), glm::abs(m3[2]));
@@ -38,7 +43,7 @@ struct SurfaceInteraction {
     // Error of the transformed point: the input error carried through |M|,
     // plus the rounding of the transform itself.
     si.p_error = (1.0f + gamma(3)) * (am * err) + gamma(3) * (am * glm::abs(po) + glm::abs(vec3(inst.to_world[3])));
-    si.ng = glm::normalize(inst.normal_to_world * n_obj);
+    si.ng = transform_normal(inst.normal_to_world, n_obj);
   }
   return si;
 }

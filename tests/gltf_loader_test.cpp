@@ -150,7 +150,10 @@ std::string warnings_of(const Scene& s) {
   return out;
 }
 
-vec3 world(const Scene& s, size_t inst, const vec3& p) { return vec3(s.instances[inst].to_world * vec4(p, 1.0f)); }
+/// A point in the file's coordinates (a scene far from its origin is rebased around its centre).
+vec3 world(const Scene& s, size_t inst, const vec3& p) {
+  return vec3(dvec3(s.instances[inst].to_world * vec4(p, 1.0f)) + s.origin_in_file);
+}
 
 void expect_near(const vec3& a, const vec3& b, float tol = 1e-5f) {
   EXPECT_NEAR(a.x, b.x, tol);
@@ -185,7 +188,10 @@ TEST(GltfLoader, NodeHierarchyWithTrsAndMatrix) {
   // (0,1,0) → (1,1,0) → (2,1,0) → (−1,2,0) → (9,22,30)
   expect_near(world(s, 0, vec3(0, 1, 0)), vec3(9, 22, 30), 1e-4f);
   EXPECT_FALSE(s.instances[0].identity);
-  EXPECT_EQ(s.instances[0].world_bounds.lo.z, 30.0f);
+  // The world box holds the triangle (it is rounded outwards by an ulp).
+  const double lo_z = double(s.instances[0].world_bounds.lo.z) + s.origin_in_file.z;
+  EXPECT_LE(lo_z, 30.0);
+  EXPECT_NEAR(lo_z, 30.0, 1e-4);
 }
 
 TEST(GltfLoader, UnnormalisedQuaternionIsNormalised) {

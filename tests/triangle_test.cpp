@@ -136,17 +136,18 @@ TEST(TriangleIntersect, RayThroughSharedEdgeHitsOneOrBothNeverNone) {
 
 // Axis-aligned unit quads: the diagonal and the rays along it are exactly
 // representable, so the ray passes exactly through the shared edge.
-TEST(TriangleIntersect, ExactlyOnTheDiagonalOfAQuadHitsBoth) {
+// A ray exactly on the shared diagonal is claimed by exactly one of the two
+// triangles (the intersector's tie rule): never missed, never counted twice.
+TEST(TriangleIntersect, ExactlyOnTheDiagonalOfAQuadHitsOne) {
   const vec3 a(0, 0, 0), b(1, 0, 0), c(1, 1, 0), d(0, 1, 0);
   const Tri t1{a, b, c}, t2{a, c, d};
   for (float s : {0.125f, 0.25f, 0.5f, 0.75f, 0.875f}) {
     for (const vec3& dir : {vec3(0, 0, -1), vec3(0.25f, 0.25f, -1), vec3(-0.5f, 0.5f, -1)}) {
       const vec3 o = vec3(s, s, 0) - 2.0f * dir;
       TriangleHit h1, h2;
-      EXPECT_TRUE(hits(o, dir, t1, &h1)) << s;
-      EXPECT_TRUE(hits(o, dir, t2, &h2)) << s;
-      EXPECT_FLOAT_EQ(h1.t, 2.0f);
-      EXPECT_FLOAT_EQ(h2.t, 2.0f);
+      const bool hit1 = hits(o, dir, t1, &h1), hit2 = hits(o, dir, t2, &h2);
+      EXPECT_NE(hit1, hit2) << s;
+      EXPECT_FLOAT_EQ(hit1 ? h1.t : h2.t, 2.0f);
     }
   }
 }

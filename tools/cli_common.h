@@ -59,5 +59,6 @@ int run_render(int argc, char** argv);
 int run_serve(int argc, char** argv);
 int run_converge(int argc, char** argv);
 int run_scale(int argc, char** argv);
+int run_stability(int argc, char** argv);
 
 }  // namespace tessera::cli

@@ -20,6 +20,7 @@ commands:
   converge  error against time per sampler    (tessera converge --help)
   scale     thread scaling and its projection (tessera scale --help)
   bench sampler  ns per sample dimension per sampler (tessera bench sampler --help)
+  stability run the numerical-stability cases (tessera stability --help)
 
 options:
   -h, --help  this text
@@ -40,6 +41,7 @@ int main(int argc, char** argv) {
     if (cmd == "scale") return tessera::cli::run_scale(argc - 2, argv + 2);
     if (cmd == "bench" && argc > 2 && std::string(argv[2]) == "sampler")
       return tessera::cli::run_bench_sampler(argc - 3, argv + 3);
+    if (cmd == "stability") return tessera::cli::run_stability(argc - 2, argv + 2);
     throw tessera::cli::UsageError("unknown command '" + cmd + "' (see tessera --help)");
   } catch (const tessera::cli::UsageError& e) {
     std::fprintf(stderr, "tessera: %s\n", e.what());
