@@ -37,15 +37,18 @@ struct WatertightRay {
 namespace detail {
 /// Whether a triangle owns a ray that passes exactly through its edge a→b
 /// (edge function exactly 0), decided as if the ray's origin were moved by
-/// the infinitesimal (ε, ε²) in the sheared plane (a symbolic perturbation;
+/// the infinitesimal (ε, −ε²) in the sheared plane (a symbolic perturbation;
 /// `positive`: the triangle's edge functions are positive inside). The two
 /// triangles of a shared edge see it in opposite directions, so exactly one
 /// owns it; at a shared vertex, exactly one triangle of a consistently
 /// oriented fan owns both of its edges there. A tie rule, like the top-left
-/// rule of rasterisers: no double counts, no misses.
+/// rule of rasterisers: no double counts, no misses. (For a camera looking
+/// down −z the perturbation points to +x and −y, the way film samples run
+/// from their pixel's half-open left and top edges, so a view that exactly
+/// frames an open mesh still sees it in its first column and row.)
 inline bool owns_zero_edge(const vec3& a, const vec3& b, bool positive) {
   const float dx = b.x - a.x, dy = b.y - a.y;  // exact signs: a difference of floats is 0 only if they are equal
-  return positive ? (dy < 0.0f || (dy == 0.0f && dx > 0.0f)) : (dy > 0.0f || (dy == 0.0f && dx < 0.0f));
+  return positive ? (dy < 0.0f || (dy == 0.0f && dx < 0.0f)) : (dy > 0.0f || (dy == 0.0f && dx > 0.0f));
 }
 
 /// Relative error bound after n rounded double operations.
