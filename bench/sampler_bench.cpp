@@ -6,13 +6,22 @@
 #include "sampler.h"
 
 #include <algorithm>
-#include <chrono>
+#include <array>
+#include <ctime>
+#include <functional>
 #include <stdexcept>
 
 namespace tessera::bench {
 namespace {
 
-using Clock = std::chrono::steady_clock;
+/// CPU time of the calling thread: unlike wall time it does not count the
+/// time the thread waits while other processes hold the core, which on a
+/// shared machine is most of the noise.
+double thread_cpu_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) * 1e9 + double(ts.tv_nsec);
+}
 
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
@@ -32,7 +41,7 @@ template <typename S>
 double time_pattern(S sampler, const SamplerTimingOptions& opt, Pattern pattern) {
   float sum = 0.0f;
   uint64_t units = 0;
-  const auto t0 = Clock::now();
+  const double t0 = thread_cpu_ns();
   for (int y = 0; y < opt.tile; ++y) {
     for (int x = 0; x < opt.tile; ++x) {
       for (int s = 0; s < opt.samples_per_pixel; ++s) {
@@ -57,7 +66,7 @@ double time_pattern(S sampler, const SamplerTimingOptions& opt, Pattern pattern)
       }
     }
   }
-  const double ns = std::chrono::duration<double, std::nano>(Clock::now() - t0).count();
+  const double ns = thread_cpu_ns() - t0;
   g_sink = g_sink + sum;
   return ns / double(units);
 }
@@ -67,26 +76,39 @@ double time_pattern(S sampler, const SamplerTimingOptions& opt, Pattern pattern)
 std::vector<SamplerTiming> time_samplers(const std::vector<SamplerType>& types, const SamplerTimingOptions& opt) {
   if (opt.rounds < 1 || opt.dims < 1 || opt.samples_per_pixel < 1 || opt.tile < 1)
     throw std::invalid_argument("time_samplers: rounds, dims, spp and tile must be positive");
-  std::vector<SamplerTiming> out(types.size());
-  std::vector<std::vector<double>> one_d(types.size()), start(types.size());
-  for (size_t i = 0; i < types.size(); ++i) out[i].type = types[i];
-  // One untimed pass builds any per-seed tables and warms the caches.
-  for (SamplerType type : types)
+  // One runner per row: builds its sampler and times the three patterns.
+  struct Row {
+    std::string name;
+    std::function<void(std::vector<double>*)> run;  // appends path, 1D, start
+  };
+  std::vector<Row> rows;
+  const auto runner = [&opt](auto sampler) {
+    return [&opt, sampler](std::vector<double>* out) {
+      out[0].push_back(time_pattern(sampler, opt, Pattern::Path));
+      out[1].push_back(time_pattern(sampler, opt, Pattern::OneD));
+      out[2].push_back(time_pattern(sampler, opt, Pattern::Start));
+    };
+  };
+  for (SamplerType type : types) {
     with_sampler(SamplerSetup{type, opt.seed, 500, 500},
-                 [&](auto& s) { (void)time_pattern(s, opt, Pattern::Path); });
-  for (int r = 0; r < opt.rounds; ++r) {
-    for (size_t i = 0; i < types.size(); ++i) {
-      with_sampler(SamplerSetup{types[i], opt.seed, 500, 500}, [&](auto& s) {
-        out[i].path_runs.push_back(time_pattern(s, opt, Pattern::Path));
-        one_d[i].push_back(time_pattern(s, opt, Pattern::OneD));
-        start[i].push_back(time_pattern(s, opt, Pattern::Start));
-      });
-    }
+                 [&](auto& s) { rows.push_back({std::string(sampler_type_name(type)), runner(s)}); });
+    if (type == SamplerType::HaltonOwen && opt.include_pbrt_owen)
+      rows.push_back({"halton-owen-pbrt", runner(HaltonOwenPbrtSampler(SamplerSetup{type, opt.seed, 500, 500}))});
   }
-  for (size_t i = 0; i < types.size(); ++i) {
-    out[i].ns_per_dim_path = median(out[i].path_runs);
-    out[i].ns_per_dim_1d = median(one_d[i]);
-    out[i].ns_per_start = median(start[i]);
+  std::vector<std::array<std::vector<double>, 3>> runs(rows.size());
+  for (size_t i = 0; i < rows.size(); ++i) {  // untimed: builds lazy tables, warms caches
+    std::array<std::vector<double>, 3> scratch;
+    rows[i].run(scratch.data());
+  }
+  for (int r = 0; r < opt.rounds; ++r)
+    for (size_t i = 0; i < rows.size(); ++i) rows[i].run(runs[i].data());
+  std::vector<SamplerTiming> out(rows.size());
+  for (size_t i = 0; i < rows.size(); ++i) {
+    out[i].name = rows[i].name;
+    out[i].path_runs = runs[i][0];
+    out[i].ns_per_dim_path = median(runs[i][0]);
+    out[i].ns_per_dim_1d = median(runs[i][1]);
+    out[i].ns_per_start = median(runs[i][2]);
   }
   return out;
 }

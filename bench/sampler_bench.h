@@ -19,17 +19,21 @@ struct SamplerTimingOptions {
   int samples_per_pixel = 16;  ///< sample indices 0..spp-1 of every pixel
   int tile = 64;               ///< pixels: a tile x tile block of a 500 x 500 film
   uint64_t seed = 0;
+  /// Also time pbrt-v4's exact Owen loop (HaltonOwenPbrtSampler, not a
+  /// config choice), listed as "halton-owen-pbrt", for comparison.
+  bool include_pbrt_owen = true;
 };
 
 struct SamplerTiming {
-  SamplerType type{};
+  std::string name;  ///< sampler_type_name(), or "halton-owen-pbrt"
   double ns_per_dim_path = 0;  ///< integrator pattern: pixel2d, then (2D, 1D, 2D) per bounce
   double ns_per_dim_1d = 0;    ///< get1d() only
   double ns_per_start = 0;     ///< start_pixel_sample() + get_pixel2d()
   std::vector<double> path_runs;  ///< every round's ns/dim (path pattern), for the spread
 };
 
-/// Times every sampler type in `types` (in one process, interleaved).
+/// Times every sampler type in `types` (in one process, interleaved), plus
+/// the pbrt-exact Owen reference if opt.include_pbrt_owen.
 [[nodiscard]] std::vector<SamplerTiming> time_samplers(const std::vector<SamplerType>& types,
                                                        const SamplerTimingOptions& opt);
 

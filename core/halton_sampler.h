@@ -19,7 +19,10 @@
 
 namespace tessera {
 
-enum class HaltonRandomization { None, PermuteDigits, Owen };
+/// Owen is the fast nested scramble (owen_fast_radical_inverse: same
+/// distribution, not bit-identical to pbrt); OwenPbrt is pbrt-v4's exact
+/// loop, kept as the reference (not a config choice).
+enum class HaltonRandomization { None, PermuteDigits, Owen, OwenPbrt };
 
 /// Number of base-`base` digits a float resolves, pbrt's DigitPermutation
 /// loop condition `1 - (base - 1) * invBaseM < 1`.
@@ -121,7 +124,8 @@ class HaltonSampler {
   explicit HaltonSampler(const SamplerSetup& setup)
       : mapping_(setup.width, setup.height), seed_(setup.seed), seed_mix_(mix_bits(setup.seed)) {
     if constexpr (R == HaltonRandomization::PermuteDigits) permutations_ = DigitPermutationTable::shared(setup.seed);
-    if constexpr (R == HaltonRandomization::Owen) owen_prefixes_ = OwenPrefixTable::shared(seed_mix_);
+    if constexpr (R == HaltonRandomization::Owen) owen_fast_ = OwenFastTable::shared(seed_mix_);
+    if constexpr (R == HaltonRandomization::OwenPbrt) owen_prefixes_ = OwenPrefixTable::shared(seed_mix_);
   }
 
   /// Halton index = offset(pixel) + sample_index * stride, in 64 bits: with
@@ -166,6 +170,8 @@ class HaltonSampler {
       return radical_inverse(dim, halton_index_);
     } else if constexpr (R == HaltonRandomization::PermuteDigits) {
       return scrambled_radical_inverse(dim, halton_index_, *permutations_);
+    } else if constexpr (R == HaltonRandomization::Owen) {
+      return owen_fast_radical_inverse(dim, halton_index_, owen_fast_->dim(dim));
     } else {
       const uint32_t h = owen_dimension_hash(dim, seed_mix_);
       if (const OwenPrefixTable::Prefix* prefix = owen_prefixes_->prefix(dim))
@@ -178,7 +184,8 @@ class HaltonSampler {
   HaltonPixelMapping mapping_;
   uint64_t seed_ = 0, seed_mix_ = 0;
   std::shared_ptr<const DigitPermutationTable> permutations_;  // PermuteDigits only
-  std::shared_ptr<const OwenPrefixTable> owen_prefixes_;       // Owen only
+  std::shared_ptr<const OwenFastTable> owen_fast_;            // Owen only
+  std::shared_ptr<const OwenPrefixTable> owen_prefixes_;       // OwenPbrt only
   glm::ivec2 pixel_{0, 0};
   uint64_t sample_index_ = 0;
   uint64_t halton_index_ = 0;
@@ -188,5 +195,6 @@ class HaltonSampler {
 using HaltonNoneSampler = HaltonSampler<HaltonRandomization::None>;
 using HaltonPermuteSampler = HaltonSampler<HaltonRandomization::PermuteDigits>;
 using HaltonOwenSampler = HaltonSampler<HaltonRandomization::Owen>;
+using HaltonOwenPbrtSampler = HaltonSampler<HaltonRandomization::OwenPbrt>;
 
 }  // namespace tessera

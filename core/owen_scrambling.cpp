@@ -3,11 +3,17 @@
 #include "table_cache.h"
 
 #include <cstddef>
+#include <stdexcept>
+#include <vector>
 
 namespace tessera {
 
 std::shared_ptr<const OwenPrefixTable> OwenPrefixTable::shared(uint64_t seed_mix) {
   return cached_table<OwenPrefixTable>(seed_mix);
+}
+
+std::shared_ptr<const OwenFastTable> OwenFastTable::shared(uint64_t seed_mix) {
+  return cached_table<OwenFastTable>(seed_mix);
 }
 
 // --- OwenPrefixTable --------------------------------------------------------
@@ -72,6 +78,68 @@ OwenPrefixTable::OwenPrefixTable(uint64_t seed_mix) {
                      owen_dimension_hash(dim, seed_mix));
     prefix.reversed = table;
   }
+}
+
+
+// --- OwenFastTable ----------------------------------------------------------
+
+namespace {
+
+/// Fills table[w] for all w < base^digits: the output digits (most
+/// significant first) of a nested uniform scramble of w's digits, w's least
+/// significant digit being the most significant input digit. One random
+/// permutation per tree node, keyed by the node's input prefix.
+void fill_nested_scramble(uint16_t* table, uint32_t base, int level, int digits, uint32_t w_low, uint32_t place,
+                          uint32_t out_prefix, uint64_t seed) {
+  if (level == digits) {
+    table[w_low] = static_cast<uint16_t>(out_prefix);
+    return;
+  }
+  const auto node_seed = static_cast<uint32_t>(mix_bits(seed ^ ((uint64_t{w_low} << 8) | uint64_t(level))));
+  for (uint32_t d = 0; d < base; ++d)
+    fill_nested_scramble(table, base, level + 1, digits, w_low + d * place, place * base,
+                         out_prefix * base + permutation_element(d, base, node_seed), seed);
+}
+
+}  // namespace
+
+OwenFastTable::OwenFastTable(uint64_t seed_mix) : seed_mix_(seed_mix) {}
+
+const OwenFastTable::Dim* OwenFastTable::build(int dim) const {
+  std::lock_guard lock(mutex_);
+  if (const Dim* d = dims_[dim].load(std::memory_order_relaxed)) return d;  // lost the race
+
+  const auto base = static_cast<uint32_t>(kPrimes[dim]);
+  const OwenBaseInfo& info = kOwenBaseInfo[dim];
+  auto out = std::make_unique<Dim>();
+  out->n_groups = info.n_groups;
+  if (out->n_groups < 1 || out->n_groups > kMaxGroups) throw std::logic_error("OwenFastTable: digit groups");
+  std::array<uint32_t, kMaxGroups> sizes{};
+  std::array<int, kMaxGroups> digits{};
+  for (int g = 0; g < out->n_groups; ++g) {  // balanced: smaller tables than filling greedily
+    digits[g] = info.float_digits / out->n_groups + (g < info.float_digits % out->n_groups ? 1 : 0);
+    sizes[g] = 1;
+    for (int i = 0; i < digits[g]; ++i) sizes[g] *= base;
+  }
+  uint32_t place = 1;
+  for (int g = 0; g < out->n_groups; ++g) {
+    Group& grp = out->groups[g];
+    grp.size = FastDivisor(sizes[g]);
+    grp.cell_place = place;
+    place *= sizes[g];
+    // Independent streams per (seed, dim, group): the scramble tree, the shift hash.
+    const uint64_t key = seed_mix_ ^ mix_bits((uint64_t(dim) << 8) | uint64_t(g) | (uint64_t{1} << 40));
+    grp.alpha = mix_bits(key ^ 0xa0761d6478bd642fULL);
+    grp.beta = mix_bits(key ^ 0xe7037ed1a0b428dbULL);
+    auto table = std::make_unique<uint16_t[]>(sizes[g]);
+    fill_nested_scramble(table.get(), base, 0, digits[g], 0, 1, 0, mix_bits(key));
+    grp.table = table.get();
+    table_storage_.push_back(std::move(table));
+  }
+  const Dim* d = out.get();
+  dim_storage_.push_back(std::move(out));
+  dims_[dim].store(d, std::memory_order_release);
+  return d;
 }
 
 }  // namespace tessera

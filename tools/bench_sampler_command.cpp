@@ -102,7 +102,7 @@ int run_bench_sampler(int argc, char** argv) {
     nlohmann::json j;
     j["options"] = {{"rounds", opt.rounds}, {"dims", opt.dims}, {"spp", opt.samples_per_pixel}, {"seed", opt.seed}};
     for (const auto& t : timings)
-      j["samplers"].push_back({{"sampler", sampler_type_name(t.type)},
+      j["samplers"].push_back({{"sampler", t.name},
                                {"ns_per_dim_path", t.ns_per_dim_path},
                                {"ns_per_dim_1d", t.ns_per_dim_1d},
                                {"ns_per_start", t.ns_per_start},
@@ -122,7 +122,7 @@ int run_bench_sampler(int argc, char** argv) {
               opt.dims);
   std::printf("%-16s %14s %12s %12s\n", "sampler", "ns/dim (path)", "ns/dim (1D)", "ns/start");
   for (const auto& t : timings)
-    std::printf("%-16s %14.2f %12.2f %12.2f\n", std::string(sampler_type_name(t.type)).c_str(), t.ns_per_dim_path,
+    std::printf("%-16s %14.2f %12.2f %12.2f\n", t.name.c_str(), t.ns_per_dim_path,
                 t.ns_per_dim_1d, t.ns_per_start);
   if (!renders.empty()) {
     std::printf("\nrender %s, %d thread(s), %dx%d, spp %dx%d, depth %d; median of %d interleaved rounds\n",
