@@ -23,6 +23,14 @@ double thread_cpu_ns() {
   return double(ts.tv_sec) * 1e9 + double(ts.tv_nsec);
 }
 
+/// CPU time of the whole process: a 1-thread render runs on one TBB worker
+/// (or the caller), so this is that thread's time plus a little bookkeeping.
+double process_cpu_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) * 1e9 + double(ts.tv_nsec);
+}
+
 double median(std::vector<double> v) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
@@ -120,47 +128,53 @@ std::vector<RenderTiming> time_renders(const std::string& scene_path, const Rend
   lo.scene_index = base.scene_index;
   const Scene scene = load_gltf_file(scene_path, lo);
   ArenaPool pool;
-  std::vector<RenderTiming> out(types.size());
-  std::vector<std::vector<double>> ratios(types.size());
-  for (size_t i = 0; i < types.size(); ++i) out[i].type = types[i];
-  // Rounds run [independent, the others...] and one closing independent
-  // render. Each sampler's ratio in round r is taken against the independent
-  // time interpolated between round r's and round r+1's at that render's
-  // position, so a load that drifts during a round biases no sampler.
   RenderConfig cfg = base;
+  struct Times {
+    double wall = 0, cpu = 0;
+  };
   const auto render = [&](SamplerType type) {
     cfg.sampler = type;
-    return render_scene(pool, scene, cfg).stats.render_seconds;
+    const double cpu0 = process_cpu_ns();
+    const double wall = render_scene(pool, scene, cfg).stats.render_seconds;
+    return Times{wall, (process_cpu_ns() - cpu0) * 1e-9};
   };
-  std::vector<double> reference{render(SamplerType::Independent)};
-  std::vector<std::vector<double>> round_seconds;
+  // Rounds run [the others...] between independent renders. Each sampler's
+  // ratio in round r is taken against the independent time interpolated
+  // between the renders before and after the round at that render's
+  // position, so a load that drifts during a round biases no sampler.
+  std::vector<Times> reference{render(SamplerType::Independent)};
+  std::vector<std::vector<Times>> round_times;
   for (int r = 0; r < rounds; ++r) {
-    std::vector<double> seconds;
-    for (SamplerType type : types) seconds.push_back(type == SamplerType::Independent ? 0.0 : render(type));
-    round_seconds.push_back(std::move(seconds));
+    std::vector<Times> times;
+    for (SamplerType type : types) times.push_back(type == SamplerType::Independent ? Times{} : render(type));
+    round_times.push_back(std::move(times));
     reference.push_back(render(SamplerType::Independent));
   }
+  const int n_others = int(std::count_if(types.begin(), types.end(), [](SamplerType t) { return t != SamplerType::Independent; }));
+  std::vector<RenderTiming> out(types.size());
+  std::vector<std::vector<double>> wall_ratios(types.size()), cpu_ratios(types.size());
+  for (size_t i = 0; i < types.size(); ++i) out[i].type = types[i];
   for (int r = 0; r < rounds; ++r) {
     int position = 0;
-    const int n_others = int(std::count_if(types.begin(), types.end(), [](SamplerType t) { return t != SamplerType::Independent; }));
     for (size_t i = 0; i < types.size(); ++i) {
-      double seconds, ref;
-      if (types[i] == SamplerType::Independent) {
-        seconds = reference[size_t(r)];
-        ref = seconds;
-      } else {
-        ++position;
-        const double w = double(position) / double(n_others + 1);
-        ref = (1.0 - w) * reference[size_t(r)] + w * reference[size_t(r) + 1];
-        seconds = round_seconds[size_t(r)][i];
+      Times t = reference[size_t(r)], ref = t;
+      if (types[i] != SamplerType::Independent) {
+        const double w = double(++position) / double(n_others + 1);
+        ref.wall = (1.0 - w) * reference[size_t(r)].wall + w * reference[size_t(r) + 1].wall;
+        ref.cpu = (1.0 - w) * reference[size_t(r)].cpu + w * reference[size_t(r) + 1].cpu;
+        t = round_times[size_t(r)][i];
       }
-      out[i].seconds.push_back(seconds);
-      ratios[i].push_back(seconds / ref);
+      out[i].seconds.push_back(t.wall);
+      out[i].cpu_seconds.push_back(t.cpu);
+      wall_ratios[i].push_back(t.wall / ref.wall);
+      cpu_ratios[i].push_back(t.cpu / ref.cpu);
     }
   }
   for (size_t i = 0; i < types.size(); ++i) {
     out[i].median_seconds = median(out[i].seconds);
-    out[i].ratio_vs_independent = median(ratios[i]);
+    out[i].median_cpu_seconds = median(out[i].cpu_seconds);
+    out[i].ratio_vs_independent = median(wall_ratios[i]);
+    out[i].cpu_ratio_vs_independent = median(cpu_ratios[i]);
   }
   return out;
 }

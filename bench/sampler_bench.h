@@ -39,14 +39,18 @@ struct SamplerTiming {
 
 struct RenderTiming {
   SamplerType type{};
-  double median_seconds = 0;
-  double ratio_vs_independent = 0;  ///< median of the per-round ratios
-  std::vector<double> seconds;      ///< render_seconds of every round
+  double median_seconds = 0;            ///< render_seconds (wall clock of the tile loop)
+  double median_cpu_seconds = 0;        ///< process CPU time of the render (includes the accel build)
+  double ratio_vs_independent = 0;      ///< median of the per-round wall-clock ratios
+  double cpu_ratio_vs_independent = 0;  ///< median of the per-round CPU-time ratios
+  std::vector<double> seconds;          ///< render_seconds of every round
+  std::vector<double> cpu_seconds;      ///< CPU seconds of every round
 };
 
-/// Renders `scene_path` with `base` once per sampler per round, interleaved,
-/// and returns render_seconds (the tile loop only) per sampler. Each round's
-/// ratio is taken against the independent render of the same round.
+/// Renders `scene_path` with `base` once per sampler per round, interleaved
+/// with independent renders, and returns wall and CPU seconds per sampler
+/// with their ratios to independent (medians over rounds). On a machine
+/// that other work loads, CPU time is the steadier of the two.
 [[nodiscard]] std::vector<RenderTiming> time_renders(const std::string& scene_path, const RenderConfig& base,
                                                      const std::vector<SamplerType>& types, int rounds);
 

@@ -26,11 +26,6 @@ uint64_t multiplicative_inverse(int64_t a, int64_t n) {
   return static_cast<uint64_t>(x < 0 ? x + n : x);
 }
 
-int positive_mod(int a, int n) {
-  const int m = a % n;
-  return m < 0 ? m + n : m;
-}
-
 }  // namespace
 
 std::shared_ptr<const DigitPermutationTable> DigitPermutationTable::shared(uint64_t seed) {
@@ -94,23 +89,19 @@ HaltonPixelMapping::HaltonPixelMapping(int width, int height) {
     base_exponents_[i] = exponent;
   }
   stride_ = static_cast<uint64_t>(base_scales_.x) * static_cast<uint64_t>(base_scales_.y);
-  // 2^j and 3^k are coprime, so each is invertible modulo the other.
-  mult_inverse_[0] = multiplicative_inverse(base_scales_.y, base_scales_.x);
-  mult_inverse_[1] = multiplicative_inverse(base_scales_.x, base_scales_.y);
-}
-
-uint64_t HaltonPixelMapping::pixel_offset(glm::ivec2 pixel) const {
-  if (stride_ <= 1) return 0;
+  y_scale_divisor_ = FastDivisor(static_cast<uint32_t>(base_scales_.y));
   // Halton index h lands in tile pixel x iff its low j base-2 digits, reversed,
   // spell x (h = rev2(x) mod 2^j), and likewise h = rev3(y) mod 3^k; the CRT
-  // combines both congruences into one h mod 2^j*3^k.
-  const int px = positive_mod(pixel.x, kMaxResolution);
-  const int py = positive_mod(pixel.y, kMaxResolution);
-  const uint64_t dim_offset_x = inverse_radical_inverse(static_cast<uint64_t>(px), 2, base_exponents_.x);
-  const uint64_t dim_offset_y = inverse_radical_inverse(static_cast<uint64_t>(py), 3, base_exponents_.y);
-  uint64_t index = dim_offset_x * (stride_ / static_cast<uint64_t>(base_scales_.x)) * mult_inverse_[0];
-  index += dim_offset_y * (stride_ / static_cast<uint64_t>(base_scales_.y)) * mult_inverse_[1];
-  return index % stride_;
+  // combines both congruences into one h mod 2^j*3^k, a sum of one term per
+  // coordinate. 2^j and 3^k are coprime, so each is invertible modulo the other.
+  const uint64_t mult_inverse_x = multiplicative_inverse(base_scales_.y, base_scales_.x);
+  const uint64_t mult_inverse_y = multiplicative_inverse(base_scales_.x, base_scales_.y);
+  for (int p = 0; p < kMaxResolution; ++p) {
+    const uint64_t dim_offset_x = inverse_radical_inverse(static_cast<uint64_t>(p), 2, base_exponents_.x);
+    const uint64_t dim_offset_y = inverse_radical_inverse(static_cast<uint64_t>(p), 3, base_exponents_.y);
+    x_terms_[p] = static_cast<uint32_t>(dim_offset_x * (stride_ / static_cast<uint64_t>(base_scales_.x)) * mult_inverse_x % stride_);
+    y_terms_[p] = static_cast<uint32_t>(dim_offset_y * (stride_ / static_cast<uint64_t>(base_scales_.y)) * mult_inverse_y % stride_);
+  }
 }
 
 }  // namespace tessera

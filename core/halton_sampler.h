@@ -104,16 +104,28 @@ class HaltonPixelMapping {
 
   HaltonPixelMapping(int width, int height);
 
-  /// Index of the first sample of `pixel` in the global Halton sequence (< stride()).
-  [[nodiscard]] uint64_t pixel_offset(glm::ivec2 pixel) const;
+  /// Index of the first sample of `pixel` in the global Halton sequence (<
+  /// stride()): two table lookups (x_terms_, y_terms_ hold each coordinate's
+  /// CRT term mod stride, for the tile's 128 coordinates; & 127 is the
+  /// tile's wrap-around, also for negative coordinates).
+  [[nodiscard]] uint64_t pixel_offset(glm::ivec2 pixel) const {
+    uint32_t sum = x_terms_[static_cast<uint32_t>(pixel.x) & (kMaxResolution - 1)] +
+                   y_terms_[static_cast<uint32_t>(pixel.y) & (kMaxResolution - 1)];
+    if (sum >= stride_) sum -= static_cast<uint32_t>(stride_);
+    return sum;
+  }
   [[nodiscard]] uint64_t stride() const { return stride_; }
   [[nodiscard]] glm::ivec2 base_scales() const { return base_scales_; }
   [[nodiscard]] glm::ivec2 base_exponents() const { return base_exponents_; }
+  /// Divides by base_scales().y (3^k) without a divide instruction (when > 1).
+  [[nodiscard]] const FastDivisor& y_scale_divisor() const { return y_scale_divisor_; }
 
  private:
+  static_assert((kMaxResolution & (kMaxResolution - 1)) == 0, "pixel_offset wraps with a mask");
   glm::ivec2 base_scales_{1, 1}, base_exponents_{0, 0};
-  uint64_t mult_inverse_[2] = {0, 0};
-  uint64_t stride_ = 1;
+  uint64_t stride_ = 1;  // <= 128 * 243
+  FastDivisor y_scale_divisor_;
+  std::array<uint32_t, kMaxResolution> x_terms_{}, y_terms_{};
 };
 
 template <HaltonRandomization R>
@@ -149,15 +161,17 @@ class HaltonSampler {
   /// digits stripped (pbrt-v4 GetPixel2D). As in pbrt it is never randomized:
   /// the pixel itself is encoded in these digits. Does not consume dimensions.
   [[nodiscard]] glm::vec2 get_pixel2d() const {
-    return {radical_inverse_base2(halton_index_ >> mapping_.base_exponents().x),
-            radical_inverse(1, halton_index_ / static_cast<uint64_t>(mapping_.base_scales().y))};
+    uint64_t y_digits = halton_index_;  // a 1-pixel-high film has no tile digits (and FastDivisor needs d >= 2)
+    uint32_t unused;
+    if (mapping_.base_scales().y > 1) mapping_.y_scale_divisor().div_mod(halton_index_, y_digits, unused);
+    return {radical_inverse_base2(halton_index_ >> mapping_.base_exponents().x), radical_inverse_base3(y_digits)};
   }
 
   [[nodiscard]] uint64_t halton_index() const { return halton_index_; }
   [[nodiscard]] const HaltonPixelMapping& mapping() const { return mapping_; }
 
   /// Value of dimension `dim` (>= 2) for the current pixel sample.
-  [[nodiscard]] float sample_dimension(int dim) const {
+  [[nodiscard, gnu::always_inline]] float sample_dimension(int dim) const {
     if (dim >= kPrimeTableSize) [[unlikely]] {
       // No prime base left. pbrt wraps back to dimension 2, which silently
       // repeats earlier dimensions (correlating them); instead return a

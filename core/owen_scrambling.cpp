@@ -105,41 +105,29 @@ void fill_nested_scramble(uint16_t* table, uint32_t base, int level, int digits,
 
 OwenFastTable::OwenFastTable(uint64_t seed_mix) : seed_mix_(seed_mix) {}
 
-const OwenFastTable::Dim* OwenFastTable::build(int dim) const {
+void OwenFastTable::build(int dim) const {
   std::lock_guard lock(mutex_);
-  if (const Dim* d = dims_[dim].load(std::memory_order_relaxed)) return d;  // lost the race
+  if (ready_[dim].load(std::memory_order_relaxed)) return;  // lost the race
 
   const auto base = static_cast<uint32_t>(kPrimes[dim]);
   const OwenBaseInfo& info = kOwenBaseInfo[dim];
-  auto out = std::make_unique<Dim>();
-  out->n_groups = info.n_groups;
-  if (out->n_groups < 1 || out->n_groups > kMaxGroups) throw std::logic_error("OwenFastTable: digit groups");
-  std::array<uint32_t, kMaxGroups> sizes{};
-  std::array<int, kMaxGroups> digits{};
-  for (int g = 0; g < out->n_groups; ++g) {  // balanced: smaller tables than filling greedily
-    digits[g] = info.float_digits / out->n_groups + (g < info.float_digits % out->n_groups ? 1 : 0);
-    sizes[g] = 1;
-    for (int i = 0; i < digits[g]; ++i) sizes[g] *= base;
-  }
-  uint32_t place = 1;
-  for (int g = 0; g < out->n_groups; ++g) {
-    Group& grp = out->groups[g];
-    grp.size = FastDivisor(sizes[g]);
-    grp.cell_place = place;
-    place *= sizes[g];
-    // Independent streams per (seed, dim, group): the scramble tree, the shift hash.
-    const uint64_t key = seed_mix_ ^ mix_bits((uint64_t(dim) << 8) | uint64_t(g) | (uint64_t{1} << 40));
-    grp.alpha = mix_bits(key ^ 0xa0761d6478bd642fULL);
-    grp.beta = mix_bits(key ^ 0xe7037ed1a0b428dbULL);
-    auto table = std::make_unique<uint16_t[]>(sizes[g]);
-    fill_nested_scramble(table.get(), base, 0, digits[g], 0, 1, 0, mix_bits(key));
-    grp.table = table.get();
+  Dim& out = dims_[dim];
+  // Independent streams per (seed, dim): two scramble trees, the shift and tail hashes.
+  const uint64_t key = seed_mix_ ^ mix_bits((uint64_t(dim) << 8) | (uint64_t{1} << 40));
+  out.alpha = mix_bits(key ^ 0xa0761d6478bd642fULL);
+  out.beta = mix_bits(key ^ 0xe7037ed1a0b428dbULL);
+  out.tail_seed = info.exact_digits < info.float_digits ? (mix_bits(key ^ 0x8ebc6af09c88c6e3ULL) | 1) : 0;
+  for (int g = 0; g < 2 && info.group_digits[g] > 0; ++g) {
+    uint32_t size = 1;
+    for (int i = 0; i < info.group_digits[g]; ++i) size *= base;
+    out.size[g] = size;
+    out.magic[g] = FastDivisor(size).magic;
+    auto table = std::make_unique<uint16_t[]>(size);
+    fill_nested_scramble(table.get(), base, 0, info.group_digits[g], 0, 1, 0, mix_bits(key ^ (0x589965cc75374cc3ULL + g)));
+    out.sigma[g] = table.get();
     table_storage_.push_back(std::move(table));
   }
-  const Dim* d = out.get();
-  dim_storage_.push_back(std::move(out));
-  dims_[dim].store(d, std::memory_order_release);
-  return d;
+  ready_[dim].store(true, std::memory_order_release);
 }
 
 }  // namespace tessera

@@ -116,40 +116,49 @@ class OwenPrefixTable {
 // ---------------------------------------------------------------------------
 //
 // pbrt's loop takes ~25 serial (hash -> cycle-walking permutation) steps per
-// value in base 2 and ~11 in base 5. A float resolves only the first
-// kOwenBaseInfo[b].float_digits digits of the radical inverse, so the value
-// depends only on those digits of the index (pbrt's loop ignores the rest
-// too). owen_fast_radical_inverse() gets all of them from 2 to 4
-// independent table lookups, by cutting the digits into groups of at most
-// 2^kOwenGroupBits values. Each group g of a dimension has one table: a
-// nested uniform scramble sigma_g of the group's digits (a tree of random
-// digit permutations, like pbrt's), shared by all cells. Group g looks up
-// w_g = (its digits + r_g(cell)) mod base^digits, where the cell is the
-// index's digits before the group (none for group 0) and r_g a
-// pairwise-independent hash of it (multiply-add-shift, Dietzfelbinger
-// 1996): two different cells get independent uniform shifts.
-// Adding r (carries run towards deeper digits) and applying a nested
-// scramble both map each elementary interval onto one of the same size, so
-// every digit a float resolves is stratified exactly as by Owen scrambling,
-// for indices of any length. And the two-point law is Owen's: two points in
-// different cells get independent uniform shifts, hence independent uniform
-// deeper digits; two points in the same cell share the shift and sigma_g
-// splits them as a nested uniform scramble does. Mean and variance of a
-// scrambled estimator depend on nothing else (they are sums over pairs of
-// points; Owen 1997), so both are Owen's. What differs is the joint law of
-// three or more points once cells hold several points (cells share
-// sigma_g), and the bits: the values are not pbrt-v4's. The `OwenPbrt`
-// randomization keeps pbrt's exact loop as the reference.
+// value in base 2 and ~11 in base 5, most of them for digits the index does
+// not have. owen_fast_radical_inverse() replaces it by two independent table
+// lookups and at most one hash:
+//  - The first digits are cut into (at most) two groups of at most
+//    2^kOwenGroupBits[g] values. Each group g of a dimension has one table: a
+//    nested uniform scramble sigma_g of the group's digits (a tree of random
+//    digit permutations, like pbrt's). Group 0 looks up its digits; group 1
+//    looks up (its digits + r(cell)) mod base^digits, where the cell is
+//    group 0's digits and r a pairwise-independent hash of it
+//    (multiply-add-shift, Dietzfelbinger 1996). Adding r (carries run
+//    towards deeper digits) and applying a nested scramble both map each
+//    elementary interval onto one of the same size, so these digits are
+//    stratified exactly as by Owen scrambling, for indices of any length.
+//  - If a float resolves more digits than the groups hold (kOwenBaseInfo
+//    says how many: float_digits), the rest is a uniform random fraction of
+//    the smallest cell, hashed from the whole index. In a nested uniform
+//    scramble that is what the digits below a cell are for a point alone in
+//    its cell, and a pixel's samples only share such a cell beyond
+//    base^exact_digits samples (>= 4489 for every base, >= 50653 for the
+//    bases of dimensions 2..17; see OwenBaseInfo).
+// The two-point law is then Owen's (up to that sample count): two points in
+// different group-0 cells get independent uniform shifts, hence independent
+// uniform deeper digits; two in the same cell share the shift and sigma_1
+// splits them as a nested uniform scramble does; tails are independent.
+// Mean and variance of a scrambled estimator depend on nothing else (they
+// are sums over pairs of points; Owen 1997), so both are Owen's. What
+// differs is the joint law of three or more points once cells hold several
+// points (cells share sigma_1), and the bits: the values are not pbrt-v4's.
+// The `OwenPbrt` randomization keeps pbrt's exact loop as the reference.
 
-/// Largest group table (entries). The shifts are computed, not loaded, so a
-/// value's lookups do not wait on each other; larger groups mean fewer of
-/// them, smaller ones less cache.
-inline constexpr int kOwenGroupBits = 13;
+/// Largest group tables, in entries: group 0 may hold up to 2^12 (8 KB),
+/// group 1 up to 2^10 (2 KB). The tables of the ~50 dimensions a path of
+/// the seed setup uses then take ~80 KB, which keeps them in L1/L2 beside
+/// the BVH (2^13 for both measured ~4% slower renders), while each base
+/// keeps at least 2 exact digits and base^exact_digits >= 4489.
+inline constexpr int kOwenGroupBits[2] = {12, 10};
 
 struct OwenBaseInfo {
   int float_digits = 0;          ///< pbrt's loop length: digits until base^-k underflows a float's precision
   float inv_base_digits = 1.0f;  ///< base^-float_digits, computed as pbrt's loop does
-  int n_groups = 0;              ///< digit groups of at most 2^kOwenGroupBits values, as few as possible
+  int group_digits[2] = {0, 0};  ///< digits of the two groups (the second may be 0)
+  int exact_digits = 0;          ///< group_digits[0] + group_digits[1] <= float_digits
+  double inv_base_exact = 1.0;   ///< base^-exact_digits
 };
 
 inline constexpr std::array<OwenBaseInfo, kPrimeTableSize> kOwenBaseInfo = [] {
@@ -162,10 +171,17 @@ inline constexpr std::array<OwenBaseInfo, kPrimeTableSize> kOwenBaseInfo = [] {
       ++b.float_digits;
       b.inv_base_digits *= inv_base;
     }
-    int group_digits = 1;
-    for (uint64_t size = uint64_t(base) * uint64_t(base); size <= (uint64_t{1} << kOwenGroupBits); size *= uint64_t(base))
-      ++group_digits;
-    b.n_groups = (b.float_digits + group_digits - 1) / group_digits;
+    int left = b.float_digits;
+    for (int g = 0; g < 2 && left > 0; ++g) {
+      int digits = 1;  // a group holds at least one digit, whatever the base
+      for (uint64_t size = uint64_t(base) * uint64_t(base); size <= (uint64_t{1} << kOwenGroupBits[g]) && digits < left;
+           size *= uint64_t(base))
+        ++digits;
+      b.group_digits[g] = digits;
+      left -= digits;
+    }
+    b.exact_digits = b.group_digits[0] + b.group_digits[1];
+    for (int d = 0; d < b.exact_digits; ++d) b.inv_base_exact /= base;
   }
   return info;
 }();
@@ -175,18 +191,23 @@ inline constexpr std::array<OwenBaseInfo, kPrimeTableSize> kOwenBaseInfo = [] {
 /// who builds it never matters) and shared by every sampler of the seed.
 class OwenFastTable {
  public:
-  static constexpr int kMaxGroups = 4;
+  /// One cache line per dimension, stored contiguously.
+  struct alignas(64) Dim {
+    uint64_t magic[2] = {0, 0};                     ///< FastDivisor magics of size[0], size[1]
+    const uint16_t* sigma[2] = {nullptr, nullptr};  ///< base^group_digits entries, output digits most significant first;
+                                                    ///< sigma[1] is null without a second group
+    uint64_t alpha = 0, beta = 0;                   ///< the shift hash of group 1
+    uint64_t tail_seed = 0;                         ///< the tail hash; 0 when exact_digits == float_digits
+    uint32_t size[2] = {1, 1};                      ///< base^group_digits
 
-  struct Group {
-    const uint16_t* table = nullptr;  ///< sigma_g: size.d entries, output digits most significant first
-    FastDivisor size;                 ///< base^digits
-    uint64_t alpha = 0, beta = 0;     ///< the shift hash r_g (unused in group 0)
-    uint32_t cell_place = 1;          ///< base^(digits of the groups before)
+    [[nodiscard]] FastDivisor divisor(int g) const {
+      FastDivisor d;
+      d.d = size[g];
+      d.magic = magic[g];
+      return d;
+    }
   };
-  struct Dim {
-    std::array<Group, kMaxGroups> groups{};
-    int n_groups = 0;
-  };
+  static_assert(sizeof(Dim) == 64);
 
   explicit OwenFastTable(uint64_t seed_mix);
   /// Cached per seed like OwenPrefixTable::shared().
@@ -196,58 +217,42 @@ class OwenFastTable {
 
   /// Tables of dimension `dim` in [2, kPrimeTableSize).
   [[nodiscard]] const Dim& dim(int dim) const {
-    const Dim* d = dims_[dim].load(std::memory_order_acquire);
-    if (d == nullptr) [[unlikely]] d = build(dim);
-    return *d;
+    if (!ready_[dim].load(std::memory_order_acquire)) [[unlikely]] build(dim);
+    return dims_[dim];
   }
 
  private:
-  const Dim* build(int dim) const;
+  void build(int dim) const;
 
   uint64_t seed_mix_;
-  mutable std::array<std::atomic<const Dim*>, kPrimeTableSize> dims_{};
-  mutable std::vector<std::unique_ptr<Dim>> dim_storage_;          // guarded by mutex_
+  mutable std::array<std::atomic<bool>, kPrimeTableSize> ready_{};
+  mutable std::array<Dim, kPrimeTableSize> dims_{};                  // dims_[d] written once, before ready_[d]
   mutable std::vector<std::unique_ptr<uint16_t[]>> table_storage_;  // guarded by mutex_
   mutable std::mutex mutex_;
 };
 
-namespace detail {
-
-/// owen_fast_radical_inverse for a dimension with G groups (unrolled).
-template <int G>
-[[nodiscard]] inline uint64_t owen_fast_digits(uint64_t a, const OwenFastTable::Dim& tables) {
-  const OwenFastTable::Group& g0 = tables.groups[0];
-  uint32_t cell;  // the index's digits consumed so far: < base^(float_digits - 1) < 2^25
-  g0.size.div_mod(a, a, cell);
-  uint64_t reversed = g0.table[cell];
-  for (int g = 1; g < G; ++g) {
-    const OwenFastTable::Group& grp = tables.groups[g];
-    const uint32_t size = grp.size.d;
+/// Owen-scrambled radical inverse of `a` in base kPrimes[base_index], fast
+/// variant (see above); `t` = OwenFastTable::dim(base_index).
+[[nodiscard, gnu::always_inline]] inline float owen_fast_radical_inverse(int base_index, uint64_t a, const OwenFastTable::Dim& t) {
+  uint64_t rest;
+  uint32_t cell;
+  t.divisor(0).div_mod(a, rest, cell);
+  uint64_t reversed = t.sigma[0][cell];
+  if (t.sigma[1] != nullptr) {
+    uint64_t unused;
     uint32_t digits;
-    grp.size.div_mod(a, a, digits);  // the last group drops digits a float cannot resolve
-    // r_g: the top 32 bits of the 2-independent hash, range-reduced (bias < size / 2^32).
-    const auto shift = static_cast<uint32_t>((((grp.alpha * cell + grp.beta) >> 32) * size) >> 32);
+    t.divisor(1).div_mod(rest, unused, digits);
+    const uint32_t size = t.size[1];
+    // r: the top 32 bits of the 2-independent hash, range-reduced (bias < size / 2^32).
+    const auto shift = static_cast<uint32_t>((((t.alpha * cell + t.beta) >> 32) * size) >> 32);
     uint32_t w = digits + shift;
     if (w >= size) w -= size;
-    reversed = reversed * size + grp.table[w];
-    cell += digits * grp.cell_place;
+    reversed = reversed * size + t.sigma[1][w];
   }
-  return reversed;
-}
-
-}  // namespace detail
-
-/// Owen-scrambled radical inverse of `a` in base kPrimes[base_index], fast
-/// variant (see above); `tables` = OwenFastTable::dim(base_index).
-[[nodiscard]] inline float owen_fast_radical_inverse(int base_index, uint64_t a, const OwenFastTable::Dim& tables) {
-  uint64_t reversed;
-  switch (tables.n_groups) {
-    case 1: reversed = detail::owen_fast_digits<1>(a, tables); break;
-    case 2: reversed = detail::owen_fast_digits<2>(a, tables); break;
-    case 3: reversed = detail::owen_fast_digits<3>(a, tables); break;
-    default: reversed = detail::owen_fast_digits<4>(a, tables); break;
-  }
-  return std::min(static_cast<float>(reversed) * kOwenBaseInfo[base_index].inv_base_digits, kOneMinusEpsilon);
+  const OwenBaseInfo& info = kOwenBaseInfo[base_index];
+  if (t.tail_seed == 0) return std::min(static_cast<float>(reversed) * info.inv_base_digits, kOneMinusEpsilon);
+  const double tail = static_cast<double>(mix_bits(a ^ t.tail_seed) >> 11) * 0x1p-53;
+  return std::min(static_cast<float>((static_cast<double>(reversed) + tail) * info.inv_base_exact), kOneMinusEpsilon);
 }
 
 }  // namespace tessera

@@ -92,6 +92,58 @@ inline constexpr std::array<FastDivisor, kPrimeTableSize> kPrimeDivisors = [] {
   return std::min(static_cast<float>(reversed) * inv_base_n, kOneMinusEpsilon);
 }
 
+namespace detail {
+
+/// Base-3 radical inverse tables: digits are taken five at a time (3^5 = 243).
+struct Base3Tables {
+  std::array<uint8_t, 243> reversed5{};  ///< the 5-digit reversal of c
+  std::array<uint8_t, 243> reversed{};   ///< the reversal of c's own digits
+  std::array<uint8_t, 243> n_digits{};   ///< digits of c (0 for c = 0)
+  std::array<float, 48> inv_pow{};       ///< 3^-n, multiplied out in float as pbrt's loop does
+};
+
+inline constexpr Base3Tables kBase3 = [] {
+  Base3Tables t{};
+  for (int c = 0; c < 243; ++c) {
+    int rev5 = 0, rev = 0, n = 0;
+    for (int i = 0, a = c; i < 5; ++i, a /= 3) rev5 = rev5 * 3 + a % 3;
+    for (int a = c; a != 0; a /= 3, ++n) rev = rev * 3 + a % 3;
+    t.reversed5[c] = static_cast<uint8_t>(rev5);
+    t.reversed[c] = static_cast<uint8_t>(rev);
+    t.n_digits[c] = static_cast<uint8_t>(n);
+  }
+  float inv = 1.0f;
+  for (float& p : t.inv_pow) {
+    p = inv;
+    inv *= 1.0f / 3.0f;
+  }
+  return t;
+}();
+
+}  // namespace detail
+
+/// radical_inverse(1, a), bit for bit, five digits per step: the film offset
+/// of every Halton pixel sample needs one.
+[[nodiscard]] inline float radical_inverse_base3(uint64_t a) {
+  if (a >= (uint64_t{1} << 40)) [[unlikely]] return radical_inverse(1, a);  // keeps n within the table
+  static constexpr FastDivisor k243(243);
+  uint64_t reversed = 0;
+  int n = 0;
+  while (a >= 243) {
+    uint64_t q;
+    uint32_t c;
+    k243.div_mod(a, q, c);
+    reversed = reversed * 243 + detail::kBase3.reversed5[c];
+    n += 5;
+    a = q;
+  }
+  const int m = detail::kBase3.n_digits[a];
+  static constexpr uint32_t kPow3[6] = {1, 3, 9, 27, 81, 243};
+  reversed = reversed * kPow3[m] + detail::kBase3.reversed[a];
+  n += m;
+  return std::min(static_cast<float>(reversed) * detail::kBase3.inv_pow[n], kOneMinusEpsilon);
+}
+
 /// Inverse of the radical inverse restricted to n_digits digits: the integer
 /// whose n_digits-digit reversal is `inverse` (pbrt-v4 InverseRadicalInverse).
 [[nodiscard]] constexpr uint64_t inverse_radical_inverse(uint64_t inverse, int base, int n_digits) {

@@ -112,8 +112,11 @@ int run_bench_sampler(int argc, char** argv) {
       for (const auto& r : renders)
         j["render"]["samplers"].push_back({{"sampler", sampler_type_name(r.type)},
                                            {"median_render_seconds", r.median_seconds},
+                                           {"median_cpu_seconds", r.median_cpu_seconds},
                                            {"ratio_vs_independent", r.ratio_vs_independent},
-                                           {"render_seconds", r.seconds}});
+                                           {"cpu_ratio_vs_independent", r.cpu_ratio_vs_independent},
+                                           {"render_seconds", r.seconds},
+                                           {"cpu_seconds", r.cpu_seconds}});
     }
     std::printf("%s\n", j.dump(2).c_str());
     return 0;
@@ -128,10 +131,10 @@ int run_bench_sampler(int argc, char** argv) {
     std::printf("\nrender %s, %d thread(s), %dx%d, spp %dx%d, depth %d; median of %d interleaved rounds\n",
                 render_scene_path.c_str(), cfg.resolved_threads(), cfg.width, cfg.height, cfg.spp[0], cfg.spp[1],
                 cfg.max_depth, render_rounds);
-    std::printf("%-16s %12s %14s\n", "sampler", "render s", "÷ independent");
+    std::printf("%-16s %10s %10s %10s %10s\n", "sampler", "wall s", "wall ÷ ind", "CPU s", "CPU ÷ ind");
     for (const auto& r : renders)
-      std::printf("%-16s %12.3f %14.3f\n", std::string(sampler_type_name(r.type)).c_str(), r.median_seconds,
-                  r.ratio_vs_independent);
+      std::printf("%-16s %10.3f %10.3f %10.3f %10.3f\n", std::string(sampler_type_name(r.type)).c_str(),
+                  r.median_seconds, r.ratio_vs_independent, r.median_cpu_seconds, r.cpu_ratio_vs_independent);
   }
   return 0;
 }
