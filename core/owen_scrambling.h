@@ -231,9 +231,11 @@ class OwenFastTable {
   mutable std::mutex mutex_;
 };
 
-/// Owen-scrambled radical inverse of `a` in base kPrimes[base_index], fast
-/// variant (see above); `t` = OwenFastTable::dim(base_index).
-[[nodiscard, gnu::always_inline]] inline float owen_fast_radical_inverse(int base_index, uint64_t a, const OwenFastTable::Dim& t) {
+/// The first kOwenBaseInfo[base].exact_digits output digits of the fast
+/// scramble of index `a`, as an integer (most significant digit first);
+/// `t` = OwenFastTable::dim(base_index). These digits are exact, so tests
+/// check stratification on them, free of float rounding.
+[[nodiscard, gnu::always_inline]] inline uint64_t owen_fast_exact_digits(uint64_t a, const OwenFastTable::Dim& t) {
   uint64_t rest;
   uint32_t cell;
   t.divisor(0).div_mod(a, rest, cell);
@@ -249,6 +251,14 @@ class OwenFastTable {
     if (w >= size) w -= size;
     reversed = reversed * size + t.sigma[1][w];
   }
+  return reversed;
+}
+
+/// Owen-scrambled radical inverse of `a` in base kPrimes[base_index], fast
+/// variant (see above); `t` = OwenFastTable::dim(base_index).
+[[nodiscard, gnu::always_inline]] inline float owen_fast_radical_inverse(int base_index, uint64_t a,
+                                                                         const OwenFastTable::Dim& t) {
+  const uint64_t reversed = owen_fast_exact_digits(a, t);
   const OwenBaseInfo& info = kOwenBaseInfo[base_index];
   if (t.tail_seed == 0) return std::min(static_cast<float>(reversed) * info.inv_base_digits, kOneMinusEpsilon);
   const double tail = static_cast<double>(mix_bits(a ^ t.tail_seed) >> 11) * 0x1p-53;

@@ -17,6 +17,7 @@
 #include "halton_sampler.h"
 #include "independent_sampler.h"
 #include "sampler_setup.h"
+#include "sobol_owen_sampler.h"
 
 #include <concepts>
 #include <cstdint>
@@ -39,6 +40,7 @@ static_assert(PixelSampler<HaltonNoneSampler>);
 static_assert(PixelSampler<HaltonPermuteSampler>);
 static_assert(PixelSampler<HaltonOwenSampler>);
 static_assert(PixelSampler<IndependentSampler>);
+static_assert(PixelSampler<SobolOwenSampler>);
 
 /// Builds the sampler `setup` names and returns fn(sampler) (sampler is an
 /// lvalue; copy it per thread). fn must return the same type for every
@@ -60,6 +62,10 @@ decltype(auto) with_sampler(const SamplerSetup& setup, Fn&& fn) {
     }
     case SamplerType::Independent: {
       IndependentSampler sampler(setup);
+      return std::forward<Fn>(fn)(sampler);
+    }
+    case SamplerType::SobolOwen: {
+      SobolOwenSampler sampler(setup);
       return std::forward<Fn>(fn)(sampler);
     }
   }

@@ -9,11 +9,12 @@
 
 namespace tessera {
 
-enum class SamplerType { HaltonNone, HaltonPermute, HaltonOwen, Independent };
+enum class SamplerType { HaltonNone, HaltonPermute, HaltonOwen, Independent, SobolOwen };
 
 /// Every sampler type, in the order tables and benchmarks list them.
 inline constexpr SamplerType kAllSamplerTypes[] = {SamplerType::HaltonNone, SamplerType::HaltonPermute,
-                                                   SamplerType::HaltonOwen, SamplerType::Independent};
+                                                   SamplerType::HaltonOwen, SamplerType::SobolOwen,
+                                                   SamplerType::Independent};
 
 /// Everything a sampler needs to be built: all of its output is a pure
 /// function of this plus (pixel, sample index, dimension).
@@ -29,6 +30,7 @@ struct SamplerSetup {
   if (name == "halton-permute") return SamplerType::HaltonPermute;
   if (name == "halton-owen") return SamplerType::HaltonOwen;
   if (name == "independent") return SamplerType::Independent;
+  if (name == "sobol-owen") return SamplerType::SobolOwen;
   return std::nullopt;
 }
 
@@ -38,6 +40,7 @@ struct SamplerSetup {
     case SamplerType::HaltonPermute: return "halton-permute";
     case SamplerType::HaltonOwen: return "halton-owen";
     case SamplerType::Independent: return "independent";
+    case SamplerType::SobolOwen: return "sobol-owen";
   }
   return "unknown";
 }
