@@ -27,8 +27,8 @@ namespace {
 
 constexpr uint64_t k2p32 = uint64_t{1} << 32;
 
-constexpr SamplerType kAllTypes[] = {SamplerType::HaltonNone, SamplerType::HaltonPermute,
-                                     SamplerType::HaltonOwen, SamplerType::Independent};
+constexpr SamplerType kAllTypes[] = {SamplerType::HaltonNone, SamplerType::HaltonPermute, SamplerType::HaltonOwen,
+                                     SamplerType::Independent, SamplerType::SobolOwen};
 constexpr SamplerType kHaltonTypes[] = {SamplerType::HaltonNone, SamplerType::HaltonPermute,
                                         SamplerType::HaltonOwen};
 
@@ -588,7 +588,8 @@ TEST(Samplers, DeepDimensionsArePureAndDoNotRepeatEarlierOnes) {
 }
 
 TEST(Samplers, SeedsChangeRandomizedValues) {
-  for (SamplerType type : {SamplerType::HaltonPermute, SamplerType::HaltonOwen, SamplerType::Independent}) {
+  for (SamplerType type :
+       {SamplerType::HaltonPermute, SamplerType::HaltonOwen, SamplerType::Independent, SamplerType::SobolOwen}) {
     with_sampler(SamplerSetup{type, 1, 256, 256}, [&](auto& a) {
       std::decay_t<decltype(a)> b(SamplerSetup{type, 2, 256, 256});
       std::decay_t<decltype(a)> c(SamplerSetup{type, uint64_t{1} << 40, 256, 256});
@@ -597,7 +598,8 @@ TEST(Samplers, SeedsChangeRandomizedValues) {
         const auto va = draw_dims(a, {7, 8}, i, 24);
         const auto vb = draw_dims(b, {7, 8}, i, 24);
         const auto vc = draw_dims(c, {7, 8}, i, 24);
-        const int first = type == SamplerType::Independent ? 0 : 2;  // Halton dims 0/1 are unrandomized
+        const bool halton = type == SamplerType::HaltonPermute || type == SamplerType::HaltonOwen;
+        const int first = halton ? 2 : 0;  // Halton dims 0/1 are unrandomized
         for (int d = first; d < 24; ++d, ++total) {
           same_ab += va[d] == vb[d];
           same_ac += va[d] == vc[d];
@@ -841,7 +843,10 @@ TEST(SamplerType, ParseAndName) {
   EXPECT_EQ(parse_sampler_type("halton-permute"), SamplerType::HaltonPermute);
   EXPECT_EQ(parse_sampler_type("halton-owen"), SamplerType::HaltonOwen);
   EXPECT_EQ(parse_sampler_type("independent"), SamplerType::Independent);
-  for (const char* bad : {"", "halton", "Halton-Owen", "halton-owen ", " independent", "owen", "sobol", "random"})
+  EXPECT_EQ(parse_sampler_type("sobol-owen"), SamplerType::SobolOwen);
+  EXPECT_EQ(std::size(kAllSamplerTypes), std::size(kAllTypes));
+  for (const char* bad : {"", "halton", "Halton-Owen", "halton-owen ", " independent", "owen", "sobol", "random", "sobol_owen",
+                          "Sobol-Owen"})
     EXPECT_EQ(parse_sampler_type(bad), std::nullopt) << bad;
   static_assert(parse_sampler_type("halton-permute") == SamplerType::HaltonPermute);
 }
@@ -853,6 +858,7 @@ TEST(WithSampler, DispatchesToTheNamedType) {
     if constexpr (std::is_same_v<S, HaltonPermuteSampler>) return "halton-permute";
     if constexpr (std::is_same_v<S, HaltonOwenSampler>) return "halton-owen";
     if constexpr (std::is_same_v<S, IndependentSampler>) return "independent";
+    if constexpr (std::is_same_v<S, SobolOwenSampler>) return "sobol-owen";
     return "?";
   };
   for (SamplerType type : kAllTypes) EXPECT_EQ(with_sampler(SamplerSetup{type, 0, 8, 8}, kind), sampler_type_name(type));
@@ -873,6 +879,8 @@ TEST(WithSampler, TablesAreCachedPerSeed) {
   EXPECT_EQ(DigitPermutationTable::shared(5), DigitPermutationTable::shared(5));
   EXPECT_NE(DigitPermutationTable::shared(5), DigitPermutationTable::shared(6));
   EXPECT_EQ(OwenPrefixTable::shared(mix_bits(5)), OwenPrefixTable::shared(mix_bits(5)));
+  EXPECT_EQ(OwenFastTable::shared(mix_bits(5)), OwenFastTable::shared(mix_bits(5)));
+  EXPECT_NE(OwenFastTable::shared(mix_bits(5)), OwenFastTable::shared(mix_bits(6)));
   EXPECT_EQ(DigitPermutationTable::shared(123)->seed(), 123u);
   // Evicted entries stay valid for their holders, and rebuilt ones agree.
   const auto held = DigitPermutationTable::shared(1000);
