@@ -44,7 +44,9 @@ class SobolOwenSampler {
     sample_key_ = mix_bits(pixel_key + (sample_index >> 32) * 0x9e3779b97f4a7c15ULL);
     reversed_index_ = reverse_bits32(static_cast<uint32_t>(sample_index));
     dimension_ = std::max(2, dimension);  // dims 0/1 belong to get_pixel2d()
-    group_ = -1;
+    // Group 0 holds the film offset, which every pixel sample needs first.
+    next_group_ = -1;
+    enter_group(0);
   }
 
   float get1d() { return sample_dimension(dimension_++); }
@@ -59,24 +61,39 @@ class SobolOwenSampler {
 
   /// Dims 0 and 1: components 0, 1 of group 0. Does not consume dimensions.
   [[nodiscard]] glm::vec2 get_pixel2d() const {
-    SobolOwenSampler s = *this;  // the group cache is the only state it touches
-    const float u = s.sample_dimension(0);
-    const float v = s.sample_dimension(1);
-    return {u, v};
+    if (group_ == 0) return {values_[0], values_[1]};
+    float v[4];
+    compute_group(0, v);
+    return {v[0], v[1]};
   }
 
   /// Value of dimension `dim` for the current pixel sample.
   [[nodiscard]] float sample_dimension(int dim) {
     const int group = dim >> 2;
-    if (group != group_) enter_group(group);
+    if (group != group_) [[unlikely]] enter_group(group);
     return values_[dim & 3];
   }
 
  private:
-  /// Computes all four components of the group's point at once (4-lane
-  /// vector code: one table load per index byte, one hash, one reversal).
+  /// Makes `group` current. Its values were usually computed ahead, when
+  /// the previous group was entered: a path's next group is the next one,
+  /// and computing it then keeps its ~100-cycle dependency chain off the
+  /// integrator's critical path (it runs while the previous group's values
+  /// are used). Costs one unused group per path.
   void enter_group(int group) {
+    if (group == next_group_) {
+      std::memcpy(values_, next_values_, sizeof(values_));
+    } else {
+      compute_group(group, values_);
+    }
     group_ = group;
+    compute_group(group + 1, next_values_);
+    next_group_ = group + 1;
+  }
+
+  /// All four components of the group's point at once (4-lane vector code:
+  /// one table load per index byte, one hash, one reversal).
+  void compute_group(int group, float* out) const {
     // Three independent hashes (not a chain: their latencies overlap).
     const uint64_t g = static_cast<uint64_t>(group) * 0xd1b54a32d192ed03ULL;
     const uint64_t k0 = mix_bits(sample_key_ ^ (g + 0x8bb84b93962eacc9ULL));
@@ -98,7 +115,7 @@ class SobolOwenSampler {
     x = laine_karras_permutation(x, seeds);
     x = reverse_bits32(x);
     const auto f = fraction_to_float(x);
-    std::memcpy(values_, &f, 16);
+    std::memcpy(out, &f, 16);
   }
 
   uint64_t seed_mix_ = 0;
@@ -106,7 +123,9 @@ class SobolOwenSampler {
   uint32_t reversed_index_ = 0;  // reverse_bits32(low 32 index bits)
   int dimension_ = 2;
   int group_ = -1;               // group whose values are cached below
+  int next_group_ = -1;          // group computed ahead
   float values_[4] = {0, 0, 0, 0};
+  float next_values_[4] = {0, 0, 0, 0};
 };
 
 }  // namespace tessera
