@@ -185,7 +185,7 @@ class HaltonSampler {
     } else if constexpr (R == HaltonRandomization::PermuteDigits) {
       return scrambled_radical_inverse(dim, halton_index_, *permutations_);
     } else if constexpr (R == HaltonRandomization::Owen) {
-      return owen_fast_radical_inverse(dim, halton_index_, owen_fast_->dim(dim));
+      return owen_fast_radical_inverse(owen_fast_->dim(dim), halton_index_);
     } else {
       const uint32_t h = owen_dimension_hash(dim, seed_mix_);
       if (const OwenPrefixTable::Prefix* prefix = owen_prefixes_->prefix(dim))

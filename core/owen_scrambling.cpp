@@ -116,11 +116,12 @@ void OwenFastTable::build(int dim) const {
   const uint64_t key = seed_mix_ ^ mix_bits((uint64_t(dim) << 8) | (uint64_t{1} << 40));
   out.alpha = mix_bits(key ^ 0xa0761d6478bd642fULL);
   out.beta = mix_bits(key ^ 0xe7037ed1a0b428dbULL);
-  out.tail_seed = info.exact_digits < info.float_digits ? (mix_bits(key ^ 0x8ebc6af09c88c6e3ULL) | 1) : 0;
+  out.tail = info.exact_digits < info.float_digits ? 1 : 0;
+  out.scale = info.inv_base_exact;
   for (int g = 0; g < 2 && info.group_digits[g] > 0; ++g) {
     uint32_t size = 1;
     for (int i = 0; i < info.group_digits[g]; ++i) size *= base;
-    out.size[g] = size;
+    out.size[g] = static_cast<uint16_t>(size);
     out.magic[g] = FastDivisor(size).magic;
     auto table = std::make_unique<uint16_t[]>(size);
     fill_nested_scramble(table.get(), base, 0, info.group_digits[g], 0, 1, 0, mix_bits(key ^ (0x589965cc75374cc3ULL + g)));

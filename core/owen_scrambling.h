@@ -196,9 +196,10 @@ class OwenFastTable {
     uint64_t magic[2] = {0, 0};                     ///< FastDivisor magics of size[0], size[1]
     const uint16_t* sigma[2] = {nullptr, nullptr};  ///< base^group_digits entries, output digits most significant first;
                                                     ///< sigma[1] is null without a second group
-    uint64_t alpha = 0, beta = 0;                   ///< the shift hash of group 1
-    uint64_t tail_seed = 0;                         ///< the tail hash; 0 when exact_digits == float_digits
-    uint32_t size[2] = {1, 1};                      ///< base^group_digits
+    uint64_t alpha = 0, beta = 0;                   ///< the shift hash of group 1 (beta also seeds the tail hash)
+    double scale = 1.0;                             ///< base^-exact_digits
+    uint16_t size[2] = {1, 1};                      ///< base^group_digits (<= 7919)
+    uint8_t tail = 0;                               ///< 1 when exact_digits < float_digits
 
     [[nodiscard]] FastDivisor divisor(int g) const {
       FastDivisor d;
@@ -254,15 +255,12 @@ class OwenFastTable {
   return reversed;
 }
 
-/// Owen-scrambled radical inverse of `a` in base kPrimes[base_index], fast
-/// variant (see above); `t` = OwenFastTable::dim(base_index).
-[[nodiscard, gnu::always_inline]] inline float owen_fast_radical_inverse(int base_index, uint64_t a,
-                                                                         const OwenFastTable::Dim& t) {
-  const uint64_t reversed = owen_fast_exact_digits(a, t);
-  const OwenBaseInfo& info = kOwenBaseInfo[base_index];
-  if (t.tail_seed == 0) return std::min(static_cast<float>(reversed) * info.inv_base_digits, kOneMinusEpsilon);
-  const double tail = static_cast<double>(mix_bits(a ^ t.tail_seed) >> 11) * 0x1p-53;
-  return std::min(static_cast<float>((static_cast<double>(reversed) + tail) * info.inv_base_exact), kOneMinusEpsilon);
+/// Owen-scrambled radical inverse of `a` in base kPrimes[dim], fast variant
+/// (see above); `t` = OwenFastTable::dim(dim).
+[[nodiscard, gnu::always_inline]] inline float owen_fast_radical_inverse(const OwenFastTable::Dim& t, uint64_t a) {
+  double v = static_cast<double>(owen_fast_exact_digits(a, t));
+  if (t.tail) v += static_cast<double>(mix_bits(a ^ t.beta) >> 11) * 0x1p-53;
+  return std::min(static_cast<float>(v * t.scale), kOneMinusEpsilon);
 }
 
 }  // namespace tessera

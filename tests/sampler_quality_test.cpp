@@ -359,7 +359,7 @@ TEST(FastHaltonOwen, SamplerValuesAreTheDigitsPlusAUniformTail) {
     for (int i = 0; i < kN; ++i) {
       s.start_pixel_sample({i % 50, i / 50}, uint64_t(i % 7), dim);
       const float v = s.get1d();
-      ASSERT_EQ(v, owen_fast_radical_inverse(dim, s.halton_index(), table->dim(dim)));
+      ASSERT_EQ(v, owen_fast_radical_inverse(table->dim(dim), s.halton_index()));
       const uint64_t digits = owen_fast_exact_digits(s.halton_index(), table->dim(dim));
       const double frac = double(v) * cells - double(digits);  // position inside the finest exact cell
       ASSERT_GT(frac, -0.01);
