@@ -17,10 +17,11 @@ namespace {
 constexpr const char* kBenchSamplerHelp = R"(usage: tessera bench sampler [options]
 
 Times every sampler in one process, interleaved round by round, and prints
-the median cost of one sample dimension (single thread). With --render it
-also renders a scene once per sampler per round (interleaved, the config's
-defaults unless --config/--set say otherwise) and prints each sampler's
-render time as a ratio to the independent sampler's.
+the median cost of one sample dimension (single thread, thread CPU time:
+steadier than wall time on a shared machine). With --render it also renders
+a scene once per sampler per round, between independent renders (the
+config's defaults unless --config/--set say otherwise), and prints each
+sampler's wall and CPU render time as a ratio to the independent sampler's.
 
 options:
   --samplers A,B,...   which samplers (default: all)
@@ -90,13 +91,11 @@ int run_bench_sampler(int argc, char** argv) {
     else throw UsageError("unknown option '" + a + "' (see tessera bench sampler --help)");
   }
 
+  // The config first: a bad key fails before any timing runs.
+  const RenderConfig cfg = render_scene_path.empty() ? RenderConfig() : load_config(config_path, sets);
   const std::vector<bench::SamplerTiming> timings = bench::time_samplers(types, opt);
   std::vector<bench::RenderTiming> renders;
-  RenderConfig cfg;
-  if (!render_scene_path.empty()) {
-    cfg = load_config(config_path, sets);
-    renders = bench::time_renders(render_scene_path, cfg, types, render_rounds);
-  }
+  if (!render_scene_path.empty()) renders = bench::time_renders(render_scene_path, cfg, types, render_rounds);
 
   if (json) {
     nlohmann::json j;
