@@ -16,10 +16,7 @@ inline constexpr FeatureSet kPathFeatures = kRenderPaths[TESSERA_RENDER_PATH].fe
   template void PathIntegrator::render_tile_with<kPathFeatures, S>(S, const Tile&, Film&, TraceCounters&, uint64_t, \
                                                                     uint64_t) const;                            \
   template vec3 PathIntegrator::radiance_path<kPathFeatures, S>(Ray, S&, TraceCounters&) const;
-TESSERA_INSTANTIATE(HaltonNoneSampler)
-TESSERA_INSTANTIATE(HaltonPermuteSampler)
-TESSERA_INSTANTIATE(HaltonOwenSampler)
-TESSERA_INSTANTIATE(IndependentSampler)
+TESSERA_FOR_EACH_SAMPLER(TESSERA_INSTANTIATE)
 #undef TESSERA_INSTANTIATE
 
 }  // namespace tessera

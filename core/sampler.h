@@ -36,11 +36,19 @@ concept PixelSampler = std::copyable<S> && std::constructible_from<S, const Samp
                          { cs.get_pixel2d() } -> std::same_as<glm::vec2>;
                        };
 
-static_assert(PixelSampler<HaltonNoneSampler>);
-static_assert(PixelSampler<HaltonPermuteSampler>);
-static_assert(PixelSampler<HaltonOwenSampler>);
-static_assert(PixelSampler<IndependentSampler>);
-static_assert(PixelSampler<SobolOwenSampler>);
+/// Every sampler class with_sampler() can hand out: code instantiated per
+/// sampler (the path loop of each render path) expands this list, so a new
+/// sampler cannot be dispatched without being compiled.
+#define TESSERA_FOR_EACH_SAMPLER(X) \
+  X(HaltonNoneSampler)              \
+  X(HaltonPermuteSampler)           \
+  X(HaltonOwenSampler)              \
+  X(IndependentSampler)             \
+  X(SobolOwenSampler)
+
+#define TESSERA_ASSERT_PIXEL_SAMPLER(S) static_assert(PixelSampler<S>);
+TESSERA_FOR_EACH_SAMPLER(TESSERA_ASSERT_PIXEL_SAMPLER)
+#undef TESSERA_ASSERT_PIXEL_SAMPLER
 
 /// Builds the sampler `setup` names and returns fn(sampler) (sampler is an
 /// lvalue; copy it per thread). fn must return the same type for every
