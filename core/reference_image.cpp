@@ -22,23 +22,31 @@ fs::path resolve_inside_folder(const fs::path& folder, const std::string& name, 
   return resolved;
 }
 
-RgbImage load_reference(const fs::path& path, int width, int height, const std::string& field) {
+RgbImage load_reference(const fs::path& path, int width, int height, const std::string& field,
+                        const std::string& shown) {
+  const std::string name = shown.empty() ? path.string() : shown;
   std::error_code ec;
   if (!fs::is_regular_file(path, ec))
-    throw InputError(InputError::Kind::NotFound, field, "no such reference image '" + path.string() + "'");
-  RgbImage ref = read_image(path.string());
+    throw InputError(InputError::Kind::NotFound, field, "no such reference image '" + name + "'");
+  RgbImage ref;
+  try {
+    ref = read_image(path.string());
+  } catch (const InputError&) {
+    // OIIO's message names the full path; the field and the given name say enough.
+    throw InputError(InputError::Kind::Invalid, field, "'" + name + "' is not a readable RGB image (expected OpenEXR)");
+  }
   if (ref.width != width || ref.height != height)
     throw InputError(InputError::Kind::Invalid, field,
-                     "reference '" + path.string() + "' is " + std::to_string(ref.width) + "x" +
-                         std::to_string(ref.height) + " but the render is " + std::to_string(width) + "x" +
-                         std::to_string(height) + " (set width/height to match)");
+                     "reference '" + name + "' is " + std::to_string(ref.width) + "x" + std::to_string(ref.height) +
+                         " but the render is " + std::to_string(width) + "x" + std::to_string(height) +
+                         " (set width/height to match)");
   return ref;
 }
 
 std::optional<RgbImage> load_config_reference(const RenderConfig& cfg, const fs::path& scene_folder) {
   if (cfg.reference.empty()) return std::nullopt;
   const fs::path p = resolve_inside_folder(scene_folder, cfg.reference, "config.reference");
-  return load_reference(p, cfg.width, cfg.height, "config.reference");
+  return load_reference(p, cfg.width, cfg.height, "config.reference", cfg.reference);
 }
 
 }  // namespace tessera

@@ -17,9 +17,10 @@ namespace tessera {
                                                           const std::string& field);
 
 /// Reads a reference image and checks it matches the render's size; errors
-/// name `field` (e.g. "--reference" or "config.reference").
+/// name `field` (e.g. "--reference" or "config.reference") and call the file
+/// `shown` (default: the path; the server shows only the name it was given).
 [[nodiscard]] RgbImage load_reference(const std::filesystem::path& path, int width, int height,
-                                      const std::string& field);
+                                      const std::string& field, const std::string& shown = {});
 
 /// The config's `reference` (if set) read from inside `scene_folder`.
 [[nodiscard]] std::optional<RgbImage> load_config_reference(const RenderConfig& cfg,

@@ -69,7 +69,10 @@ std::vector<BatchEntry> parse_sweep(const Json& body, SceneLibrary& scenes, cons
   const RenderRequest first = parse_render_request(one, scenes, opt);
   std::vector<BatchEntry> out;
   for (auto& [cfg, label] : configs) {
-    RenderRequest r = first;  // the scene is shared, not copied
+    RenderRequest r = first;  // the scene (and an unchanged reference) is shared, not copied
+    // A sweep over width, height or reference needs the reference that fits each entry.
+    if (cfg.reference != first.config.reference || cfg.width != first.config.width || cfg.height != first.config.height)
+      r.reference = load_request_reference(cfg, r.scene, at("sweep", out.size()));
     r.config = cfg;
     out.push_back({std::move(r), std::move(label)});
   }

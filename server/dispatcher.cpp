@@ -1,5 +1,6 @@
 #include "dispatcher.h"
 
+#include "flip_metric.h"
 #include "metrics.h"
 
 #include <algorithm>
@@ -74,7 +75,14 @@ void Dispatcher::run() {
       RenderCallbacks cb;
       cb.progress = [&job](size_t done, size_t total) { job->on_progress(done, total); };
       cb.cancel = &job->cancel_token();
+      cb.reference = job->reference();
       RenderResult r = render_scene(pool_, *scene, job->config(), cb);
+      if (cb.reference && !r.stats.cancelled) {
+        r.stats.reference = job->config().reference;
+        const FlipResult f = hdr_flip(RgbImage{r.film.width(), r.film.height(), r.film.rgb()}, *cb.reference);
+        r.stats.flip = f.value;
+        r.stats.flip_note = f.note;
+      }
       metrics_.render(r.stats.counters.rays(), r.stats.render_seconds);
       scene.reset();
       job->finish(std::move(r));

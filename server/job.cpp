@@ -30,6 +30,7 @@ Job::Job(std::string id, RenderRequest request, Metrics* metrics, std::string ba
       scene_label_(request.scene.label),
       config_(request.config),
       load_seconds_(request.scene.load_seconds),
+      reference_(std::move(request.reference)),
       metrics_(metrics),
       scene_(std::move(request.scene.scene)),
       created_(std::chrono::steady_clock::now()) {}

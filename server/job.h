@@ -55,6 +55,8 @@ class Job {
   [[nodiscard]] const CancelToken& cancel_token() const { return cancel_; }
   void request_cancel() { cancel_.cancel(); }
   [[nodiscard]] double load_seconds() const { return load_seconds_; }
+  /// The config's reference image (immutable, shared); null = none.
+  [[nodiscard]] const RgbImage* reference() const { return reference_.get(); }
 
   // --- readers ------------------------------------------------------------
   /// Waits until the job is final or `timeout` passes; returns the state.
@@ -78,6 +80,7 @@ class Job {
   const std::string scene_label_;
   const RenderConfig config_;
   const double load_seconds_;
+  const std::shared_ptr<const RgbImage> reference_;
   Metrics* const metrics_;
   CancelToken cancel_;
   std::atomic<size_t> tiles_done_{0}, tiles_total_{0};

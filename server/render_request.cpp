@@ -1,6 +1,7 @@
 #include "render_request.h"
 
 #include "api_error.h"
+#include "reference_image.h"
 
 #include <thread>
 
@@ -46,6 +47,26 @@ void check_limits(const RenderConfig& cfg, const ServerOptions& opt, const std::
   if (cfg.max_depth > opt.max_depth) over(field + ".max_depth", "max_depth", uint64_t(cfg.max_depth), uint64_t(opt.max_depth), "--max-depth");
 }
 
+std::shared_ptr<const RgbImage> load_request_reference(const RenderConfig& cfg, const LoadedScene& scene,
+                                                       const std::string& field) {
+  if (cfg.reference.empty()) return nullptr;
+  const std::string f = field + ".reference";
+  if (scene.folder.empty())
+    throw ApiError(403, "forbidden",
+                   f + ": an inline scene has no folder to read '" + cfg.reference +
+                       "' from (name a scene of the server's --scenes folder)",
+                   f);
+  try {
+    return std::make_shared<const RgbImage>(*load_config_reference(cfg, scene.folder));
+  } catch (const InputError& e) {
+    // Core names the field "config.reference"; re-root it where this config sits.
+    std::string msg = e.what();
+    if (msg.rfind("config.reference", 0) == 0) msg = f + msg.substr(16);
+    ApiError a = to_api_error(e);
+    throw ApiError(a.status(), a.code(), msg, f);
+  }
+}
+
 RenderRequest parse_render_request(const Json& body, SceneLibrary& scenes, const ServerOptions& opt, const std::string& field) {
   const std::string where = field.empty() ? "body" : field;
   if (!body.is_object()) throw ApiError(422, "invalid", where + ": expected a JSON object {\"scene\", \"config\"}, got " + type_name(body), field);
@@ -66,6 +87,7 @@ RenderRequest parse_render_request(const Json& body, SceneLibrary& scenes, const
     if (field.empty()) throw;
     throw ApiError(e.status(), e.code(), field + "." + e.what(), e.field().empty() ? field : field + "." + e.field());
   }
+  r.reference = load_request_reference(r.config, r.scene, cfield);
   return r;
 }
 

@@ -2,6 +2,7 @@
 /// A render request body {"scene": SCENE, "config": CONFIG} turned into a
 /// loaded scene and a validated config, held to the server's limits. All
 /// of it runs on the HTTP worker, before anything is queued.
+#include "exr_io.h"
 #include "json_body.h"
 #include "render_config.h"
 #include "scene_source.h"
@@ -12,6 +13,9 @@ namespace tessera::server {
 struct RenderRequest {
   LoadedScene scene;
   RenderConfig config;
+  /// Config `reference`, read from the scene's folder at request time (so a
+  /// missing or mis-sized file is a 4xx, not a failed job); null = none.
+  std::shared_ptr<const RgbImage> reference;
 };
 
 /// CONFIG through RenderConfig's strict parser; ApiError 422 naming config.<key>.
@@ -20,6 +24,13 @@ struct RenderRequest {
 /// The server's limits: pixels, samples (spp × pixels), threads, depth; 422
 /// "limit_exceeded" naming the field and the serve flag that sets the limit.
 void check_limits(const RenderConfig& cfg, const ServerOptions& opt, const std::string& field = "config");
+
+/// The reference `cfg` names, read from inside the scene's folder; null when
+/// it names none. 403 for an inline scene (it has no folder), 403/404/422
+/// naming `<field>.reference` for a path out of the folder, a missing file or
+/// a size that differs from the render's.
+[[nodiscard]] std::shared_ptr<const RgbImage> load_request_reference(const RenderConfig& cfg, const LoadedScene& scene,
+                                                                     const std::string& field = "config");
 
 /// A whole {"scene", "config"} object (a POST /v1/render or /v1/jobs body,
 /// or one entry of a batch); `field` prefixes error fields ("jobs[2]").

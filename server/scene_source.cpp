@@ -128,7 +128,7 @@ LoadedScene SceneLibrary::load_named(const std::string& name, int scene_index) {
     auto it = cache_.find(key);
     if (it != cache_.end() && it->second.mtime == mtime && it->second.size == size) {
       it->second.last_use = ++use_clock_;
-      return {it->second.scene, name, 0.0};
+      return {it->second.scene, name, 0.0, root};
     }
   }
   // Loaded outside the lock: two first requests may both load; both results are equal.
@@ -144,7 +144,7 @@ LoadedScene SceneLibrary::load_named(const std::string& name, int scene_index) {
     cache_.erase(oldest);
   }
   cache_[key] = Cached{mtime, size, scene, ++use_clock_};
-  return {scene, name, load_seconds};
+  return {scene, name, load_seconds, root};
 }
 
 }  // namespace tessera::server

@@ -20,6 +20,9 @@ struct LoadedScene {
   std::shared_ptr<const Scene> scene;
   std::string label;          ///< "cornell-bunny", "inline glTF", "inline GLB"
   double load_seconds = 0.0;  ///< 0 for a cache hit
+  /// The folder a named scene lives in (config `reference` is read from
+  /// inside it); empty for inline scenes, which may read no file.
+  std::filesystem::path folder;
 };
 
 struct SceneEntry {
