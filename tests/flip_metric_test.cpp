@@ -8,6 +8,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <string>
 
 namespace tessera {
 namespace {
@@ -21,10 +23,22 @@ RgbImage gradient(int w, int h, float noise) {
   return img;
 }
 
-TEST(FlipMetric, ZeroForEqualImagesAndGrowsWithError) {
+/// Whether the interpreter Tessera would use can import flip_evaluator.
+bool flip_installed() {
+  const std::string cmd = python_interpreter() + " -c 'import flip_evaluator' >/dev/null 2>&1";
+  return std::system(cmd.c_str()) == 0;
+}
+
+TEST(FlipMetric, ZeroForEqualImagesAndGrowsWithErrorOrSaysWhyNot) {
   const RgbImage ref = gradient(48, 32, 0.0f);
   const FlipResult same = hdr_flip(ref, ref);
-  if (!same.value) GTEST_SKIP() << same.note;
+  if (!flip_installed()) {
+    // Without the optional module the value is absent and the note says how to get it.
+    EXPECT_FALSE(same.value.has_value());
+    EXPECT_NE(same.note.find("tools/bootstrap.sh flip"), std::string::npos) << same.note;
+    return;
+  }
+  ASSERT_TRUE(same.value.has_value()) << same.note;
   EXPECT_NEAR(*same.value, 0.0, 1e-6);
   const FlipResult a = hdr_flip(gradient(48, 32, 0.05f), ref);
   const FlipResult b = hdr_flip(gradient(48, 32, 0.3f), ref);
@@ -32,6 +46,21 @@ TEST(FlipMetric, ZeroForEqualImagesAndGrowsWithError) {
   EXPECT_GT(*a.value, 0.0);
   EXPECT_GT(*b.value, *a.value);
   EXPECT_NE(a.note.find("flip-evaluator"), std::string::npos) << a.note;
+}
+
+TEST(FlipMetric, AnInterpreterWithoutTheModuleGivesANoteNotAValue) {
+  // Debian's own python3 never has flip-evaluator (it is not packaged), so
+  // this path runs on every machine, FLIP installed or not.
+  ASSERT_EQ(setenv("TESSERA_PYTHON", "/usr/bin/python3", 1), 0);
+  const bool debian_has_it = flip_installed();
+  const FlipResult r = hdr_flip(gradient(8, 8, 0.0f), gradient(8, 8, 0.1f));
+  unsetenv("TESSERA_PYTHON");
+  if (debian_has_it) {
+    EXPECT_TRUE(r.value.has_value()) << r.note;
+  } else {
+    EXPECT_FALSE(r.value.has_value());
+    EXPECT_NE(r.note.find("flip_evaluator is not installed"), std::string::npos) << r.note;
+  }
 }
 
 TEST(FlipMetric, SizeMismatchIsANoteNotAValue) {

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Tessera's one entry point for a fresh Debian 12 machine (run as root):
 #   tools/bootstrap.sh render   install packages, build, render the default scene
-#   tools/bootstrap.sh test     install packages, build, run the whole test suite
+#   tools/bootstrap.sh test     install packages (and, if PyPI answers, FLIP), build,
+#                               run the whole test suite
 #   tools/bootstrap.sh flip     optional: NVIDIA's FLIP (PyPI flip-evaluator) in .venv,
 #                               for the `flip` stat of renders with a reference
 # .ci/run calls the `test` mode, so CI proves the install steps too.
@@ -33,6 +34,15 @@ build() {  # build DIR [cmake args...]
   cmake --build "$dir" --parallel "$(nproc)"
 }
 
+install_flip() {
+  PACKAGES=(python3-venv)
+  install_packages
+  # --system-site-packages: the venv keeps Debian's numpy and matplotlib.
+  /usr/bin/python3 -m venv --system-site-packages .venv
+  .venv/bin/pip install --quiet flip-evaluator==1.7
+  .venv/bin/python3 -c "import flip_evaluator; print('bootstrap: flip-evaluator ready in .venv')"
+}
+
 install_packages
 case "$mode" in
   render)
@@ -40,16 +50,14 @@ case "$mode" in
     ./build/tools/tessera render scenes/cornell-bunny.gltf -o cornell-bunny.exr --stats cornell-bunny.json
     ;;
   test)
+    # FLIP is optional: without PyPI the FLIP tests check the "not installed" note instead.
+    [[ -x .venv/bin/python3 ]] && .venv/bin/python3 -c "import flip_evaluator" 2>/dev/null ||
+      (install_flip) || echo "bootstrap: flip-evaluator not installed (no PyPI?); FLIP tests check its absence"
     build build -DTESSERA_BUILD_TESTS=ON
     ctest --test-dir build --output-on-failure --parallel "$(nproc)" --timeout 900
     ;;
   flip)
-    PACKAGES=(python3-venv)
-    install_packages
-    # --system-site-packages: the venv keeps Debian's numpy and matplotlib.
-    /usr/bin/python3 -m venv --system-site-packages .venv
-    .venv/bin/pip install --quiet flip-evaluator==1.7
-    .venv/bin/python3 -c "import flip_evaluator; print('bootstrap: flip-evaluator ready in .venv')"
+    install_flip
     ;;
   *)
     echo "usage: tools/bootstrap.sh render|test|flip" >&2
