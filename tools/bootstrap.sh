@@ -39,7 +39,7 @@ install_flip() {
   install_packages
   # --system-site-packages: the venv keeps Debian's numpy and matplotlib.
   /usr/bin/python3 -m venv --system-site-packages .venv
-  .venv/bin/pip install --quiet flip-evaluator==1.7
+  .venv/bin/pip install --quiet --timeout 20 --retries 1 flip-evaluator==1.7
   .venv/bin/python3 -c "import flip_evaluator; print('bootstrap: flip-evaluator ready in .venv')"
 }
 
