@@ -2,7 +2,7 @@
 // variance) predict its true error against a high-spp reference?
 //  - independent samples: the sample variance is unbiased, so the estimate
 //    must match the true relMSE within a factor 1.5 on average over seeds;
-//  - low-discrepancy samplers: samples are not independent, the sample
+//  - low-discrepancy samplers (Halton, Sobol): samples are not independent, the sample
 //    variance ignores their negative correlation, and the estimate overstates
 //    the true error (measured here and in README; asserted to be >= 1).
 #include "error_metrics.h"
@@ -95,7 +95,7 @@ TEST_P(QmcEstimate, OverstatesTheTrueError) {
 
 INSTANTIATE_TEST_SUITE_P(Samplers, QmcEstimate,
                          ::testing::Values(SamplerType::HaltonOwen, SamplerType::HaltonPermute,
-                                           SamplerType::HaltonNone),
+                                           SamplerType::HaltonNone, SamplerType::SobolOwen),
                          [](const auto& info) {
                            std::string n(sampler_type_name(info.param));
                            for (char& ch : n) ch = ch == '-' ? '_' : ch;
