@@ -15,3 +15,8 @@ target_link_libraries(tessera_bench_sampler PUBLIC tessera_scheduler)
 add_executable(render_path_bench render_path_bench.cpp)
 target_link_libraries(render_path_bench PRIVATE tessera_scheduler)
 target_compile_definitions(render_path_bench PRIVATE TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Tessera beside Mitsuba 3 on the seed setup: time ratio and time to equal error.
+add_executable(tessera_peer_bench peer_bench.cpp)
+target_link_libraries(tessera_peer_bench PRIVATE tessera_scheduler)
+target_compile_definitions(tessera_peer_bench PRIVATE TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
