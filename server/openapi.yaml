@@ -415,7 +415,7 @@ components:
       description: No such scene, job or batch.
       content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
     LengthRequired:
-      description: A Transfer-Encoding (chunked) body; send a Content-Length. The connection is closed.
+      description: A Transfer-Encoding other than chunked; send a Content-Length or a chunked body. The connection is closed.
       content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
     FormBody:
       description: A form body (application/x-www-form-urlencoded or multipart/form-data); send Content-Type application/json. The connection is closed.

@@ -10,6 +10,7 @@
 #include <httplib.h>
 #include <sys/socket.h>
 
+#include <cctype>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -86,6 +87,37 @@ httplib::Server::Handler guarded(F f) {
   };
 }
 
+/// guarded() for the POST routes: reads the body through cpp-httplib's
+/// content reader, so Content-Length and chunked bodies alike are held to
+/// --max-body-bytes while they arrive (0.11.4 applies its own limit to
+/// Content-Length bodies only), then runs the handler on it.
+template <typename F>
+httplib::Server::HandlerWithContentReader guarded_body(size_t max_bytes, F f) {
+  return [max_bytes, f](const Request& req, Response& res, const httplib::ContentReader& reader) {
+    guarded([&](const Request& q, Response& r) {
+      std::string body;
+      bool over = false;
+      const bool read = reader([&](const char* data, size_t len) {
+        if (len > max_bytes - body.size()) {
+          over = true;
+          return false;  // stop reading: the rest is never buffered
+        }
+        body.append(data, len);
+        return true;
+      });
+      if (over || (!read && r.status == 413)) {
+        r.set_header("Connection", "close");  // the unread rest of the body cannot be skipped
+        throw ApiError(413, "payload_too_large", "the request body exceeds this server's limit (--max-body-bytes)");
+      }
+      if (!read) {
+        r.set_header("Connection", "close");
+        throw ApiError(400, "malformed", "the request body could not be read (bad chunked encoding or a cut-off body)");
+      }
+      f(q, body, r);
+    })(req, res);
+  };
+}
+
 /// The stats for the X-Tessera-Stats header: the whole document when it is
 /// short enough, else without its lists (warnings, per-thread figures), marked
 /// "truncated"; the full document is in the EXR header and the job status.
@@ -102,6 +134,14 @@ std::string stats_header(const nlohmann::json& stats) {
   small["truncated"] = true;
   s = dump_compact(small);
   return s.size() <= kMaxStatsHeader ? s : dump_compact({{"truncated", true}});
+}
+
+/// "chunked", any case, optionally padded (RFC 9112: the only transfer
+/// coding a server must understand, and the one clients send).
+bool is_chunked(std::string te) {
+  for (char& c : te) c = char(std::tolower(static_cast<unsigned char>(c)));
+  const size_t a = te.find_first_not_of(" \t"), b = te.find_last_not_of(" \t");
+  return a != std::string::npos && te.substr(a, b - a + 1) == "chunked";
 }
 
 bool wants_json(const Request& req) {
@@ -144,6 +184,15 @@ const std::vector<RoutePattern>& route_patterns() {
 
 }  // namespace
 
+static std::string allowed_methods(const std::string& path) {
+  std::string allow;
+  if (path.size() > 256) return allow;
+  for (const RoutePattern& r : route_patterns())
+    if (std::regex_match(path, r.re) && allow.find(r.method) == std::string::npos)
+      allow += (allow.empty() ? "" : ", ") + std::string(r.method);
+  return allow;
+}
+
 std::string route_label(const std::string& method, const std::string& path) {
   if (path.size() > 256) return "other";
   for (const RoutePattern& r : route_patterns())
@@ -174,14 +223,16 @@ void RenderServer::install_routes() {
   // and the peer's delayed ACK add ~40 ms to every answer.
   s.set_tcp_nodelay(true);
 
-  // Before routing, so before any body is read: 0.11.4 ignores the payload
-  // limit for chunked bodies, so they are refused outright (every client can
-  // send a Content-Length for a JSON body).
+  // Before routing, so before any body is read. Chunked bodies are read by
+  // the POST routes under the body limit (guarded_body); any other transfer
+  // coding has no length cpp-httplib could read, so it is refused.
   s.set_pre_routing_handler([](const Request& req, Response& res) {
-    if (req.has_header("Transfer-Encoding")) {
+    if (req.has_header("Transfer-Encoding") && !is_chunked(req.get_header_value("Transfer-Encoding"))) {
       res.set_header("Connection", "close");
       send_json(res, 411,
-                error_body(411, "length_required", "Transfer-Encoding (chunked bodies) is not accepted: send a Content-Length",
+                error_body(411, "length_required",
+                           "Transfer-Encoding '" + req.get_header_value("Transfer-Encoding").substr(0, 64) +
+                               "' is not accepted: send a Content-Length or Transfer-Encoding: chunked",
                            "Transfer-Encoding"));
       return httplib::Server::HandlerResponse::Handled;
     }
@@ -198,8 +249,16 @@ void RenderServer::install_routes() {
     return httplib::Server::HandlerResponse::Unhandled;
   });
   // Statuses cpp-httplib sets itself (413, 400, 404 ...) get the JSON error body too.
-  s.set_error_handler(httplib::Server::HandlerWithResponse([](const Request&, Response& res) {
+  s.set_error_handler(httplib::Server::HandlerWithResponse([](const Request& req, Response& res) {
     if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+    // A known path asked with the wrong method is a 405 naming the right ones, not a 404.
+    if (res.status == 404) {
+      if (const std::string allow = allowed_methods(req.path); !allow.empty()) {
+        res.set_header("Allow", allow);
+        send_json(res, 405, error_body(405, "method_not_allowed", req.method.substr(0, 16) + " " + req.path + ": use " + allow));
+        return httplib::Server::HandlerResponse::Handled;
+      }
+    }
     const std::string msg = res.status == 413 ? "the request body exceeds this server's limit (--max-body-bytes)"
                                               : std::string("HTTP ") + std::to_string(res.status);
     send_json(res, res.status, error_body(res.status, reason_code(res.status), msg));
@@ -223,13 +282,14 @@ void RenderServer::install_routes() {
     res.set_content(metrics_.prometheus_text(dispatcher_.queue_length()), "text/plain; version=0.0.4");
   }));
   s.Get("/v1/scenes", guarded([this](const Request& q, Response& r) { get_scenes(q, r); }));
-  s.Post("/v1/render", guarded([this](const Request& q, Response& r) { post_render(q, r); }));
-  s.Post("/v1/jobs", guarded([this](const Request& q, Response& r) { post_job(q, r); }));
+  const size_t max_body = opt_.max_body_bytes;
+  s.Post("/v1/render", guarded_body(max_body, [this](const Request& q, const std::string& b, Response& r) { post_render(q, b, r); }));
+  s.Post("/v1/jobs", guarded_body(max_body, [this](const Request& q, const std::string& b, Response& r) { post_job(q, b, r); }));
   s.Get("/v1/jobs/" + kId, guarded([this](const Request& q, Response& r) { get_job(q, r); }));
   s.Delete("/v1/jobs/" + kId, guarded([this](const Request& q, Response& r) { delete_job(q, r); }));
   s.Get("/v1/jobs/" + kId + "/image\\.exr", guarded([this](const Request& q, Response& r) { get_job_image(q, r, false); }));
   s.Get("/v1/jobs/" + kId + "/preview\\.png", guarded([this](const Request& q, Response& r) { get_job_image(q, r, true); }));
-  s.Post("/v1/batches", guarded([this](const Request& q, Response& r) { post_batch(q, r); }));
+  s.Post("/v1/batches", guarded_body(max_body, [this](const Request& q, const std::string& b, Response& r) { post_batch(q, b, r); }));
   s.Get("/v1/batches/" + kId, guarded([this](const Request& q, Response& r) { get_batch(q, r); }));
 }
 
@@ -292,8 +352,8 @@ void RenderServer::get_scenes(const Request&, Response& res) {
   send_json(res, 200, {{"scenes", list}});
 }
 
-void RenderServer::post_render(const Request& req, Response& res) {
-  const Json body = parse_json_body(req.body);
+void RenderServer::post_render(const Request& req, const std::string& text, Response& res) {
+  const Json body = parse_json_body(text);
   auto job = make_job(parse_render_request(body, scenes_, opt_));
   submit({job});
   store_.add(job);
@@ -326,8 +386,8 @@ void RenderServer::post_render(const Request& req, Response& res) {
   res.set_content(reinterpret_cast<const char*>(exr->data()), exr->size(), kExrType);
 }
 
-void RenderServer::post_job(const Request& req, Response& res) {
-  const Json body = parse_json_body(req.body);
+void RenderServer::post_job(const Request&, const std::string& text, Response& res) {
+  const Json body = parse_json_body(text);
   auto job = make_job(parse_render_request(body, scenes_, opt_));
   submit({job});
   store_.add(job);
@@ -356,8 +416,8 @@ void RenderServer::get_job_image(const Request& req, Response& res, bool png) {
   res.set_content(reinterpret_cast<const char*>(bytes->data()), bytes->size(), png ? "image/png" : kExrType);
 }
 
-void RenderServer::post_batch(const Request& req, Response& res) {
-  const Json body = parse_json_body(req.body);
+void RenderServer::post_batch(const Request&, const std::string& text, Response& res) {
+  const Json body = parse_json_body(text);
   std::vector<BatchEntry> entries = parse_batch(body, scenes_, opt_);
   auto batch = std::make_shared<Batch>();
   batch->id = store_.new_id('b');

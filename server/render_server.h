@@ -44,12 +44,12 @@ class RenderServer {
 
  private:
   void install_routes();
-  void post_render(const httplib::Request& req, httplib::Response& res);
-  void post_job(const httplib::Request& req, httplib::Response& res);
+  void post_render(const httplib::Request& req, const std::string& body, httplib::Response& res);
+  void post_job(const httplib::Request& req, const std::string& body, httplib::Response& res);
   void get_job(const httplib::Request& req, httplib::Response& res);
   void delete_job(const httplib::Request& req, httplib::Response& res);
   void get_job_image(const httplib::Request& req, httplib::Response& res, bool png);
-  void post_batch(const httplib::Request& req, httplib::Response& res);
+  void post_batch(const httplib::Request& req, const std::string& body, httplib::Response& res);
   void get_batch(const httplib::Request& req, httplib::Response& res);
   void get_scenes(const httplib::Request& req, httplib::Response& res);
 

@@ -101,24 +101,73 @@ TEST(ServerHostile, BodyOverTheLimitIs413) {
   expect_still_serves(s);
 }
 
-TEST(ServerHostile, ChunkedBodiesAreRefusedBeforeTheyAreRead) {
+TEST(ServerHostile, ChunkedBodiesAreReadUnderTheBodyLimit) {
   server::ServerOptions o = test_options();
   o.max_body_bytes = 16 * 1024;  // room for the tiny renders that check the server afterwards
   TestServer s(o);
-  RawConnection raw(s.port());
-  ASSERT_TRUE(raw.connected());
-  // 1 MiB in chunks against a 16 KiB limit: cpp-httplib 0.11.4 alone would read it all.
-  std::string req = "POST /v1/render HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nTransfer-Encoding: chunked\r\n\r\n";
-  raw.send(req);
-  const std::string chunk(64 * 1024, 'x');
-  for (int i = 0; i < 16; ++i)
-    if (!raw.send("10000\r\n" + chunk + "\r\n")) break;  // the server may hang up mid-way
-  raw.send("0\r\n\r\n");
-  bool closed = false;
-  const std::string answer = raw.read_all(5s, &closed);
-  EXPECT_EQ(raw_status(answer), 411) << answer.substr(0, 300);
-  EXPECT_NE(answer.find("Connection: close"), std::string::npos);
-  EXPECT_NE(answer.find("length_required"), std::string::npos);
+  const std::string head = "POST /v1/render HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nTransfer-Encoding: chunked\r\n\r\n";
+  {
+    // A small body in two chunks renders like any other.
+    const std::string body = render_body(inline_box()).dump();
+    const size_t half = body.size() / 2;
+    auto hex = [](size_t n) {
+      char b[32];
+      std::snprintf(b, sizeof b, "%zx", n);
+      return std::string(b);
+    };
+    RawConnection raw(s.port());
+    ASSERT_TRUE(raw.connected());
+    raw.send(head + hex(half) + "\r\n" + body.substr(0, half) + "\r\n" + hex(body.size() - half) + "\r\n" +
+             body.substr(half) + "\r\n0\r\n\r\n");
+    bool closed = false;
+    const std::string answer = raw.read_all(10s, &closed);
+    EXPECT_EQ(raw_status(answer), 200) << answer.substr(0, 300);
+    EXPECT_NE(answer.find("image/x-exr"), std::string::npos) << answer.substr(0, 300);
+  }
+  {
+    // 1 MiB in chunks against a 16 KiB limit: cpp-httplib 0.11.4 alone would
+    // read it all; the route stops reading at the limit.
+    RawConnection raw(s.port());
+    ASSERT_TRUE(raw.connected());
+    raw.send(head);
+    const std::string chunk(64 * 1024, 'x');
+    for (int i = 0; i < 16; ++i)
+      if (!raw.send("10000\r\n" + chunk + "\r\n")) break;  // the server may hang up mid-way
+    raw.send("0\r\n\r\n");
+    bool closed = false;
+    const std::string answer = raw.read_all(5s, &closed);
+    EXPECT_EQ(raw_status(answer), 413) << answer.substr(0, 300);
+    EXPECT_NE(answer.find("Connection: close"), std::string::npos);
+    EXPECT_NE(answer.find("payload_too_large"), std::string::npos);
+  }
+  {
+    // Another transfer coding has no length the server could read.
+    RawConnection raw(s.port());
+    ASSERT_TRUE(raw.connected());
+    raw.send("POST /v1/render HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nTransfer-Encoding: gzip\r\n\r\nxx");
+    bool closed = false;
+    const std::string answer = raw.read_all(5s, &closed);
+    EXPECT_EQ(raw_status(answer), 411) << answer.substr(0, 300);
+    EXPECT_NE(answer.find("length_required"), std::string::npos);
+  }
+  expect_still_serves(s);
+}
+
+TEST(ServerHostile, AKnownPathWithTheWrongMethodIs405WithAllow) {
+  TestServer s;
+  auto c = s.client();
+  auto r = c.Get("/v1/render");
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 405);
+  EXPECT_EQ(r->get_header_value("Allow"), "POST");
+  EXPECT_EQ(error_code(r), "method_not_allowed");
+  auto d = c.Delete("/v1/scenes");
+  ASSERT_TRUE(d);
+  EXPECT_EQ(d->status, 405);
+  EXPECT_EQ(d->get_header_value("Allow"), "GET");
+  auto n = c.Get("/v1/nothing-here");
+  ASSERT_TRUE(n);
+  EXPECT_EQ(n->status, 404) << "an unknown path stays a 404";
   expect_still_serves(s);
 }
 
@@ -449,7 +498,8 @@ TEST(ServerHostile, UnknownRoutesAndMethods) {
   }
   auto r = c.Put("/v1/render", "{}", "application/json");
   ASSERT_TRUE(r);
-  EXPECT_EQ(r->status, 404);
+  EXPECT_EQ(r->status, 405) << "a known path: the method is wrong, not the path";
+  EXPECT_EQ(r->get_header_value("Allow"), "POST");
   expect_still_serves(s);
   // Hostile paths do not grow the metrics' label set.
   auto m = c.Get("/metrics");
