@@ -44,8 +44,9 @@ PathIntegrator::PathIntegrator(const Scene& scene, const Accel& accel, const Are
   const SamplerSetup setup{cfg_.sampler, cfg_.seed, cfg_.width, cfg_.height};
   with_sampler(setup, [&](auto& prototype) {
     tile_fn_ = [this, prototype](const Tile& tile, Film& film, TraceCounters& c, uint64_t first, uint64_t count) {
+      NoRayRecorder none;
       with_render_path(path_, [&](auto fs) {
-        render_tile_with<decltype(fs)::value>(prototype, tile, film, c, first, count);
+        render_tile_with<decltype(fs)::value>(prototype, tile, &film, c, first, count, none);
       });
     };
   });
@@ -53,7 +54,8 @@ PathIntegrator::PathIntegrator(const Scene& scene, const Accel& accel, const Are
 
 template <typename Sampler>
 vec3 PathIntegrator::radiance(Ray ray, Sampler& sampler, TraceCounters& c) const {
-  return with_render_path(path_, [&](auto fs) { return radiance_path<decltype(fs)::value>(ray, sampler, c); });
+  NoRayRecorder none;
+  return with_render_path(path_, [&](auto fs) { return radiance_path<decltype(fs)::value>(ray, sampler, c, none); });
 }
 
 void PathIntegrator::render_tile(const Tile& tile, Film& film, TraceCounters& counters, uint64_t first_sample,
@@ -73,5 +75,6 @@ template vec3 PathIntegrator::radiance(Ray, HaltonNoneSampler&, TraceCounters&) 
 template vec3 PathIntegrator::radiance(Ray, HaltonPermuteSampler&, TraceCounters&) const;
 template vec3 PathIntegrator::radiance(Ray, HaltonOwenSampler&, TraceCounters&) const;
 template vec3 PathIntegrator::radiance(Ray, IndependentSampler&, TraceCounters&) const;
+template vec3 PathIntegrator::radiance(Ray, SobolOwenSampler&, TraceCounters&) const;
 
 }  // namespace tessera

@@ -14,6 +14,7 @@
 #include "area_lights.h"
 #include "film.h"
 #include "light_sampler.h"
+#include "ray_recorder.h"
 #include "render_config.h"
 #include "render_features.h"
 #include "scene.h"
@@ -36,6 +37,12 @@ class PathIntegrator {
     render_tile(tile, film, counters, 0, uint64_t(cfg_.samples_per_pixel()));
   }
 
+  /// Traces the same paths as render_tile() but writes no film: every ray
+  /// goes to `rec` (for `tessera bench traverse`). Compiled apart from the
+  /// render paths (path_integrator_record.cpp), so rendering pays nothing.
+  void record_tile(const Tile& tile, RayRecorder& rec, TraceCounters& counters, uint64_t first_sample,
+                   uint64_t count) const;
+
   /// One camera path's radiance through the chosen render path.
   template <typename Sampler>
   [[nodiscard]] vec3 radiance(Ray ray, Sampler& sampler, TraceCounters& c) const;
@@ -46,11 +53,13 @@ class PathIntegrator {
   [[nodiscard]] const LightSampler& lights() const { return lights_; }
 
  private:
-  template <FeatureSet F, typename Sampler>
-  [[nodiscard]] vec3 radiance_path(Ray ray, Sampler& sampler, TraceCounters& c) const;
-  template <FeatureSet F, typename Sampler>
-  void render_tile_with(Sampler sampler, const Tile& tile, Film& film, TraceCounters& c, uint64_t first,
-                        uint64_t count) const;
+  /// `rec` sees every ray traced (NoRayRecorder: compiled away); a
+  /// recorder whose kRecords is true also leaves the film alone (null).
+  template <FeatureSet F, typename Sampler, typename Recorder>
+  [[nodiscard]] vec3 radiance_path(Ray ray, Sampler& sampler, TraceCounters& c, Recorder& rec) const;
+  template <FeatureSet F, typename Sampler, typename Recorder>
+  void render_tile_with(Sampler sampler, const Tile& tile, Film* film, TraceCounters& c, uint64_t first,
+                        uint64_t count, Recorder& rec) const;
 
   const Scene& scene_;
   const Accel& accel_;

@@ -11,8 +11,8 @@
 
 namespace tessera {
 
-template <FeatureSet F, typename Sampler>
-vec3 PathIntegrator::radiance_path(Ray ray, Sampler& sampler, TraceCounters& c) const {
+template <FeatureSet F, typename Sampler, typename Recorder>
+vec3 PathIntegrator::radiance_path(Ray ray, Sampler& sampler, TraceCounters& c, Recorder& rec) const {
   // A path without per-hit shading data shades exactly as the foundation's
   // Lambertian loop did: geometric normal, no vertex attribute, no texture.
   constexpr bool kShaded = (F & (feat::kShadingNormals | feat::kVertexColors | feat::kTextures | feat::kNormalMaps |
@@ -165,6 +165,7 @@ vec3 PathIntegrator::radiance_path(Ray ray, Sampler& sampler, TraceCounters& c) 
             bsdf_pdf = delta ? 0.0f : bsdf.pdf(wo_l, wl);
           }
           ++c.shadow_rays;
+          rec.on_shadow(shadow);
           if (occluded(shadow)) continue;
           const float w = delta ? 1.0f : power_heuristic(float(n_light), light_pdf, 1.0f, bsdf_pdf);
           Ld += f * li * (cos_s * w / light_pdf);
@@ -214,13 +215,14 @@ vec3 PathIntegrator::radiance_path(Ray ray, Sampler& sampler, TraceCounters& c) 
 
     ray = Ray(offset_ray_origin(si.p, si.p_error, sp.ng, wi), wi);
     ++c.bounce_rays;
+    rec.on_bounce(ray);
   }
   return L;
 }
 
-template <FeatureSet F, typename Sampler>
-void PathIntegrator::render_tile_with(Sampler sampler, const Tile& tile, Film& film, TraceCounters& c, uint64_t first,
-                                      uint64_t count) const {
+template <FeatureSet F, typename Sampler, typename Recorder>
+void PathIntegrator::render_tile_with(Sampler sampler, const Tile& tile, Film* film, TraceCounters& c, uint64_t first,
+                                      uint64_t count, Recorder& rec) const {
   const int sx = cfg_.spp[0];
   const int sy = cfg_.spp[1];
   const float inv_w = 1.0f / float(cfg_.width);
@@ -231,7 +233,8 @@ void PathIntegrator::render_tile_with(Sampler sampler, const Tile& tile, Film& f
       // Accumulate onto the pixel's running sums, in sample-index order: the
       // film after samples [0, N) then has the same bits however [0, N) was
       // split into passes (progressive rendering relies on it).
-      FilmPixel acc = film.at(x, y);
+      FilmPixel acc;
+      if constexpr (!Recorder::kRecords) acc = film->at(x, y);
       for (uint64_t s = first; s < first + count; ++s) {
         sampler.start_pixel_sample(glm::ivec2(x, y), s);
         // Jittered strata: sample s lands in stratum (s mod X, (s / X) mod Y).
@@ -241,7 +244,8 @@ void PathIntegrator::render_tile_with(Sampler sampler, const Tile& tile, Film& f
         const float fy = (float(y) + (float(stratum / sx) + jitter.y) / float(sy)) * inv_h;
         const Ray ray = scene_.camera.generate_ray(fx, fy, aspect_);
         ++c.camera_rays;
-        vec3 L = radiance_path<F>(ray, sampler, c);
+        rec.on_camera(ray);
+        vec3 L = radiance_path<F>(ray, sampler, c, rec);
         if (!is_finite(L)) {  // last line of defence: never written, always counted
           ++c.nonfinite_samples;
           continue;
@@ -252,7 +256,7 @@ void PathIntegrator::render_tile_with(Sampler sampler, const Tile& tile, Film& f
         }
         acc.add(L);
       }
-      film.at(x, y) = acc;
+      if constexpr (!Recorder::kRecords) film->at(x, y) = acc;
     }
   }
 }

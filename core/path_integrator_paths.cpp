@@ -12,14 +12,16 @@ namespace tessera {
 static_assert(TESSERA_RENDER_PATH < kRenderPaths.size());
 inline constexpr FeatureSet kPathFeatures = kRenderPaths[TESSERA_RENDER_PATH].features;
 
-#define TESSERA_INSTANTIATE(S)                                                                                   \
-  template void PathIntegrator::render_tile_with<kPathFeatures, S>(S, const Tile&, Film&, TraceCounters&, uint64_t, \
-                                                                    uint64_t) const;                            \
-  template vec3 PathIntegrator::radiance_path<kPathFeatures, S>(Ray, S&, TraceCounters&) const;
+#define TESSERA_INSTANTIATE(S)                                                                          \
+  template void PathIntegrator::render_tile_with<kPathFeatures, S, NoRayRecorder>(                       \
+      S, const Tile&, Film*, TraceCounters&, uint64_t, uint64_t, NoRayRecorder&) const;                  \
+  template vec3 PathIntegrator::radiance_path<kPathFeatures, S, NoRayRecorder>(Ray, S&, TraceCounters&,  \
+                                                                             NoRayRecorder&) const;
 TESSERA_INSTANTIATE(HaltonNoneSampler)
 TESSERA_INSTANTIATE(HaltonPermuteSampler)
 TESSERA_INSTANTIATE(HaltonOwenSampler)
 TESSERA_INSTANTIATE(IndependentSampler)
+TESSERA_INSTANTIATE(SobolOwenSampler)
 #undef TESSERA_INSTANTIATE
 
 }  // namespace tessera

@@ -9,7 +9,7 @@ namespace {
 using nlohmann::json;
 
 const char* const kKeys[] = {"width",  "height",     "spp",       "light_samples", "max_depth", "nee_at_max_depth",
-                             "tlas",   "threads",    "sampler",   "seed",          "tile_size", "tile_order",
+                             "tlas",   "accel",   "threads",    "sampler",   "seed",          "tile_size", "tile_order",
                              "rr_depth", "clamp", "scene_index", "half_float", "time_limit_s", "target_relmse",
                              "max_spp", "reference", "render_path"};
 
@@ -96,7 +96,11 @@ void RenderConfig::set(const std::string& key, const json& v) {
     light_samples = get_pair(key, v, 1, 64);
   } else if (key == "max_depth") max_depth = get_int(key, v, 0, 100000);
   else if (key == "nee_at_max_depth") nee_at_max_depth = get_bool(key, v);
-  else if (key == "tlas") {
+  else if (key == "accel") {
+    const auto a = v.is_string() ? parse_accel_type(v.get<std::string>()) : std::nullopt;
+    if (!a) bad(key, v, "\"bvh2\", \"bvh4\" or \"bvh8\"");
+    accel = *a;
+  } else if (key == "tlas") {
     if (v == "off") tlas = TlasMode::Off;
     else if (v == "on") tlas = TlasMode::On;
     else if (v == "auto") tlas = TlasMode::Auto;
@@ -158,6 +162,7 @@ json RenderConfig::to_json() const {
               {"max_depth", max_depth},
               {"nee_at_max_depth", nee_at_max_depth},
               {"tlas", tlas_mode_name(tlas)},
+              {"accel", accel_type_name(accel)},
               {"threads", threads},
               {"sampler", sampler_type_name(sampler)},
               {"seed", seed},

@@ -2,7 +2,7 @@
 /// The render configuration: every key optional, defaults are the seed's
 /// profiling setup. Parsing validates each key and throws InputError naming
 /// the key, the value and what is allowed.
-#include "accel.h"
+#include "accel_info.h"
 #include "load_error.h"
 #include "render_features.h"
 #include "sampler.h"
@@ -24,7 +24,8 @@ struct RenderConfig {
   std::array<int, 2> light_samples{1, 1};  ///< stratified light samples per shading point
   int max_depth = 10;                      ///< scattering events (pbrt's convention)
   bool nee_at_max_depth = true;
-  TlasMode tlas = TlasMode::Off;
+  TlasMode tlas = TlasMode::Auto;   ///< "auto": the measured cost model picks (accel.cpp)
+  AccelType accel = kDefaultAccel;  ///< ray-query layout: "bvh2", "bvh4", "bvh8"
   int threads = 1;  ///< 0 = all cores
   SamplerType sampler = SamplerType::HaltonOwen;
   uint64_t seed = 0;

@@ -8,7 +8,7 @@ RenderSession::RenderSession(ArenaPool& pool, const Scene& scene, const RenderCo
     : pool_(pool),
       cfg_(cfg),
       build_start_(std::chrono::steady_clock::now()),
-      accel_(scene, cfg.tlas),
+      accel_(scene, cfg.tlas, cfg.accel),
       lights_(scene),
       integrator_(scene, accel_, lights_, cfg),
       build_seconds_(std::chrono::duration<double>(std::chrono::steady_clock::now() - build_start_).count()),

@@ -204,10 +204,21 @@ TEST(Tlas, SingleInstanceAndAutoThreshold) {
   s.meshes.push_back(soup(50, 9));
   s.add_instance(0, mat4(1.0f));
   expect_modes_agree(s, random_rays(s, 2000, 10), "one instance");
-  EXPECT_FALSE(Accel(s, TlasMode::Auto).info().tlas_used);
-  for (size_t i = 1; i < Accel::kAutoTlasMinInstances; ++i)
-    s.add_instance(0, glm::translate(mat4(1.0f), vec3(3.0f * float(i), 0.0f, 0.0f)));
-  EXPECT_TRUE(Accel(s, TlasMode::Auto).info().tlas_used);
+  // "auto" asks the cost model (accel.cpp): one instance is one box test for
+  // the list, cheaper than entering any TLAS; 64 instances in a row cost the
+  // list 64 box tests, a TLAS a few node visits.
+  for (AccelType type : {AccelType::Bvh2, AccelType::Bvh4, AccelType::Bvh8}) {
+    const Accel one(s, TlasMode::Auto, type);
+    EXPECT_FALSE(one.info().tlas_used) << one.info().tlas_reason;
+    EXPECT_LT(one.info().tlas_cost_list_ns, one.info().tlas_cost_tlas_ns);
+  }
+  for (size_t i = 1; i < 64; ++i) s.add_instance(0, glm::translate(mat4(1.0f), vec3(3.0f * float(i), 0.0f, 0.0f)));
+  for (AccelType type : {AccelType::Bvh2, AccelType::Bvh4, AccelType::Bvh8}) {
+    const Accel row(s, TlasMode::Auto, type);
+    EXPECT_TRUE(row.info().tlas_used) << row.info().tlas_reason;
+    EXPECT_GT(row.info().tlas_cost_list_ns, row.info().tlas_cost_tlas_ns);
+  }
+  expect_modes_agree(s, random_rays(s, 2000, 11), "64 instances");
 }
 
 // bunny-field.gltf: one bunny mesh instanced 1,024 times. Camera rays over

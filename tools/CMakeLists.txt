@@ -12,6 +12,8 @@ target_sources(tessera_cli PRIVATE serve_command.cpp)
 target_link_libraries(tessera_cli PUBLIC tessera_server)
 target_sources(tessera_cli PRIVATE bench_sampler_command.cpp)
 target_link_libraries(tessera_cli PRIVATE tessera_bench_sampler)
+target_sources(tessera_cli PRIVATE bench_command.cpp)
+target_link_libraries(tessera_cli PRIVATE tessera_bench)
 
 add_executable(tessera tessera.cpp)
 target_link_libraries(tessera PRIVATE tessera_cli)

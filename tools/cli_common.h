@@ -60,5 +60,7 @@ int run_serve(int argc, char** argv);
 int run_converge(int argc, char** argv);
 int run_scale(int argc, char** argv);
 int run_stability(int argc, char** argv);
+/// `tessera bench KIND`: the one dispatcher of every benchmark (bench_command.cpp).
+int run_bench(int argc, char** argv);
 
 }  // namespace tessera::cli

@@ -53,7 +53,10 @@ void print_summary(const RenderStats& st, const std::string& out) {
               st.mrays_per_second());
   std::printf("tests    %llu triangle, %llu box; hits %llu\n", (unsigned long long)st.counters.triangle_tests,
               (unsigned long long)st.counters.box_tests, (unsigned long long)st.counters.hits);
-  std::printf("accel    tlas %s (%s)\n", st.accel.tlas_used ? "on" : "off", st.accel.tlas_reason.c_str());
+  std::printf("accel    %s (%s), %zu nodes, %.1f B/triangle, built in %.1f ms; tlas %s (%s)\n",
+              std::string(accel_type_name(st.accel.accel)).c_str(), st.accel.isa.c_str(), st.accel.bvh_nodes,
+              st.accel.bytes_per_triangle(), st.accel.build_seconds * 1e3, st.accel.tlas_used ? "on" : "off",
+              st.accel.tlas_reason.c_str());
   if (st.counters.nonfinite_samples) std::printf("dropped  %llu non-finite samples\n", (unsigned long long)st.counters.nonfinite_samples);
   if (st.progressive || st.passes.size() > 1) {
     std::printf("passes   %zu, %llu spp, stopped by %s:", st.passes.size(), (unsigned long long)st.samples_per_pixel,

@@ -1,5 +1,4 @@
 /// The `tessera` command line: a thin front end; the logic lives in the libraries.
-#include "bench_sampler_command.h"
 #include "cli_common.h"
 #include "load_error.h"
 
@@ -19,7 +18,7 @@ commands:
   serve     the HTTP render service           (tessera serve --help)
   converge  error against time per sampler    (tessera converge --help)
   scale     thread scaling and its projection (tessera scale --help)
-  bench sampler  ns per sample dimension per sampler (tessera bench sampler --help)
+  bench     benchmarks: traverse, build, render, tlas-model, sampler (tessera bench --help)
   stability run the numerical-stability cases (tessera stability --help)
 
 options:
@@ -39,8 +38,7 @@ int main(int argc, char** argv) {
     if (cmd == "serve") return tessera::cli::run_serve(argc - 2, argv + 2);
     if (cmd == "converge") return tessera::cli::run_converge(argc - 2, argv + 2);
     if (cmd == "scale") return tessera::cli::run_scale(argc - 2, argv + 2);
-    if (cmd == "bench" && argc > 2 && std::string(argv[2]) == "sampler")
-      return tessera::cli::run_bench_sampler(argc - 3, argv + 3);
+    if (cmd == "bench") return tessera::cli::run_bench(argc - 2, argv + 2);
     if (cmd == "stability") return tessera::cli::run_stability(argc - 2, argv + 2);
     throw tessera::cli::UsageError("unknown command '" + cmd + "' (see tessera --help)");
   } catch (const tessera::cli::UsageError& e) {

@@ -1,0 +1,81 @@
+// `tessera bench` end to end on tiny workloads: the commands run, their JSON
+// holds the figures, every accel agrees on the same rays, and bad arguments
+// are usage errors (exit 2).
+#include "test_scenes.h"
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+namespace tessera {
+namespace {
+
+struct CliRun {
+  int code;
+  std::string out;
+};
+
+CliRun run(const std::string& args) {
+  const std::string cmd = std::string(TESSERA_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+TEST(BenchCli, TraverseAgreesAcrossAccelsForEveryRayKind) {
+  const std::string scene = test::source_path("scenes/cornell-bunny.gltf");
+  for (const char* kind : {"primary", "bounce", "shadow"}) {
+    const CliRun r = run("bench traverse " + scene + " --rays " + kind +
+                      " --count 3000 --runs 1 --tlas both --embree off --set width=48 --set height=48 --json");
+    ASSERT_EQ(r.code, 0) << r.out;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    EXPECT_EQ(j["rays"], kind);
+    EXPECT_EQ(j["count"], 3000);
+    ASSERT_EQ(j["accels"].size(), 6u);  // 3 layouts × tlas off/on
+    for (const auto& a : j["accels"]) {
+      EXPECT_GT(a["mrays_per_second"].get<double>(), 0.0);
+      EXPECT_EQ(a["disagreement_vs_first"]["hit_miss"], 0) << a.dump();
+      EXPECT_EQ(a["disagreement_vs_first"]["t"], 0) << a.dump();
+      EXPECT_EQ(a["hits"], j["accels"][0]["hits"]);
+    }
+    if (std::string(kind) != "shadow") {
+      EXPECT_GT(j["accels"][0]["hits"].get<int>(), 1000) << kind;
+    }
+  }
+}
+
+TEST(BenchCli, BuildAndTlasModelReportFigures) {
+  const CliRun b = run("bench build " + test::source_path("scenes/cornell-bunny.gltf") + " --runs 1 --accel bvh8 --json");
+  ASSERT_EQ(b.code, 0) << b.out;
+  const nlohmann::json jb = nlohmann::json::parse(b.out);
+  EXPECT_GT(jb["builds"][0]["one_thread_ms"].get<double>(), 0.0);
+  EXPECT_LE(jb["builds"][0]["bytes_per_triangle"].get<double>(), 64.0);
+  const CliRun m = run("bench tlas-model --count 2000 --runs 1 --json");
+  ASSERT_EQ(m.code, 0) << m.out;
+  const nlohmann::json jm = nlohmann::json::parse(m.out);
+  EXPECT_EQ(jm["accels"].size(), 3u);
+  EXPECT_GT(jm["accels"][0]["list_box_ns"].get<double>(), 0.0);
+}
+
+TEST(BenchCli, BadArgumentsAreUsageErrors) {
+  EXPECT_EQ(run("bench").code, 2);
+  EXPECT_EQ(run("bench warp").code, 2);
+  EXPECT_EQ(run("bench traverse").code, 2);
+  const std::string scene = test::source_path("scenes/cornell-bunny.gltf");
+  EXPECT_EQ(run("bench traverse " + scene + " --rays sideways").code, 2);
+  EXPECT_EQ(run("bench traverse " + scene + " --count 0").code, 2);
+  EXPECT_EQ(run("bench traverse " + scene + " --accel bvh3").code, 2);
+  EXPECT_EQ(run("bench render --sampler nope").code, 2);
+  EXPECT_EQ(run("bench traverse " + scene + " --set accel=bvh16").code, 2);
+  EXPECT_EQ(run("bench --help").code, 0);
+}
+
+}  // namespace
+}  // namespace tessera

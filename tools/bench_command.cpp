@@ -1,0 +1,198 @@
+/// `tessera bench`: argument parsing only; the benchmarks live in bench/.
+#include "bench_sampler_command.h"
+#include "cli_common.h"
+#include "build_bench.h"
+#include "gltf_loader.h"
+#include "render_bench.h"
+#include "tlas_model_bench.h"
+#include "traverse_bench.h"
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <cstring>
+
+namespace tessera::cli {
+namespace {
+
+constexpr const char* kBenchHelp = R"(usage: tessera bench KIND [options]
+
+kinds:
+  sampler          ns per sample dimension per sampler, optionally a render
+                   per sampler (tessera bench sampler --help: its own options)
+  traverse SCENE   time every accel (and Embree, when built with it) on one
+                   ray set recorded from the path tracer, 1 thread
+  render [SCENE]   the seed setup (config defaults, 1 thread) per accel and
+                   sampler, with time ratios (default scene:
+                   scenes/cornell-bunny.gltf)
+  build SCENE      accel build time per layout, 1 thread and all cores
+  tlas-model       measure the TLAS cost model's constants
+
+options:
+  --rays KIND        traverse: primary | bounce | shadow (default primary)
+  --count N          traverse: rays in the set (default 250000); tlas-model: rays
+  --runs R           timed runs, interleaved; the median is reported (default:
+                     traverse 5, render 1, build 9, tlas-model 5)
+  --accel LIST       comma-separated: bvh2,bvh4,bvh8 (default all)
+  --tlas MODE        traverse: off | on | auto | both (off and on) (default auto)
+  --embree LAYOUT    traverse: auto | flat | instanced | off (default auto:
+                     flat below 20 M instanced triangles)
+  --sampler LIST     render: comma-separated sampler names (default: the config's)
+  --config FILE      the render config (JSON) used to record rays / to render
+  --set KEY=JSON     override one config key (repeatable)
+  --save-rays FILE   traverse: also write the ray set (7 floats per ray)
+  --moller           traverse: also time bvh8 with Moller-Trumbore triangles
+                     (not watertight: what the watertight test costs)
+  --json             print the JSON document instead of the table
+  --out FILE         also write the JSON document to FILE
+  -h, --help         this text
+)";
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+size_t parse_count(const std::string& opt, const std::string& v, size_t lo, size_t hi) {
+  size_t pos = 0;
+  unsigned long long x = 0;
+  try {
+    x = std::stoull(v, &pos);
+  } catch (const std::exception&) {
+    pos = 0;
+  }
+  if (pos != v.size() || x < lo || x > hi)
+    throw UsageError(opt + " expects an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" + v + "'");
+  return size_t(x);
+}
+
+void emit(const nlohmann::json& j, const std::string& table, bool json, const std::string& out) {
+  if (!out.empty()) {
+    std::ofstream f(out);
+    f << j.dump(2) << "\n";
+    if (!f) throw std::runtime_error(out + ": cannot write the benchmark JSON");
+  }
+  if (json) std::printf("%s\n", j.dump(2).c_str());
+  else std::fputs(table.c_str(), stdout);
+}
+
+}  // namespace
+
+int run_bench(int argc, char** argv) {
+  if (argc < 1) throw UsageError("bench needs a kind: traverse, build, render, tlas-model or sampler (see tessera bench --help)");
+  if (!std::strcmp(argv[0], "-h") || !std::strcmp(argv[0], "--help")) {
+    std::fputs(kBenchHelp, stdout);
+    return 0;
+  }
+  const std::string kind = argv[0];
+  if (kind == "sampler") return run_bench_sampler(argc - 1, argv + 1);
+  if (kind != "traverse" && kind != "render" && kind != "build" && kind != "tlas-model")
+    throw UsageError("unknown benchmark '" + kind + "' (see tessera bench --help)");
+  std::string scene_path, config_path, out_path, save_rays, rays = "primary", tlas = "auto", embree = "auto";
+  std::vector<std::string> sets, accels, samplers;
+  size_t count = 0;
+  int runs = 0;
+  bool json = false, moller = false;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&]() -> std::string {
+      if (i + 1 >= argc) throw UsageError(a + " needs a value");
+      return argv[++i];
+    };
+    if (a == "-h" || a == "--help") {
+      std::fputs(kBenchHelp, stdout);
+      return 0;
+    } else if (a == "--rays") rays = value();
+    else if (a == "--count") count = parse_count(a, value(), 1, size_t(1) << 28);
+    else if (a == "--runs") runs = int(parse_count(a, value(), 1, 1000));
+    else if (a == "--accel") accels = split(value());
+    else if (a == "--tlas") tlas = value();
+    else if (a == "--embree") embree = value();
+    else if (a == "--sampler") samplers = split(value());
+    else if (a == "--config") config_path = value();
+    else if (a == "--set") sets.push_back(value());
+    else if (a == "--save-rays") save_rays = value();
+    else if (a == "--json") json = true;
+    else if (a == "--moller") moller = true;
+    else if (a == "--out") out_path = value();
+    else if (!a.empty() && a[0] == '-') throw UsageError("unknown option '" + a + "' (see tessera bench --help)");
+    else if (scene_path.empty() && kind != "tlas-model") scene_path = a;
+    else throw UsageError("unexpected argument '" + a + "'");
+  }
+
+  if (kind == "tlas-model") {
+    const nlohmann::json j = bench::run_tlas_model_bench(count ? count : 200000, runs ? runs : 5);
+    emit(j, bench::tlas_model_table(j), json, out_path);
+    return 0;
+  }
+  if (scene_path.empty()) {
+    if (kind != "render") throw UsageError("missing the scene file (see tessera bench --help)");
+    scene_path = "scenes/cornell-bunny.gltf";
+  }
+  std::vector<AccelType> accel_types;
+  for (const std::string& s : accels) {
+    const auto t = parse_accel_type(s);
+    if (!t) throw UsageError("--accel: unknown accel '" + s + "' (bvh2, bvh4, bvh8)");
+    accel_types.push_back(*t);
+  }
+  RenderConfig cfg = load_config(config_path, sets);
+  LoadOptions lo;
+  lo.scene_index = cfg.scene_index;
+  const Scene scene = load_gltf_file(scene_path, lo);
+
+  if (kind == "build") {
+    TlasMode mode = TlasMode::Auto;
+    if (tlas == "off") mode = TlasMode::Off;
+    else if (tlas == "on") mode = TlasMode::On;
+    else if (tlas != "auto") throw UsageError("--tlas for build expects off, on or auto, got '" + tlas + "'");
+    const nlohmann::json j = bench::run_build_bench(
+        scene_path, scene, accel_types.empty() ? std::vector<AccelType>{AccelType::Bvh2, AccelType::Bvh4, AccelType::Bvh8} : accel_types,
+        mode, runs ? runs : 9);
+    emit(j, bench::build_table(j), json, out_path);
+    return 0;
+  }
+  if (kind == "traverse") {
+    bench::TraverseOptions opt;
+    const auto k = bench::parse_ray_kind(rays);
+    if (!k) throw UsageError("--rays expects primary, bounce or shadow, got '" + rays + "'");
+    opt.kind = *k;
+    if (count) opt.count = count;
+    if (runs) opt.runs = runs;
+    if (!accel_types.empty()) opt.accels = accel_types;
+    if (tlas == "off") opt.tlas = {TlasMode::Off};
+    else if (tlas == "on") opt.tlas = {TlasMode::On};
+    else if (tlas == "auto") opt.tlas = {TlasMode::Auto};
+    else if (tlas == "both") opt.tlas = {TlasMode::Off, TlasMode::On};
+    else throw UsageError("--tlas expects off, on, auto or both, got '" + tlas + "'");
+    if (embree != "auto" && embree != "flat" && embree != "instanced" && embree != "off")
+      throw UsageError("--embree expects auto, flat, instanced or off, got '" + embree + "'");
+    if (embree != "off" && embree != "auto" && !bench::embree_compiled_in())
+      throw UsageError("--embree " + embree + ": this build has no Embree (install libembree-dev and reconfigure)");
+    opt.embree = embree;
+    opt.cfg = cfg;
+    opt.save_rays = save_rays;
+    opt.moller = moller;
+    const nlohmann::json j = bench::run_traverse_bench(scene_path, scene, opt);
+    emit(j, bench::traverse_table(j), json, out_path);
+    return 0;
+  }
+
+  bench::RenderBenchOptions opt;
+  if (!accel_types.empty()) opt.accels = accel_types;
+  for (const std::string& s : samplers) {
+    const auto t = parse_sampler_type(s);
+    if (!t) throw UsageError("--sampler: unknown sampler '" + s + "'");
+    opt.samplers.push_back(*t);
+  }
+  if (runs) opt.runs = runs;
+  opt.cfg = cfg;
+  const nlohmann::json j = bench::run_render_bench(scene_path, scene, opt);
+  emit(j, bench::render_table(j), json, out_path);
+  return 0;
+}
+
+}  // namespace tessera::cli
