@@ -65,6 +65,11 @@ TlasCostModel tlas_cost_model(AccelType type) {
 }
 
 bool tlas_cost_model_prefers_tlas(AccelType type, size_t n, double node_visits, AccelInfo& info) {
+  if (n < 2) {
+    // One box: a TLAS has nothing to cull that the instance box does not.
+    info.tlas_reason = "auto: " + std::to_string(n) + " instance: linear list (nothing for a TLAS to cull)";
+    return false;
+  }
   const TlasCostModel m = tlas_cost_model(type);
   info.tlas_cost_list_ns = double(n) * m.list_box_ns;
   info.tlas_cost_tlas_ns = m.tlas_ray_ns + node_visits * m.tlas_node_ns;

@@ -99,8 +99,11 @@ inline uint32_t packet_candidates(const PacketRay<Isa>& r, const TrianglePacket&
   edge(1, 2, neg, pos);
   edge(2, 0, neg, pos);
   edge(0, 1, neg, pos);
-  const auto used = F::load(p.v[0][0]) == F::load(p.v[0][0]);  // NaN: padding
-  return (used.and_not(neg & pos)).to_bits();
+  // A NaN coordinate comes from a padding lane or a NaN ray (the loader
+  // drops non-finite triangles): never a hit.
+  auto finite = x[0] == x[0];
+  for (int k = 0; k < 3; ++k) finite = finite & (x[k] == x[k]) & (y[k] == y[k]);
+  return (finite.and_not(neg & pos)).to_bits();
 }
 
 }  // namespace detail

@@ -120,7 +120,11 @@ void expect_modes_agree(const Scene& s, const std::vector<Ray>& rays, const char
         ADD_FAILURE() << what << " ray " << i << ": off " << a.found << " t " << a.t << " inst " << a.instance
                       << ", " << (other == &on ? "on" : "auto") << " " << b.found << " t " << b.t << " inst "
                       << b.instance;
-      same_object += a.found && b.found && a.instance == b.instance && a.prim == b.prim;
+      // Coincident copies (the identity instances of one mesh) tie exactly:
+      // which copy wins depends on the visit order, not on correctness.
+      const bool exact_copy_tie = a.t == b.t && a.prim == b.prim &&
+                                  s.instances[a.instance].mesh == s.instances[b.instance].mesh;
+      same_object += a.found && b.found && ((a.instance == b.instance && a.prim == b.prim) || exact_copy_tie);
     }
     hits += a.found;
     // Occlusion: within the closest hit's distance, and just short of it.
@@ -204,13 +208,12 @@ TEST(Tlas, SingleInstanceAndAutoThreshold) {
   s.meshes.push_back(soup(50, 9));
   s.add_instance(0, mat4(1.0f));
   expect_modes_agree(s, random_rays(s, 2000, 10), "one instance");
-  // "auto" asks the cost model (accel.cpp): one instance is one box test for
-  // the list, cheaper than entering any TLAS; 64 instances in a row cost the
-  // list 64 box tests, a TLAS a few node visits.
+  // "auto": one instance never gets a TLAS (nothing to cull); 64 in a row
+  // cost the list 64 box tests and a TLAS a few node visits (the cost model,
+  // accel.cpp).
   for (AccelType type : {AccelType::Bvh2, AccelType::Bvh4, AccelType::Bvh8}) {
     const Accel one(s, TlasMode::Auto, type);
     EXPECT_FALSE(one.info().tlas_used) << one.info().tlas_reason;
-    EXPECT_LT(one.info().tlas_cost_list_ns, one.info().tlas_cost_tlas_ns);
   }
   for (size_t i = 1; i < 64; ++i) s.add_instance(0, glm::translate(mat4(1.0f), vec3(3.0f * float(i), 0.0f, 0.0f)));
   for (AccelType type : {AccelType::Bvh2, AccelType::Bvh4, AccelType::Bvh8}) {
@@ -238,8 +241,17 @@ TEST(Tlas, BunnyFieldModesAgreeAndShareOneBlas) {
   // Memory is one BLAS per mesh plus a small TLAS, not 1,024 bunnies.
   size_t blas_bytes = 0;
   for (const Mesh& m : s.meshes) blas_bytes += Blas(m).memory_bytes();
-  EXPECT_GE(a.info().memory_bytes, blas_bytes);
-  EXPECT_LT(a.info().memory_bytes, blas_bytes + 1026 * 2 * (sizeof(BvhNode) + sizeof(uint32_t)));
+  const Accel a2(s, TlasMode::Auto, AccelType::Bvh2);
+  EXPECT_EQ(a2.info().blas_memory_bytes, blas_bytes);
+  EXPECT_LT(a2.info().memory_bytes, blas_bytes + 1026 * 2 * (sizeof(BvhNode) + sizeof(uint32_t)));
+  // The wide layouts: the TLAS (one instance per leaf, unused slots padded)
+  // adds under half an 8-wide node per instance.
+  for (AccelType type : {AccelType::Bvh4, AccelType::Bvh8}) {
+    const Accel w(s, TlasMode::Auto, type);
+    EXPECT_EQ(w.info().blas_count, 3u);
+    EXPECT_GT(w.info().blas_memory_bytes, 0u);
+    EXPECT_LT(w.info().memory_bytes, w.info().blas_memory_bytes + 1026 * sizeof(WideNode<8>) / 2);
+  }
 }
 
 TEST(Tlas, NodesReferencingOneMeshBuildOneBlas) {
