@@ -37,8 +37,10 @@ void expect_input_error(Fn&& load, const std::string& part) {
   }
 }
 
-RenderResult render(const Scene& s, int size, int depth, int spp = 1, const std::string& path = "auto") {
+RenderResult render(const Scene& s, int size, int depth, int spp = 1, const std::string& path = "auto",
+                    AccelType accel = kDefaultAccel) {
   RenderConfig cfg;
+  cfg.accel = accel;
   cfg.width = cfg.height = size;
   cfg.spp = {spp, spp};
   cfg.max_depth = depth;
@@ -480,15 +482,20 @@ TEST(AlphaMask, HitsAndShadowsPassThroughMaskedTexels) {
   const Scene s = b.load();
   EXPECT_TRUE(s.meshes[0].alpha_masked);
   EXPECT_FALSE(s.meshes[1].alpha_masked);
-  const RenderResult r = render(s, 16, 1);
-  EXPECT_TRUE(std::any_of(r.stats.features_used.begin(), r.stats.features_used.end(),
-                          [](const std::string& f) { return f.rfind("alpha masking:", 0) == 0; }));
-  EXPECT_EQ(r.stats.render_path, "full");  // masked with a punctual light
-  for (int y = 0; y < 16; ++y)
-    for (int x = 0; x < 16; ++x) {
-      const bool hole = (x / 4 + y / 4) % 2 == 1;
-      ASSERT_NEAR(r.film.at(x, y).mean(0), hole ? 1.0 : 0.0, 1e-5) << x << "," << y;
-    }
+  // Every accel layout applies the mask in closest- and any-hit queries
+  // (the wide ones per accepted packet lane).
+  for (AccelType accel : {AccelType::Bvh2, AccelType::Bvh4, AccelType::Bvh8}) {
+    const RenderResult r = render(s, 16, 1, 1, "auto", accel);
+    EXPECT_TRUE(std::any_of(r.stats.features_used.begin(), r.stats.features_used.end(),
+                            [](const std::string& f) { return f.rfind("alpha masking:", 0) == 0; }));
+    EXPECT_EQ(r.stats.render_path, "full");  // masked with a punctual light
+    for (int y = 0; y < 16; ++y)
+      for (int x = 0; x < 16; ++x) {
+        const bool hole = (x / 4 + y / 4) % 2 == 1;
+        ASSERT_NEAR(r.film.at(x, y).mean(0), hole ? 1.0 : 0.0, 1e-5)
+            << accel_type_name(accel) << " " << x << "," << y;
+      }
+  }
 }
 
 TEST(AlphaMask, ConstantAlphaNeedsNoTest) {

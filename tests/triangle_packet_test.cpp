@@ -89,5 +89,92 @@ TEST(TrianglePacket, EdgeThroughZeroTakesTheDoublePath) {
 #endif
 }
 
+/// The lane filter (the alpha test's hook) sees each accepted lane before it
+/// is committed: rejecting the nearest lane leaves the next one, in both
+/// closest and any-hit queries, as a scalar loop with the filter would.
+TEST(TrianglePacket, LaneFilterRejectsBeforeCommit) {
+  TrianglePacket p;
+  for (int lane = 0; lane < 4; ++lane) {
+    const float z = 1.0f + float(lane);  // lane 0 nearest
+    p.set(lane, vec3(-1, -1, z), vec3(2, -1, z), vec3(-1, 2, z));
+  }
+  const WatertightRay wr(vec3(0.0f), vec3(0, 0, 1));
+  const auto run = [&](auto isa) {
+    using Isa = decltype(isa);
+    const PacketRay<Isa> pr(wr);
+    PacketHit ph;
+    ASSERT_TRUE(intersect_packet<Isa>(pr, p, kInfinity, ph));
+    EXPECT_EQ(ph.lane, 0);
+    const auto skip_two = [](int lane, const TriangleHit&) { return lane >= 2; };
+    ASSERT_TRUE(intersect_packet<Isa>(pr, p, kInfinity, ph, skip_two));
+    EXPECT_EQ(ph.lane, 2);
+    EXPECT_EQ(ph.t, 3.0f);
+    const auto none = [](int, const TriangleHit&) { return false; };
+    EXPECT_FALSE(intersect_packet<Isa>(pr, p, kInfinity, ph, none));
+    EXPECT_FALSE(occluded_packet<Isa>(pr, p, kInfinity, none));
+    EXPECT_TRUE(occluded_packet<Isa>(pr, p, kInfinity, skip_two));
+    EXPECT_FALSE(occluded_packet<Isa>(pr, p, 2.5f, skip_two));  // lane 2 lies beyond tmax
+  };
+  run(isa::Scalar{});
+#if defined(__SSE2__)
+  run(isa::Sse{});
+#endif
+}
+
+/// Rays through shared edges and vertices of a triangle fan, in every lane
+/// order: the packet decides exactly as intersect_triangle() (the tie rule
+/// gives each such ray to one triangle), here where the float edge functions
+/// are within their error bound and the filter must defer to the scalar test.
+TEST(TrianglePacket, SharedEdgesAndVerticesMatchTheScalarTieRule) {
+  Pcg32 rng(3, 5);
+  const vec3 c(0.3f, -0.2f, 2.0f);
+  vec3 rim[4];
+  for (int i = 0; i < 4; ++i) {
+    const float a = kPi * 0.5f * float(i) + 0.3f;
+    rim[i] = c + vec3(std::cos(a), std::sin(a), 0.1f * float(i));
+  }
+  TrianglePacket p;
+  for (int i = 0; i < 4; ++i) p.set(i, c, rim[i], rim[(i + 1) % 4]);
+  size_t interior = 0, interior_hits = 0;
+  for (int iter = 0; iter < 4000; ++iter) {
+    const vec3 o(rng.next_float() - 0.5f, rng.next_float() - 0.5f, -1.0f + rng.next_float());
+    // Aim at the centre vertex, a rim vertex, or a point on a shared edge.
+    const int k = iter % 3;
+    const int e = int(rng.next_u32() % 4);
+    const vec3 target = k == 0 ? c : k == 1 ? rim[e] : glm::mix(c, rim[e], rng.next_float());
+    const WatertightRay wr(o, target - o);
+    int best = -1;
+    float tm = kInfinity;
+    TriangleHit best_hit{};
+    for (int i = 0; i < 4; ++i) {
+      TriangleHit th;
+      if (intersect_triangle(wr, c, rim[i], rim[(i + 1) % 4], tm, th)) {
+        best = i;
+        best_hit = th;
+        tm = th.t;
+      }
+    }
+    PacketHit ph;
+    const bool scalar_hit = intersect_packet<isa::Scalar>(PacketRay<isa::Scalar>(wr), p, kInfinity, ph);
+    ASSERT_EQ(scalar_hit, best >= 0) << iter;
+#if defined(__SSE2__)
+    PacketHit ps;
+    ASSERT_EQ(intersect_packet<isa::Sse>(PacketRay<isa::Sse>(wr), p, kInfinity, ps), best >= 0) << iter;
+    if (best >= 0) {
+      EXPECT_EQ(ps.lane, best) << iter;
+      EXPECT_EQ(std::bit_cast<uint32_t>(ps.t), std::bit_cast<uint32_t>(best_hit.t)) << iter;
+    }
+#endif
+    interior += k != 1;
+    interior_hits += k != 1 && best >= 0;
+    if (best < 0) continue;
+    EXPECT_EQ(ph.lane, best) << iter;
+    EXPECT_EQ(std::bit_cast<uint32_t>(ph.t), std::bit_cast<uint32_t>(best_hit.t)) << iter;
+  }
+  // The centre vertex and the shared edges are interior: no ray through them
+  // may slip through (rim vertices lie on the open boundary).
+  EXPECT_EQ(interior_hits, interior);
+}
+
 }  // namespace
 }  // namespace tessera
