@@ -24,6 +24,8 @@ RenderResult render_scene(ArenaPool& pool, const Scene& scene, const RenderConfi
   const SceneFeatures& features = session.integrator().features();
   st.features_used = features.used_names;
   st.features_left_out = features.left_out_names;
+  st.features_used.push_back("accel: " + std::string(accel_type_name(st.accel.accel)) + " (" + st.accel.isa +
+                             " node test), config.accel");
   (st.accel.tlas_used ? st.features_used : st.features_left_out).push_back("tlas: " + st.accel.tlas_reason);
   if (session.lights().empty() && scene.punctual_lights.empty())
     st.features_left_out.push_back("next-event estimation: the scene has no emissive triangles");

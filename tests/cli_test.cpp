@@ -2,6 +2,7 @@
 // one line on stderr naming the problem), and a tiny render whose EXR
 // OpenImageIO reads back with the tessera: header attributes, and whose
 // --stats JSON has the documented keys.
+#include "accel_info.h"
 #include "exr_io.h"
 #include "test_scenes.h"
 
@@ -150,7 +151,8 @@ TEST_F(CliTest, TinyRenderWritesExrWithAttributesAndStats) {
   EXPECT_GT(spec.get_float_attribute("tessera:render_seconds", -1.0f), 0.0f);
   EXPECT_EQ(spec.get_float_attribute("tessera:threads", -1.0f), 1.0f);
   EXPECT_EQ(spec.get_float_attribute("tessera:tiles", -1.0f), 1.0f);
-  EXPECT_EQ(spec.get_string_attribute("tessera:tlas"), "off");
+  const std::string tlas_attr = spec.get_string_attribute("tessera:tlas");
+  EXPECT_TRUE(tlas_attr == "on" || tlas_attr == "off") << tlas_attr;
   const nlohmann::json rays = nlohmann::json::parse(spec.get_string_attribute("tessera:rays", "{}"));
   EXPECT_EQ(rays.value("camera", 0), 256);
   const nlohmann::json cfg = nlohmann::json::parse(spec.get_string_attribute("tessera:config", "{}"));
@@ -170,7 +172,12 @@ TEST_F(CliTest, TinyRenderWritesExrWithAttributesAndStats) {
   EXPECT_GT(j["rays"]["shadow"].get<uint64_t>(), 0u);
   EXPECT_GT(j["triangle_tests"].get<uint64_t>(), j["rays"]["camera"].get<uint64_t>());
   EXPECT_GT(j["hits"].get<uint64_t>(), 0u);
-  EXPECT_EQ(j["tlas"], "off");
+  EXPECT_EQ(j["tlas"], tlas_attr);  // tlas "auto" by default: the cost model's choice, and why
+  EXPECT_EQ(j["tlas_reason"].get<std::string>().rfind("auto: ", 0), 0u) << j["tlas_reason"];
+  EXPECT_EQ(j["accel"], std::string(accel_type_name(kDefaultAccel)));
+  EXPECT_GT(j["accel_bytes_per_triangle"].get<double>(), 0.0);
+  EXPECT_GT(j["accel_nodes"]["total"].get<uint64_t>(), 0u);
+  EXPECT_GE(j["accel_build_seconds"].get<double>(), 0.0);
   EXPECT_EQ(j["threads"], 1);
   EXPECT_EQ(j["tiles"], 1);
   EXPECT_EQ(j["nonfinite_samples"], 0);

@@ -48,7 +48,8 @@ TEST(RenderConfig, DefaultsAreTheSeedSetup) {
   EXPECT_EQ(c.light_samples, (std::array<int, 2>{1, 1}));
   EXPECT_EQ(c.max_depth, 10);
   EXPECT_TRUE(c.nee_at_max_depth);
-  EXPECT_EQ(c.tlas, TlasMode::Off);
+  EXPECT_EQ(c.tlas, TlasMode::Auto);  // the cost model decides (accel.cpp)
+  EXPECT_EQ(c.accel, kDefaultAccel);  // the fastest layout for the build's ISA
   EXPECT_EQ(c.threads, 1);
   EXPECT_EQ(c.sampler, SamplerType::HaltonOwen);
   EXPECT_EQ(c.seed, 0u);
@@ -67,7 +68,8 @@ TEST(RenderConfig, EveryKeyRoundTripsThroughJson) {
   c.light_samples = {3, 1};
   c.max_depth = 4;
   c.nee_at_max_depth = false;
-  c.tlas = TlasMode::Auto;
+  c.tlas = TlasMode::On;
+  c.accel = AccelType::Bvh2;
   c.threads = 0;
   c.sampler = SamplerType::Independent;
   c.seed = 123456789012ull;
@@ -96,6 +98,7 @@ TEST(RenderConfig, ValidValuesAreAccepted) {
   for (const char* s : {"\"halton-none\"", "\"halton-permute\"", "\"halton-owen\"", "\"independent\""})
     expect_accepted("sampler", s);
   for (const char* s : {"\"off\"", "\"on\"", "\"auto\""}) expect_accepted("tlas", s);
+  for (const char* s : {"\"bvh2\"", "\"bvh4\"", "\"bvh8\""}) expect_accepted("accel", s);
   for (const char* s : {"\"row-major\"", "\"morton\"", "\"spiral\""}) expect_accepted("tile_order", s);
 }
 
@@ -149,6 +152,8 @@ TEST(RenderConfig, BooleanKeysRejectNonBooleans) {
 
 TEST(RenderConfig, EnumKeysNameTheirChoices) {
   expect_rejected("tlas", "\"yes\"", "\"off\", \"on\" or \"auto\"");
+  expect_rejected("accel", "\"bvh16\"", "\"bvh2\", \"bvh4\" or \"bvh8\"");
+  expect_rejected("accel", "8", "\"bvh2\", \"bvh4\" or \"bvh8\"");
   expect_rejected("tlas", "true", "\"off\", \"on\" or \"auto\"");
   expect_rejected("tlas", "\"OFF\"", "\"off\"");
   expect_rejected("sampler", "\"sobol\"", "\"halton-owen\"");
