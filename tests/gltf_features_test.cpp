@@ -668,10 +668,15 @@ TEST(Features, DefaultSceneRunsTheCheapestPathAndListsWhatItLeavesOut) {
   const RenderResult r = render(s, 8, 2);
   EXPECT_EQ(r.stats.render_path, "lambert");
   const auto& out = r.stats.features_left_out;
-  for (const char* f : {"textures:", "vertex normals:", "specular lobes:", "punctual lights:", "alpha masking:", "tlas:"})
+  for (const char* f : {"textures:", "vertex normals:", "specular lobes:", "punctual lights:", "alpha masking:"})
     EXPECT_TRUE(std::any_of(out.begin(), out.end(), [&](const std::string& x) { return x.rfind(f, 0) == 0; })) << f;
-  EXPECT_TRUE(std::any_of(r.stats.features_used.begin(), r.stats.features_used.end(),
-                          [](const std::string& x) { return x.rfind("area lights:", 0) == 0; }));
+  const auto has = [](const std::vector<std::string>& list, const char* f) {
+    return std::any_of(list.begin(), list.end(), [&](const std::string& x) { return x.rfind(f, 0) == 0; });
+  };
+  EXPECT_TRUE(has(r.stats.features_used, "area lights:"));
+  EXPECT_TRUE(has(r.stats.features_used, "accel:"));
+  // tlas "auto": the cost model's choice for this layout, listed where it went.
+  EXPECT_TRUE(has(r.stats.accel.tlas_used ? r.stats.features_used : r.stats.features_left_out, "tlas:"));
   const json j = r.stats.to_json();
   EXPECT_TRUE(j.contains("features_used") && j.contains("features_left_out") && j.contains("texture_bytes"));
 }

@@ -176,5 +176,38 @@ TEST(TrianglePacket, SharedEdgesAndVerticesMatchTheScalarTieRule) {
   EXPECT_EQ(interior_hits, interior);
 }
 
+/// The filter's soundness where it is tightest: rays aimed at points on an
+/// edge (edge functions near zero), from an origin whose shear cancels most
+/// of the translated coordinates, at scales from 2^-4 to 2^15. The filter
+/// may keep a lane the scalar test then rejects, never drop one it accepts.
+/// (Its proof needs the shear rounded identically in both, hence the build's
+/// -ffp-contract=off; the double edge functions alone would not need it.)
+TEST(TrianglePacket, FilterNeverDropsAScalarHitNearEdges) {
+  Pcg32 rng(1, 2);
+  auto u = [&] { return rng.next_float(); };
+  size_t hits = 0;
+  for (int it = 0; it < 300000; ++it) {
+    const float s = std::ldexp(1.0f, int(rng.next_u32() % 20) - 4);
+    vec3 p[3];
+    for (vec3& q : p) q = s * (vec3(u(), u(), u()) - 0.5f) + vec3(100.0f * s, 0, 0);
+    const vec3 o = s * 3.0f * (vec3(u(), u(), u()) - 0.5f);
+    const int e = it % 3;
+    const WatertightRay wr(o, glm::mix(p[e], p[(e + 1) % 3], u()) - o);
+    TriangleHit th;
+    const bool scalar = intersect_triangle(wr, p[0], p[1], p[2], kInfinity, th);
+    TrianglePacket pk;
+    pk.set(it % 4, p[0], p[1], p[2]);
+    for (int l = 0; l < 4; ++l)
+      if (l != it % 4) pk.clear(l);
+    hits += scalar;
+    const uint32_t lane = 1u << (it % 4);
+    ASSERT_TRUE(!scalar || (detail::packet_candidates<isa::Scalar>(PacketRay<isa::Scalar>(wr), pk) & lane)) << it;
+#if defined(__SSE2__)
+    ASSERT_TRUE(!scalar || (detail::packet_candidates<isa::Sse>(PacketRay<isa::Sse>(wr), pk) & lane)) << it;
+#endif
+  }
+  EXPECT_GT(hits, 100000u);  // about half: the tie rule gives an edge to one side
+}
+
 }  // namespace
 }  // namespace tessera
