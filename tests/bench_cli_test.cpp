@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -64,17 +65,30 @@ TEST(BenchCli, BuildAndTlasModelReportFigures) {
   EXPECT_GT(jm["accels"][0]["list_box_ns"].get<double>(), 0.0);
 }
 
+/// A usage error: exit 2 and one line on stderr naming the problem.
+void expect_usage_error(const std::string& args) {
+  const CliRun r = run(args);
+  EXPECT_EQ(r.code, 2) << args << ": " << r.out;
+  EXPECT_EQ(r.out.rfind("tessera: ", 0), 0u) << args << ": " << r.out;
+  EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << args << ": " << r.out;
+}
+
 TEST(BenchCli, BadArgumentsAreUsageErrors) {
-  EXPECT_EQ(run("bench").code, 2);
-  EXPECT_EQ(run("bench warp").code, 2);
-  EXPECT_EQ(run("bench traverse").code, 2);
+  expect_usage_error("bench");
+  expect_usage_error("bench warp");
+  expect_usage_error("bench traverse");
   const std::string scene = test::source_path("scenes/cornell-bunny.gltf");
-  EXPECT_EQ(run("bench traverse " + scene + " --rays sideways").code, 2);
-  EXPECT_EQ(run("bench traverse " + scene + " --count 0").code, 2);
-  EXPECT_EQ(run("bench traverse " + scene + " --accel bvh3").code, 2);
-  EXPECT_EQ(run("bench render --sampler nope").code, 2);
-  EXPECT_EQ(run("bench traverse " + scene + " --set accel=bvh16").code, 2);
-  EXPECT_EQ(run("bench --help").code, 0);
+  expect_usage_error("bench traverse " + scene + " --rays sideways");
+  expect_usage_error("bench traverse " + scene + " --count 0");
+  expect_usage_error("bench traverse " + scene + " --accel bvh3");
+  expect_usage_error("bench render --sampler nope");
+  expect_usage_error("bench traverse " + scene + " --set accel=bvh16");
+  expect_usage_error("bench sampler --bogus");  // the same dispatcher serves `bench sampler`
+  const CliRun help = run("bench --help");
+  EXPECT_EQ(help.code, 0);
+  for (const char* kind : {"traverse", "build", "render", "tlas-model", "sampler"})
+    EXPECT_NE(help.out.find(kind), std::string::npos) << kind;
+  EXPECT_EQ(run("bench sampler --help").code, 0);
 }
 
 }  // namespace
