@@ -44,8 +44,9 @@ PathIntegrator::PathIntegrator(const Scene& scene, const Accel& accel, const Are
   const SamplerSetup setup{cfg_.sampler, cfg_.seed, cfg_.width, cfg_.height};
   with_sampler(setup, [&](auto& prototype) {
     tile_fn_ = [this, prototype](const Tile& tile, Film& film, TraceCounters& c, uint64_t first, uint64_t count) {
+      NoRayRecorder none;
       with_render_path(path_, [&](auto fs) {
-        render_tile_with<decltype(fs)::value>(prototype, tile, film, c, first, count);
+        render_tile_with<decltype(fs)::value>(prototype, tile, &film, c, first, count, none);
       });
     };
   });
@@ -53,7 +54,8 @@ PathIntegrator::PathIntegrator(const Scene& scene, const Accel& accel, const Are
 
 template <typename Sampler>
 vec3 PathIntegrator::radiance(Ray ray, Sampler& sampler, TraceCounters& c) const {
-  return with_render_path(path_, [&](auto fs) { return radiance_path<decltype(fs)::value>(ray, sampler, c); });
+  NoRayRecorder none;
+  return with_render_path(path_, [&](auto fs) { return radiance_path<decltype(fs)::value>(ray, sampler, c, none); });
 }
 
 void PathIntegrator::render_tile(const Tile& tile, Film& film, TraceCounters& counters, uint64_t first_sample,
@@ -69,9 +71,8 @@ void PathIntegrator::render_tile(const Tile& tile, Film& film, TraceCounters& co
 static_assert(kRenderPaths.size() == TESSERA_RENDER_PATH_COUNT, "core/CMakeLists.txt compiles one unit per render path");
 
 // radiance() is a public template defined here: instantiate it for every sampler.
-template vec3 PathIntegrator::radiance(Ray, HaltonNoneSampler&, TraceCounters&) const;
-template vec3 PathIntegrator::radiance(Ray, HaltonPermuteSampler&, TraceCounters&) const;
-template vec3 PathIntegrator::radiance(Ray, HaltonOwenSampler&, TraceCounters&) const;
-template vec3 PathIntegrator::radiance(Ray, IndependentSampler&, TraceCounters&) const;
+#define TESSERA_INSTANTIATE_RADIANCE(S) template vec3 PathIntegrator::radiance(Ray, S&, TraceCounters&) const;
+TESSERA_FOR_EACH_SAMPLER(TESSERA_INSTANTIATE_RADIANCE)
+#undef TESSERA_INSTANTIATE_RADIANCE
 
 }  // namespace tessera
