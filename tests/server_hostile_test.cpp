@@ -141,6 +141,16 @@ TEST(ServerHostile, ChunkedBodiesAreReadUnderTheBodyLimit) {
     EXPECT_NE(answer.find("payload_too_large"), std::string::npos);
   }
   {
+    // No body at all, and nothing saying how long it is: 411, not a parse error.
+    RawConnection raw(s.port());
+    ASSERT_TRUE(raw.connected());
+    raw.send("POST /v1/render HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n\r\n");
+    bool closed = false;
+    const std::string answer = raw.read_all(5s, &closed);
+    EXPECT_EQ(raw_status(answer), 411) << answer.substr(0, 300);
+    EXPECT_NE(answer.find("Content-Length"), std::string::npos) << answer.substr(0, 300);
+  }
+  {
     // Another transfer coding has no length the server could read.
     RawConnection raw(s.port());
     ASSERT_TRUE(raw.connected());
