@@ -9,7 +9,6 @@
 
 #include <cstdio>
 #include <fstream>
-#include <sstream>
 #include <cstring>
 
 namespace tessera::cli {
@@ -48,28 +47,6 @@ options:
   -h, --help         this text
 )";
 
-std::vector<std::string> split(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream ss(s);
-  std::string item;
-  while (std::getline(ss, item, ','))
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
-size_t parse_count(const std::string& opt, const std::string& v, size_t lo, size_t hi) {
-  size_t pos = 0;
-  unsigned long long x = 0;
-  try {
-    x = std::stoull(v, &pos);
-  } catch (const std::exception&) {
-    pos = 0;
-  }
-  if (pos != v.size() || x < lo || x > hi)
-    throw UsageError(opt + " expects an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got '" + v + "'");
-  return size_t(x);
-}
-
 void emit(const nlohmann::json& j, const std::string& table, bool json, const std::string& out) {
   if (!out.empty()) {
     std::ofstream f(out);
@@ -107,12 +84,12 @@ int run_bench(int argc, char** argv) {
       std::fputs(kBenchHelp, stdout);
       return 0;
     } else if (a == "--rays") rays = value();
-    else if (a == "--count") count = parse_count(a, value(), 1, size_t(1) << 28);
-    else if (a == "--runs") runs = int(parse_count(a, value(), 1, 1000));
-    else if (a == "--accel") accels = split(value());
+    else if (a == "--count") count = size_t(parse_int(value(), a, 1, 1 << 28));
+    else if (a == "--runs") runs = parse_int(value(), a, 1, 1000);
+    else if (a == "--accel") accels = split_list(value(), a);
     else if (a == "--tlas") tlas = value();
     else if (a == "--embree") embree = value();
-    else if (a == "--sampler") samplers = split(value());
+    else if (a == "--sampler") samplers = split_list(value(), a);
     else if (a == "--config") config_path = value();
     else if (a == "--set") sets.push_back(value());
     else if (a == "--save-rays") save_rays = value();
