@@ -1,6 +1,7 @@
 // `tessera bench` end to end on tiny workloads: the commands run, their JSON
 // holds the figures, every accel agrees on the same rays, and bad arguments
 // are usage errors (exit 2).
+#include "cli_run.h"
 #include "test_scenes.h"
 
 #include <gtest/gtest.h>
@@ -15,25 +16,13 @@
 namespace tessera {
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out;
-};
-
-CliRun run(const std::string& args) {
-  const std::string cmd = std::string(TESSERA_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using test::CliRun;
+using test::run_tessera;
 
 TEST(BenchCli, TraverseAgreesAcrossAccelsForEveryRayKind) {
   const std::string scene = test::source_path("scenes/cornell-bunny.gltf");
   for (const char* kind : {"primary", "bounce", "shadow"}) {
-    const CliRun r = run("bench traverse " + scene + " --rays " + kind +
+    const CliRun r = run_tessera("bench traverse " + scene + " --rays " + kind +
                       " --count 3000 --runs 1 --tlas both --embree off --set width=48 --set height=48 --json");
     ASSERT_EQ(r.code, 0) << r.out;
     const nlohmann::json j = nlohmann::json::parse(r.out);
@@ -53,12 +42,12 @@ TEST(BenchCli, TraverseAgreesAcrossAccelsForEveryRayKind) {
 }
 
 TEST(BenchCli, BuildAndTlasModelReportFigures) {
-  const CliRun b = run("bench build " + test::source_path("scenes/cornell-bunny.gltf") + " --runs 1 --accel bvh8 --json");
+  const CliRun b = run_tessera("bench build " + test::source_path("scenes/cornell-bunny.gltf") + " --runs 1 --accel bvh8 --json");
   ASSERT_EQ(b.code, 0) << b.out;
   const nlohmann::json jb = nlohmann::json::parse(b.out);
   EXPECT_GT(jb["builds"][0]["one_thread_ms"].get<double>(), 0.0);
   EXPECT_LE(jb["builds"][0]["bytes_per_triangle"].get<double>(), 64.0);
-  const CliRun m = run("bench tlas-model --count 2000 --runs 1 --json");
+  const CliRun m = run_tessera("bench tlas-model --count 2000 --runs 1 --json");
   ASSERT_EQ(m.code, 0) << m.out;
   const nlohmann::json jm = nlohmann::json::parse(m.out);
   EXPECT_EQ(jm["accels"].size(), 3u);
@@ -67,7 +56,7 @@ TEST(BenchCli, BuildAndTlasModelReportFigures) {
 
 /// A usage error: exit 2 and one line on stderr naming the problem.
 void expect_usage_error(const std::string& args) {
-  const CliRun r = run(args);
+  const CliRun r = run_tessera(args);
   EXPECT_EQ(r.code, 2) << args << ": " << r.out;
   EXPECT_EQ(r.out.rfind("tessera: ", 0), 0u) << args << ": " << r.out;
   EXPECT_EQ(std::count(r.out.begin(), r.out.end(), '\n'), 1) << args << ": " << r.out;
@@ -84,11 +73,11 @@ TEST(BenchCli, BadArgumentsAreUsageErrors) {
   expect_usage_error("bench render --sampler nope");
   expect_usage_error("bench traverse " + scene + " --set accel=bvh16");
   expect_usage_error("bench sampler --bogus");  // the same dispatcher serves `bench sampler`
-  const CliRun help = run("bench --help");
+  const CliRun help = run_tessera("bench --help");
   EXPECT_EQ(help.code, 0);
   for (const char* kind : {"traverse", "build", "render", "tlas-model", "sampler"})
     EXPECT_NE(help.out.find(kind), std::string::npos) << kind;
-  EXPECT_EQ(run("bench sampler --help").code, 0);
+  EXPECT_EQ(run_tessera("bench sampler --help").code, 0);
 }
 
 }  // namespace

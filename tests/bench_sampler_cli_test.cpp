@@ -1,5 +1,6 @@
 // `tessera bench sampler` through the real binary: JSON shape, every sampler
 // timed, usage errors exit 2. (Timings themselves are benchmarks, not tests.)
+#include "cli_run.h"
 #include "sampler_setup.h"
 
 #include <gtest/gtest.h>
@@ -15,25 +16,11 @@
 namespace tessera {
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out;
-};
-
-CliRun run(const std::string& args) {
-  const std::string cmd = std::string(TESSERA_BINARY) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
-  if (pipe == nullptr) return {-1, ""};
-  std::string out;
-  std::array<char, 4096> buf{};
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using test::CliRun;
+using test::run_tessera;
 
 TEST(BenchSamplerCli, JsonListsEverySamplerWithPositiveTimes) {
-  const CliRun r = run("bench sampler --rounds 1 --spp 2 --dims 6 --json");
+  const CliRun r = run_tessera("bench sampler --rounds 1 --spp 2 --dims 6 --json");
   ASSERT_EQ(r.code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   std::set<std::string> names;
@@ -49,7 +36,7 @@ TEST(BenchSamplerCli, JsonListsEverySamplerWithPositiveTimes) {
 }
 
 TEST(BenchSamplerCli, RenderRatiosAreAgainstIndependent) {
-  const CliRun r = run("bench sampler --rounds 1 --spp 1 --dims 2 --samplers halton-owen,independent --render " +
+  const CliRun r = run_tessera("bench sampler --rounds 1 --spp 1 --dims 2 --samplers halton-owen,independent --render " +
                     std::string(TESSERA_SOURCE_DIR) + "/scenes/cornell-bunny.gltf --render-rounds 1 --set width=24 " +
                     "--set height=24 --set spp=[1,1] --json");
   ASSERT_EQ(r.code, 0) << r.out;
@@ -69,7 +56,7 @@ TEST(BenchSamplerCli, RenderRatiosAreAgainstIndependent) {
 TEST(BenchSamplerCli, UsageErrorsExitTwoWithOneLine) {
   for (const char* args : {"bench sampler --samplers sobol", "bench sampler --rounds 0", "bench sampler --bogus",
                            "bench sampler --dims", "bench sampler --render scenes/cornell-bunny.gltf --set sampler=x"}) {
-    const CliRun r = run(args);
+    const CliRun r = run_tessera(args);
     EXPECT_EQ(r.code, 2) << args << ": " << r.out;
     EXPECT_EQ(r.out.find('\n'), r.out.size() - 1) << args << ": " << r.out;
   }

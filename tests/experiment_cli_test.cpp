@@ -1,5 +1,6 @@
 // The `tessera converge`, `tessera scale` and `render --reference` commands
 // end to end through the binary, on a tiny cornell-bunny.
+#include "cli_run.h"
 #include "test_scenes.h"
 
 #include <gtest/gtest.h>
@@ -15,22 +16,8 @@ namespace tessera {
 namespace {
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int code;
-  std::string out;
-};
-
-CliRun run(const std::string& args) {
-  const std::string cmd = std::string(TESSERA_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  CliRun r{-1, {}};
-  if (!p) return r;
-  char buf[4096];
-  while (size_t n = fread(buf, 1, sizeof buf, p)) r.out.append(buf, n);
-  const int status = pclose(p);
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
+using test::CliRun;
+using test::run_tessera;
 
 std::vector<std::vector<std::string>> read_csv(const fs::path& p) {
   std::ifstream f(p);
@@ -53,7 +40,7 @@ class ExperimentCli : public ::testing::Test {
     dir_ = fs::temp_directory_path() / ("tessera-exp-cli-" + std::to_string(::getpid()));
     fs::create_directories(dir_);
     // A reference for a 24x24, depth-2 render: 256 stratified samples.
-    const CliRun r = run(scene() + " -o " + (dir_ / "ref.exr").string() + " " + kSmall + " --set spp=[16,16] --quiet");
+    const CliRun r = run_tessera(scene() + " -o " + (dir_ / "ref.exr").string() + " " + kSmall + " --set spp=[16,16] --quiet");
     ASSERT_EQ(r.code, 0) << r.out;
   }
   static void TearDownTestSuite() { fs::remove_all(dir_); }
@@ -68,7 +55,7 @@ fs::path ExperimentCli::dir_;
 TEST_F(ExperimentCli, ConvergeWritesDoublingRowsWithFallingError) {
   const fs::path csv = dir_ / "conv.csv";
   const fs::path png = dir_ / "conv.png";
-  const CliRun r = run("converge " + scene_path() + " --reference " + (dir_ / "ref.exr").string() + " " + kSmall +
+  const CliRun r = run_tessera("converge " + scene_path() + " --reference " + (dir_ / "ref.exr").string() + " " + kSmall +
                     " --samplers independent,halton-owen --max-seconds 0.3 --max-spp 64 --seeds 2 --seed-spp 4 --csv " +
                     csv.string() + " --plot " + png.string());
   ASSERT_EQ(r.code, 0) << r.out;
@@ -102,15 +89,15 @@ TEST_F(ExperimentCli, ConvergeWritesDoublingRowsWithFallingError) {
 }
 
 TEST_F(ExperimentCli, ConvergeNeedsAMatchingReference) {
-  EXPECT_EQ(run("converge " + scene_path() + " " + kSmall).code, 2);
-  const CliRun r = run("converge " + scene_path() + " --reference " + (dir_ / "ref.exr").string() + " --set width=20 --set height=24");
+  EXPECT_EQ(run_tessera("converge " + scene_path() + " " + kSmall).code, 2);
+  const CliRun r = run_tessera("converge " + scene_path() + " --reference " + (dir_ / "ref.exr").string() + " --set width=20 --set height=24");
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.out.find("--reference"), std::string::npos) << r.out;
 }
 
 TEST_F(ExperimentCli, ScaleChecksImagesAndWritesTables) {
   const fs::path csv = dir_ / "scale.csv", layouts = dir_ / "layouts.csv";
-  const CliRun r = run("scale " + scene_path() + " " + kSmall + " --set spp=[2,1] --threads 1,2 --project 1,4,16 --csv " +
+  const CliRun r = run_tessera("scale " + scene_path() + " " + kSmall + " --set spp=[2,1] --threads 1,2 --project 1,4,16 --csv " +
                     csv.string() + " --tile-sizes 8,12 --tile-orders row-major,spiral --layout-csv " + layouts.string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("model check, 2 threads"), std::string::npos) << r.out;
@@ -127,7 +114,7 @@ TEST_F(ExperimentCli, ScaleChecksImagesAndWritesTables) {
 
 TEST_F(ExperimentCli, RenderWithReferenceReportsTrueError) {
   const fs::path stats = dir_ / "stats.json";
-  const CliRun r = run(scene() + " -o " + (dir_ / "img.exr").string() + " " + kSmall + " --reference " +
+  const CliRun r = run_tessera(scene() + " -o " + (dir_ / "img.exr").string() + " " + kSmall + " --reference " +
                     (dir_ / "ref.exr").string() + " --stats " + stats.string());
   ASSERT_EQ(r.code, 0) << r.out;
   std::ifstream f(stats);
@@ -141,7 +128,7 @@ TEST_F(ExperimentCli, RenderWithReferenceReportsTrueError) {
   ASSERT_EQ(j["passes"].size(), 1u);
   EXPECT_EQ(j["passes"][0]["spp"], 9);
 
-  const CliRun bad = run(scene() + " -o " + (dir_ / "img.exr").string() + " --set width=10 --reference " +
+  const CliRun bad = run_tessera(scene() + " -o " + (dir_ / "img.exr").string() + " --set width=10 --reference " +
                       (dir_ / "ref.exr").string());
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.out.find("24x24"), std::string::npos) << bad.out;
