@@ -11,6 +11,9 @@
 #include "math.h"
 #include "ray.h"
 
+#include <limits>
+#include <type_traits>
+
 namespace tessera {
 
 /// Per-ray part of the test, computed once per ray (and per instance, since
@@ -96,7 +99,41 @@ struct TriangleHit {
   float b1, b2;  ///< barycentrics of p1 and p2 (b0 = 1 − b1 − b2)
 };
 
+namespace detail {
+/// Bound on |float(a·b − c·d) − (a·b − c·d)| for floats a..d: two roundings
+/// of the products and one of the difference (< 2.01u·(|ab| + |cd|)), with
+/// margin for rounding the bound itself, plus an absolute term for products
+/// flushed to zero (the renderer runs with FTZ/DAZ).
+inline constexpr float kEdgeRelError = gamma(4);
+inline constexpr float kEdgeAbsError = 4.0f * std::numeric_limits<float>::min();
+
+/// Conservative bound on the rounding error of t = ts / det (pbrt-v4, section
+/// 6.8.4), from the sheared coordinates' largest magnitudes (z unscaled and
+/// scaled), the largest edge function and |1/det|. One formula, so the
+/// scalar and packet tests round it identically.
+template <class F>
+inline F t_error_bound(F max_xt, F max_yt, F max_zu, F max_zt, F max_e, F abs_inv_det, F abs_sx, F abs_sy) {
+  const auto F_ = [](float x) {
+    if constexpr (std::is_same_v<F, float>) return x;
+    else return F::broadcast(x);
+  };
+  const F delta_z = F_(gamma(3)) * max_zt;
+  const F delta_x = F_(gamma(5)) * (max_xt + abs_sx * max_zu);
+  const F delta_y = F_(gamma(5)) * (max_yt + abs_sy * max_zu);
+  const F delta_e = F_(2.0f) * (F_(gamma(2)) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
+  return F_(3.0f) * (F_(gamma(3)) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * abs_inv_det;
+}
+}  // namespace detail
+
 /// Returns true when the ray hits the triangle at a t in (error bound, tmax).
+///
+/// Two paths. The edge functions are first formed in float with an error
+/// bound: where all three certainly share one sign, the ray is certainly
+/// inside, no tie rule can apply, and the rest runs in float (pbrt-v4's test:
+/// t and its error bound from the float edge functions). Elsewhere the ray
+/// passes near an edge or vertex (or a float product overflowed) and every
+/// step is decided in double, where the edge functions' signs are exact.
+/// triangle_packet.h makes the same decisions four lanes at a time.
 [[nodiscard]] inline bool intersect_triangle(const WatertightRay& wr, const vec3& p0, const vec3& p1,
                                              const vec3& p2, float tmax, TriangleHit& hit) {
   vec3 p0t = p0 - wr.origin;
@@ -112,26 +149,6 @@ struct TriangleHit {
   p2t.x += wr.sx * p2t.z;
   p2t.y += wr.sy * p2t.z;
 
-  // Edge functions in double: a product of two floats is exact there, so each
-  // edge function is its exact value rounded once, whatever FMA contraction
-  // the compiler applies. An edge shared by two triangles therefore gets
-  // exactly opposite values in them (no ray slips between), and a zero is a
-  // true zero: the ray passes exactly through the edge.
-  const double x0 = p0t.x, y0 = p0t.y, x1 = p1t.x, y1 = p1t.y, x2 = p2t.x, y2 = p2t.y;
-  const double e0 = x1 * y2 - y1 * x2;
-  const double e1 = x2 * y0 - y2 * x0;
-  const double e2 = x0 * y1 - y0 * x1;
-  if ((e0 < 0 || e1 < 0 || e2 < 0) && (e0 > 0 || e1 > 0 || e2 > 0)) return false;
-  const double det = e0 + e1 + e2;
-  if (det == 0.0) return false;
-  if (e0 == 0.0 || e1 == 0.0 || e2 == 0.0) [[unlikely]] {
-    const bool positive = det > 0.0;
-    if ((e0 == 0.0 && !detail::owns_zero_edge(p1t, p2t, positive)) ||
-        (e1 == 0.0 && !detail::owns_zero_edge(p2t, p0t, positive)) ||
-        (e2 == 0.0 && !detail::owns_zero_edge(p0t, p1t, positive)))
-      return false;
-  }
-
   // The error of the sheared x = x_t + s_x·z_t is below γ5·(|x| + |s_x·z_t|)
   // in the units of the translated z, before z is scaled by 1/d_z. pbrt-v4
   // takes γ5·(|x| + |z|) with the scaled z: too large for a ray from far away
@@ -139,45 +156,93 @@ struct TriangleHit {
   // direction (a ray to a nearby vertex slipped through), too small for a
   // long one (a shadow ray across a large scene hit the surface it left).
   const float max_zu = max_component(glm::abs(vec3(p0t.z, p1t.z, p2t.z)));
-  p0t.z *= wr.sz;
-  p1t.z *= wr.sz;
-  p2t.z *= wr.sz;
-  const double t_scaled = e0 * double(p0t.z) + e1 * double(p1t.z) + e2 * double(p2t.z);
-  if (det < 0 ? t_scaled >= 0 : t_scaled <= 0) return false;  // behind the origin
-  // Beyond tmax: only when t is certainly positive, or the t decided in
-  // double below is compared with tmax instead (so closest- and any-hit
-  // queries agree on every hit).
-  const bool beyond_tmax = det < 0 ? t_scaled < double(tmax) * det : t_scaled > double(tmax) * det;
-
-  const double inv_det = 1.0 / det;
-  float t = float(t_scaled * inv_det);
-
-  // Conservative bound on t's rounding error (pbrt-v4, section 6.8.4).
-  const float max_zt = max_component(glm::abs(vec3(p0t.z, p1t.z, p2t.z)));
-  const float delta_z = gamma(3) * max_zt;
   const float max_xt = max_component(glm::abs(vec3(p0t.x, p1t.x, p2t.x)));
   const float max_yt = max_component(glm::abs(vec3(p0t.y, p1t.y, p2t.y)));
-  const float delta_x = gamma(5) * (max_xt + std::abs(wr.sx) * max_zu);
-  const float delta_y = gamma(5) * (max_yt + std::abs(wr.sy) * max_zu);
-  const float delta_e = 2 * (gamma(2) * max_xt * max_yt + delta_y * max_xt + delta_x * max_yt);
-  const float max_e = float(std::max(std::abs(e0), std::max(std::abs(e1), std::abs(e2))));
-  const float delta_t =
-      3 * (gamma(3) * max_e * max_zt + delta_e * max_zt + delta_z * max_e) * float(std::abs(inv_det));
-  if (t > delta_t && beyond_tmax) return false;
-  if (t <= delta_t) [[unlikely]] {
-    // Too close to call in float: a surface crossed right after the ray left
-    // another one (say near the edge of two walls) would be lost as a
-    // possible self-hit. Decide it in double, where the bound is ~1e-15.
-    const double td = detail::refined_t(wr, p0, p1, p2);
-    if (!(td > 0.0)) return false;
-    t = float(td);
-    if (!(t > 0.0f)) return false;
-  }
-  if (t >= tmax) return false;
+  const float z0 = p0t.z * wr.sz, z1 = p1t.z * wr.sz, z2 = p2t.z * wr.sz;
+  const float max_zt = max_component(glm::abs(vec3(z0, z1, z2)));
 
+  // Float edge functions, each with its error bound.
+  const float a0 = p1t.x * p2t.y, c0 = p1t.y * p2t.x;
+  const float a1 = p2t.x * p0t.y, c1 = p2t.y * p0t.x;
+  const float a2 = p0t.x * p1t.y, c2 = p0t.y * p1t.x;
+  const float f0 = a0 - c0, f1 = a1 - c1, f2 = a2 - c2;
+  const float r0 = detail::kEdgeRelError * (std::abs(a0) + std::abs(c0)) + detail::kEdgeAbsError;
+  const float r1 = detail::kEdgeRelError * (std::abs(a1) + std::abs(c1)) + detail::kEdgeAbsError;
+  const float r2 = detail::kEdgeRelError * (std::abs(a2) + std::abs(c2)) + detail::kEdgeAbsError;
+  const bool neg0 = f0 < -r0, neg1 = f1 < -r1, neg2 = f2 < -r2;
+  const bool pos0 = f0 > r0, pos1 = f1 > r1, pos2 = f2 > r2;
+  if ((neg0 || neg1 || neg2) && (pos0 || pos1 || pos2)) return false;  // certainly outside
+
+  float t;
+  float b1, b2;
+  if ((neg0 && neg1 && neg2) || (pos0 && pos1 && pos2)) {
+    // Certainly inside: float all the way (three same-signed nonzero terms,
+    // so det is nonzero; a NaN or overflow ends in the double refinement).
+    const float det = f0 + f1 + f2;
+    const float ts = f0 * z0 + f1 * z1 + f2 * z2;
+    if (det < 0.0f ? ts >= 0.0f : ts <= 0.0f) return false;  // behind the origin
+    t = ts / det;
+    const float max_e = std::max(std::abs(f0), std::max(std::abs(f1), std::abs(f2)));
+    const float delta_t = detail::t_error_bound(max_xt, max_yt, max_zu, max_zt, max_e, std::abs(1.0f / det),
+                                                std::abs(wr.sx), std::abs(wr.sy));
+    if (!(t > delta_t)) [[unlikely]] {
+      // Too close to call in float: a surface crossed right after the ray
+      // left another one (near the edge of two walls, say) would be lost as a
+      // self-hit. Decide it in double, where the bound is ~1e-15.
+      const double td = detail::refined_t(wr, p0, p1, p2);
+      if (!(td > 0.0)) return false;
+      t = float(td);
+      if (!(t > 0.0f)) return false;
+    }
+    if (!(t < tmax)) return false;
+    b1 = f1 / det;
+    b2 = f2 / det;
+  } else {
+    // Near an edge or vertex. Edge functions in double: a product of two
+    // floats is exact there, so each edge function is its exact value rounded
+    // once, whatever FMA contraction the compiler applies. An edge shared by
+    // two triangles therefore gets exactly opposite values in them (no ray
+    // slips between), and a zero is a true zero: the ray passes exactly
+    // through the edge, and the tie rule decides.
+    const double x0 = p0t.x, y0 = p0t.y, x1 = p1t.x, y1 = p1t.y, x2 = p2t.x, y2 = p2t.y;
+    const double e0 = x1 * y2 - y1 * x2;
+    const double e1 = x2 * y0 - y2 * x0;
+    const double e2 = x0 * y1 - y0 * x1;
+    if ((e0 < 0 || e1 < 0 || e2 < 0) && (e0 > 0 || e1 > 0 || e2 > 0)) return false;
+    const double det = e0 + e1 + e2;
+    if (!(std::abs(det) > 0.0)) return false;  // degenerate in the ray's view, or NaN
+    if (e0 == 0.0 || e1 == 0.0 || e2 == 0.0) [[unlikely]] {
+      const bool positive = det > 0.0;
+      if ((e0 == 0.0 && !detail::owns_zero_edge(p1t, p2t, positive)) ||
+          (e1 == 0.0 && !detail::owns_zero_edge(p2t, p0t, positive)) ||
+          (e2 == 0.0 && !detail::owns_zero_edge(p0t, p1t, positive)))
+        return false;
+    }
+    const double t_scaled = e0 * double(z0) + e1 * double(z1) + e2 * double(z2);
+    if (det < 0 ? t_scaled >= 0 : t_scaled <= 0) return false;  // behind the origin
+    // Beyond tmax: only when t is certainly positive, or the t decided in
+    // double below is compared with tmax instead (so closest- and any-hit
+    // queries agree on every hit).
+    const bool beyond_tmax = det < 0 ? t_scaled < double(tmax) * det : t_scaled > double(tmax) * det;
+    const double inv_det = 1.0 / det;
+    t = float(t_scaled * inv_det);
+    const float max_e = float(std::max(std::abs(e0), std::max(std::abs(e1), std::abs(e2))));
+    const float delta_t = detail::t_error_bound(max_xt, max_yt, max_zu, max_zt, max_e, float(std::abs(inv_det)),
+                                                std::abs(wr.sx), std::abs(wr.sy));
+    if (t > delta_t && beyond_tmax) return false;
+    if (!(t > delta_t)) [[unlikely]] {
+      const double td = detail::refined_t(wr, p0, p1, p2);
+      if (!(td > 0.0)) return false;
+      t = float(td);
+      if (!(t > 0.0f)) return false;
+    }
+    if (!(t < tmax)) return false;
+    b1 = float(e1 * inv_det);
+    b2 = float(e2 * inv_det);
+  }
   hit.t = t;
-  hit.b1 = float(e1 * inv_det);
-  hit.b2 = float(e2 * inv_det);
+  hit.b1 = b1;
+  hit.b2 = b2;
   return true;
 }
 
