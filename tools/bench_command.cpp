@@ -1,5 +1,6 @@
 /// `tessera bench`: argument parsing only; the benchmarks live in bench/.
 #include "bench_sampler_command.h"
+#include "cli_args.h"
 #include "cli_common.h"
 #include "build_bench.h"
 #include "gltf_loader.h"
@@ -74,31 +75,26 @@ int run_bench(int argc, char** argv) {
   size_t count = 0;
   int runs = 0;
   bool json = false, moller = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw UsageError(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "-h" || a == "--help") {
+  for (ArgCursor args(argc, argv, "bench", 1); args.next();) {
+    const std::string& a = args.arg();
+    if (args.help()) {
       std::fputs(kBenchHelp, stdout);
       return 0;
-    } else if (a == "--rays") rays = value();
-    else if (a == "--count") count = size_t(parse_int(value(), a, 1, 1 << 28));
-    else if (a == "--runs") runs = parse_int(value(), a, 1, 1000);
-    else if (a == "--accel") accels = split_list(value(), a);
-    else if (a == "--tlas") tlas = value();
-    else if (a == "--embree") embree = value();
-    else if (a == "--sampler") samplers = split_list(value(), a);
-    else if (a == "--config") config_path = value();
-    else if (a == "--set") sets.push_back(value());
-    else if (a == "--save-rays") save_rays = value();
+    } else if (a == "--rays") rays = args.value();
+    else if (a == "--count") count = size_t(parse_int(args.value(), a, 1, 1 << 28));
+    else if (a == "--runs") runs = parse_int(args.value(), a, 1, 1000);
+    else if (a == "--accel") accels = split_list(args.value(), a);
+    else if (a == "--tlas") tlas = args.value();
+    else if (a == "--embree") embree = args.value();
+    else if (a == "--sampler") samplers = split_list(args.value(), a);
+    else if (a == "--config") config_path = args.value();
+    else if (a == "--set") sets.push_back(args.value());
+    else if (a == "--save-rays") save_rays = args.value();
     else if (a == "--json") json = true;
     else if (a == "--moller") moller = true;
-    else if (a == "--out") out_path = value();
-    else if (!a.empty() && a[0] == '-') throw UsageError("unknown option '" + a + "' (see tessera bench --help)");
-    else if (scene_path.empty() && kind != "tlas-model") scene_path = a;
-    else throw UsageError("unexpected argument '" + a + "'");
+    else if (a == "--out") out_path = args.value();
+    else if (kind == "tlas-model") args.unknown();  // it takes no scene
+    else args.positional(scene_path);
   }
 
   if (kind == "tlas-model") {

@@ -1,6 +1,7 @@
 /// `tessera bench sampler`: a thin front end over bench/sampler_bench.h.
 #include "bench_sampler_command.h"
 
+#include "cli_args.h"
 #include "cli_common.h"
 #include "sampler_bench.h"
 
@@ -69,26 +70,22 @@ int run_bench_sampler(int argc, char** argv) {
   std::vector<std::string> sets;
   int render_rounds = 3;
   bool json = false;
-  for (int i = 0; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const char* name) -> std::string {
-      if (i + 1 >= argc) throw UsageError(std::string(name) + " needs a value");
-      return argv[++i];
-    };
-    if (a == "-h" || a == "--help") {
+  for (ArgCursor args(argc, argv, "bench sampler"); args.next();) {
+    const std::string& a = args.arg();
+    if (args.help()) {
       std::fputs(kBenchSamplerHelp, stdout);
       return 0;
-    } else if (a == "--samplers") types = parse_samplers(value("--samplers"));
-    else if (a == "--rounds") opt.rounds = parse_int(value("--rounds"), a, 1, (1 << 30) - 1);
-    else if (a == "--dims") opt.dims = parse_int(value("--dims"), a, 1, (1 << 30) - 1);
-    else if (a == "--spp") opt.samples_per_pixel = parse_int(value("--spp"), a, 1, (1 << 30) - 1);
-    else if (a == "--seed") opt.seed = parse_seed(value("--seed"));
-    else if (a == "--render") render_scene_path = value("--render");
-    else if (a == "--render-rounds") render_rounds = parse_int(value("--render-rounds"), a, 1, (1 << 30) - 1);
-    else if (a == "--config") config_path = value("--config");
-    else if (a == "--set") sets.push_back(value("--set"));
+    } else if (a == "--samplers") types = parse_samplers(args.value());
+    else if (a == "--rounds") opt.rounds = parse_int(args.value(), a, 1, (1 << 30) - 1);
+    else if (a == "--dims") opt.dims = parse_int(args.value(), a, 1, (1 << 30) - 1);
+    else if (a == "--spp") opt.samples_per_pixel = parse_int(args.value(), a, 1, (1 << 30) - 1);
+    else if (a == "--seed") opt.seed = parse_seed(args.value());
+    else if (a == "--render") render_scene_path = args.value();
+    else if (a == "--render-rounds") render_rounds = parse_int(args.value(), a, 1, (1 << 30) - 1);
+    else if (a == "--config") config_path = args.value();
+    else if (a == "--set") sets.push_back(args.value());
     else if (a == "--json") json = true;
-    else throw UsageError("unknown option '" + a + "' (see tessera bench sampler --help)");
+    else args.unknown();
   }
 
   // The config first: a bad key fails before any timing runs.

@@ -1,5 +1,6 @@
 /// `tessera converge`: error against time for several samplers (the study
 /// itself is scheduler/convergence_study.h); this file parses, prints, writes.
+#include "cli_args.h"
 #include "cli_common.h"
 #include "convergence_study.h"
 #include "error_metrics.h"
@@ -47,28 +48,22 @@ int run_converge(int argc, char** argv) {
   std::vector<std::string> sets;
   ConvergenceOptions opt;
   std::string samplers = "halton-owen,halton-permute,halton-none,independent";
-  for (int i = 0; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const char* name) -> std::string {
-      if (i + 1 >= argc) throw UsageError(std::string(name) + " needs a value");
-      return argv[++i];
-    };
-    if (a == "-h" || a == "--help") {
+  for (ArgCursor args(argc, argv, "converge"); args.next();) {
+    const std::string& a = args.arg();
+    if (args.help()) {
       std::fputs(kConvergeHelp, stdout);
       return 0;
-    } else if (a == "--reference") reference_path = value("--reference");
-    else if (a == "--samplers") samplers = value("--samplers");
-    else if (a == "--max-seconds") opt.max_seconds = parse_positive(value("--max-seconds"), "--max-seconds");
-    else if (a == "--seeds") opt.seeds = parse_int(value("--seeds"), "--seeds", 1, 64);
-    else if (a == "--seed-spp") opt.multi_seed_max_spp = uint64_t(parse_int(value("--seed-spp"), "--seed-spp", 1, 1 << 24));
-    else if (a == "--max-spp") opt.max_spp = uint64_t(parse_int(value("--max-spp"), "--max-spp", 1, 1 << 24));
-    else if (a == "--csv") csv_path = value("--csv");
-    else if (a == "--plot") plot_path = value("--plot");
-    else if (a == "--config") config_path = value("--config");
-    else if (a == "--set") sets.push_back(value("--set"));
-    else if (!a.empty() && a[0] == '-') throw UsageError("unknown option '" + a + "' (see tessera converge --help)");
-    else if (scene_path.empty()) scene_path = a;
-    else throw UsageError("unexpected argument '" + a + "'");
+    } else if (a == "--reference") reference_path = args.value();
+    else if (a == "--samplers") samplers = args.value();
+    else if (a == "--max-seconds") opt.max_seconds = parse_positive(args.value(), "--max-seconds");
+    else if (a == "--seeds") opt.seeds = parse_int(args.value(), "--seeds", 1, 64);
+    else if (a == "--seed-spp") opt.multi_seed_max_spp = uint64_t(parse_int(args.value(), "--seed-spp", 1, 1 << 24));
+    else if (a == "--max-spp") opt.max_spp = uint64_t(parse_int(args.value(), "--max-spp", 1, 1 << 24));
+    else if (a == "--csv") csv_path = args.value();
+    else if (a == "--plot") plot_path = args.value();
+    else if (a == "--config") config_path = args.value();
+    else if (a == "--set") sets.push_back(args.value());
+    else args.positional(scene_path);
   }
   if (scene_path.empty()) throw UsageError("missing the scene file (see tessera converge --help)");
   if (reference_path.empty()) throw UsageError("missing --reference REF.exr (see tessera converge --help)");

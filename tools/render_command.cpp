@@ -1,5 +1,6 @@
 /// `tessera render`: one scene, one config, one EXR.
 #include "arena_pool.h"
+#include "cli_args.h"
 #include "cli_common.h"
 #include "error_metrics.h"
 #include "flip_metric.h"
@@ -83,25 +84,19 @@ int run_render(int argc, char** argv) {
   std::string scene_path, out_path, config_path, stats_path, reference_path;
   std::vector<std::string> sets;
   bool quiet = false, flip = true;
-  for (int i = 0; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const char* name) -> std::string {
-      if (i + 1 >= argc) throw UsageError(std::string(name) + " needs a value");
-      return argv[++i];
-    };
-    if (a == "-h" || a == "--help") {
+  for (ArgCursor args(argc, argv, "render"); args.next();) {
+    const std::string& a = args.arg();
+    if (args.help()) {
       std::fputs(kRenderHelp, stdout);
       return 0;
-    } else if (a == "-o" || a == "--output") out_path = value("-o");
-    else if (a == "--config") config_path = value("--config");
-    else if (a == "--set") sets.push_back(value("--set"));
-    else if (a == "--stats") stats_path = value("--stats");
-    else if (a == "--reference") reference_path = value("--reference");
+    } else if (a == "-o" || a == "--output") out_path = args.value();
+    else if (a == "--config") config_path = args.value();
+    else if (a == "--set") sets.push_back(args.value());
+    else if (a == "--stats") stats_path = args.value();
+    else if (a == "--reference") reference_path = args.value();
     else if (a == "--no-flip") flip = false;
     else if (a == "--quiet") quiet = true;
-    else if (!a.empty() && a[0] == '-') throw UsageError("unknown option '" + a + "' (see tessera render --help)");
-    else if (scene_path.empty()) scene_path = a;
-    else throw UsageError("unexpected argument '" + a + "' (one scene per render)");
+    else args.positional(scene_path, " (one scene per render)");
   }
   if (scene_path.empty()) throw UsageError("missing the scene file (see tessera render --help)");
   if (out_path.empty()) throw UsageError("missing -o OUT.exr (see tessera render --help)");

@@ -1,6 +1,7 @@
 /// `tessera scale`: thread scaling, its projection and the tile layout
 /// comparison (the study is scheduler/scaling_study.h); this file parses,
 /// prints and writes.
+#include "cli_args.h"
 #include "cli_common.h"
 #include "gltf_loader.h"
 #include "scaling_study.h"
@@ -73,29 +74,23 @@ int run_scale(int argc, char** argv) {
   std::vector<int> tile_sizes;
   std::vector<TileOrder> orders;
   int repeats = 1;
-  for (int i = 0; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](const char* name) -> std::string {
-      if (i + 1 >= argc) throw UsageError(std::string(name) + " needs a value");
-      return argv[++i];
-    };
-    if (a == "-h" || a == "--help") {
+  for (ArgCursor args(argc, argv, "scale"); args.next();) {
+    const std::string& a = args.arg();
+    if (args.help()) {
       std::fputs(kScaleHelp, stdout);
       return 0;
-    } else if (a == "--threads") threads = parse_int_list(value("--threads"), "--threads", 1, 1024);
-    else if (a == "--project") projected = parse_int_list(value("--project"), "--project", 1, 1 << 20);
-    else if (a == "--repeat") repeats = parse_int(value("--repeat"), "--repeat", 1, 100);
-    else if (a == "--tile-sizes") tile_sizes = parse_int_list(value("--tile-sizes"), "--tile-sizes", 1, 4096);
+    } else if (a == "--threads") threads = parse_int_list(args.value(), "--threads", 1, 1024);
+    else if (a == "--project") projected = parse_int_list(args.value(), "--project", 1, 1 << 20);
+    else if (a == "--repeat") repeats = parse_int(args.value(), "--repeat", 1, 100);
+    else if (a == "--tile-sizes") tile_sizes = parse_int_list(args.value(), "--tile-sizes", 1, 4096);
     else if (a == "--tile-orders") {
-      for (const std::string& o : split_list(value("--tile-orders"), "--tile-orders")) orders.push_back(parse_order(o));
-    } else if (a == "--csv") csv_path = value("--csv");
-    else if (a == "--layout-csv") layout_csv_path = value("--layout-csv");
-    else if (a == "--plot") plot_path = value("--plot");
-    else if (a == "--config") config_path = value("--config");
-    else if (a == "--set") sets.push_back(value("--set"));
-    else if (!a.empty() && a[0] == '-') throw UsageError("unknown option '" + a + "' (see tessera scale --help)");
-    else if (scene_path.empty()) scene_path = a;
-    else throw UsageError("unexpected argument '" + a + "'");
+      for (const std::string& o : split_list(args.value(), "--tile-orders")) orders.push_back(parse_order(o));
+    } else if (a == "--csv") csv_path = args.value();
+    else if (a == "--layout-csv") layout_csv_path = args.value();
+    else if (a == "--plot") plot_path = args.value();
+    else if (a == "--config") config_path = args.value();
+    else if (a == "--set") sets.push_back(args.value());
+    else args.positional(scene_path);
   }
   if (scene_path.empty()) throw UsageError("missing the scene file (see tessera scale --help)");
 

@@ -1,4 +1,5 @@
 /// `tessera serve`: the HTTP render service (server/), until SIGINT or SIGTERM.
+#include "cli_args.h"
 #include "cli_common.h"
 #include "render_server.h"
 
@@ -65,19 +66,15 @@ uint64_t parse_count(const std::string& flag, const std::string& v, uint64_t lo,
 
 int run_serve(int argc, char** argv) {
   server::ServerOptions opt;
-  for (int i = 0; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) throw UsageError(a + " needs a value");
-      return argv[++i];
-    };
-    auto count = [&](uint64_t lo, uint64_t hi) { return parse_count(a, value(), lo, hi); };
-    if (a == "-h" || a == "--help") {
+  for (ArgCursor args(argc, argv, "serve"); args.next();) {
+    const std::string& a = args.arg();
+    auto count = [&](uint64_t lo, uint64_t hi) { return parse_count(a, args.value(), lo, hi); };
+    if (args.help()) {
       std::fputs(kServeHelp, stdout);
       return 0;
-    } else if (a == "--host") opt.host = value();
+    } else if (a == "--host") opt.host = args.value();
     else if (a == "--port") opt.port = int(count(0, 65535));
-    else if (a == "--scenes") opt.scenes_dir = value();
+    else if (a == "--scenes") opt.scenes_dir = args.value();
     else if (a == "--http-threads") opt.http_threads = int(count(1, 1024));
     else if (a == "--max-queue") opt.max_queue = int(count(1, 1 << 20));
     else if (a == "--max-pixels") opt.max_pixels = count(1, uint64_t(1) << 40);
@@ -88,12 +85,12 @@ int run_serve(int argc, char** argv) {
     else if (a == "--read-timeout") opt.read_timeout_s = int(count(1, 3600));
     else if (a == "--jobs-kept") opt.jobs_kept = int(count(1, 1 << 20));
     else if (a == "--on-shutdown") {
-      const std::string m = value();
+      const std::string m = args.value();
       if (m == "cancel") opt.on_shutdown = server::ShutdownMode::Cancel;
       else if (m == "finish") opt.on_shutdown = server::ShutdownMode::Finish;
       else throw UsageError("--on-shutdown expects cancel or finish, got '" + m + "'");
     } else if (a == "--log") opt.log_requests = true;
-    else throw UsageError("unknown option '" + a + "' (see tessera serve --help)");
+    else args.unknown();
   }
 
   // SIGINT and SIGTERM: a handler (not sigwait, since libraries such as

@@ -1,4 +1,5 @@
 /// `tessera stability`: runs the stability cases and prints their table.
+#include "cli_args.h"
 #include "cli_common.h"
 #include "stability_cases.h"
 
@@ -30,16 +31,14 @@ options:
 int run_stability(int argc, char** argv) {
   std::string scenes = "scenes";
   bool slow = false;
-  for (int i = 0; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-h" || a == "--help") {
+  for (ArgCursor args(argc, argv, "stability"); args.next();) {
+    const std::string& a = args.arg();
+    if (args.help()) {
       std::fputs(kStabilityHelp, stdout);
       return 0;
     } else if (a == "--slow") slow = true;
-    else if (a == "--scenes") {
-      if (i + 1 >= argc) throw UsageError("--scenes needs a value");
-      scenes = argv[++i];
-    } else throw UsageError("unknown option '" + a + "' (see tessera stability --help)");
+    else if (a == "--scenes") scenes = args.value();
+    else args.unknown();
   }
   const auto t0 = std::chrono::steady_clock::now();
   const std::vector<stability::Row> rows = stability::run_all(scenes, slow);
