@@ -174,6 +174,12 @@ inline F t_error_bound(F max_xt, F max_yt, F max_zu, F max_zt, F max_e, F abs_in
   const bool pos0 = f0 > r0, pos1 = f1 > r1, pos2 = f2 > r2;
   if ((neg0 || neg1 || neg2) && (pos0 || pos1 || pos2)) return false;  // certainly outside
 
+  // t decided in double from the vertices; false when it is not positive.
+  const auto refine_t = [&](float& t_out) {
+    const double td = detail::refined_t(wr, p0, p1, p2);
+    t_out = float(td);
+    return td > 0.0 && t_out > 0.0f;
+  };
   float t;
   float b1, b2;
   if ((neg0 && neg1 && neg2) || (pos0 && pos1 && pos2)) {
@@ -186,15 +192,10 @@ inline F t_error_bound(F max_xt, F max_yt, F max_zu, F max_zt, F max_e, F abs_in
     const float max_e = std::max(std::abs(f0), std::max(std::abs(f1), std::abs(f2)));
     const float delta_t = detail::t_error_bound(max_xt, max_yt, max_zu, max_zt, max_e, std::abs(1.0f / det),
                                                 std::abs(wr.sx), std::abs(wr.sy));
-    if (!(t > delta_t)) [[unlikely]] {
-      // Too close to call in float: a surface crossed right after the ray
-      // left another one (near the edge of two walls, say) would be lost as a
-      // self-hit. Decide it in double, where the bound is ~1e-15.
-      const double td = detail::refined_t(wr, p0, p1, p2);
-      if (!(td > 0.0)) return false;
-      t = float(td);
-      if (!(t > 0.0f)) return false;
-    }
+    // Too close to call in float: a surface crossed right after the ray left
+    // another one (near the edge of two walls, say) would be lost as a
+    // self-hit. Decide it in double, where the bound is ~1e-15.
+    if (!(t > delta_t) && !refine_t(t)) [[unlikely]] return false;
     if (!(t < tmax)) return false;
     b1 = f1 / det;
     b2 = f2 / det;
@@ -231,12 +232,7 @@ inline F t_error_bound(F max_xt, F max_yt, F max_zu, F max_zt, F max_e, F abs_in
     const float delta_t = detail::t_error_bound(max_xt, max_yt, max_zu, max_zt, max_e, float(std::abs(inv_det)),
                                                 std::abs(wr.sx), std::abs(wr.sy));
     if (t > delta_t && beyond_tmax) return false;
-    if (!(t > delta_t)) [[unlikely]] {
-      const double td = detail::refined_t(wr, p0, p1, p2);
-      if (!(td > 0.0)) return false;
-      t = float(td);
-      if (!(t > 0.0f)) return false;
-    }
+    if (!(t > delta_t) && !refine_t(t)) [[unlikely]] return false;
     if (!(t < tmax)) return false;
     b1 = float(e1 * inv_det);
     b2 = float(e2 * inv_det);
