@@ -6,15 +6,10 @@ The CSV is what `tessera converge --csv` writes (sampler, spp, seeds, seconds,
 mse, relmse, est_relmse, efficiency). The legend gives each sampler's fitted
 slope of log relMSE against log seconds. Exit 3 when matplotlib is missing.
 """
-import csv
-import io
 import math
 import sys
 
-
-def read_rows(source):
-    text = sys.stdin.read() if source == "-" else open(source, encoding="utf-8").read()
-    return list(csv.DictReader(io.StringIO(text)))
+import plot_common
 
 
 def slope(xs, ys):
@@ -29,18 +24,10 @@ def slope(xs, ys):
 
 
 def main(argv):
-    if len(argv) < 3:
-        print(__doc__.strip().splitlines()[2])
-        return 2
-    title = argv[argv.index("--title") + 1] if "--title" in argv else "relMSE against render time"
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print("matplotlib is not installed (Debian: apt-get install python3-matplotlib)")
-        return 3
-    rows = read_rows(argv[1])
+    started = plot_common.begin(argv, __doc__, "relMSE against render time")
+    if isinstance(started, int):
+        return started
+    plt, rows, title = started
     samplers = []
     for r in rows:
         if r["sampler"] not in samplers:

@@ -6,9 +6,9 @@ The CSV is what `tessera scale --csv` writes (source = measured,
 dynamic-queue, lpt or lower-bound; threads; seconds; speedup; efficiency ...).
 Exit 3 when matplotlib is missing.
 """
-import csv
-import io
 import sys
+
+import plot_common
 
 STYLE = {
     "measured": dict(marker="o", linestyle="none", markersize=7, color="black"),
@@ -25,19 +25,10 @@ LABEL = {
 
 
 def main(argv):
-    if len(argv) < 3:
-        print(__doc__.strip().splitlines()[2])
-        return 2
-    title = argv[argv.index("--title") + 1] if "--title" in argv else "thread scaling"
-    try:
-        import matplotlib
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-    except ImportError:
-        print("matplotlib is not installed (Debian: apt-get install python3-matplotlib)")
-        return 3
-    text = sys.stdin.read() if argv[1] == "-" else open(argv[1], encoding="utf-8").read()
-    rows = list(csv.DictReader(io.StringIO(text)))
+    started = plot_common.begin(argv, __doc__, "thread scaling")
+    if isinstance(started, int):
+        return started
+    plt, rows, title = started
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.5), dpi=110)
     top = max(int(r["threads"]) for r in rows)
     a1.plot([1, top], [1, top], color="lightgray", label="ideal")
