@@ -5,16 +5,8 @@
 namespace tessera {
 
 Blas::Blas(const Mesh& mesh) {
-  std::vector<AABB> boxes(mesh.triangles.size());
-  for (size_t i = 0; i < mesh.triangles.size(); ++i) {
-    const uvec3 t = mesh.triangles[i];
-    AABB b;
-    b.extend(mesh.positions[t.x]);
-    b.extend(mesh.positions[t.y]);
-    b.extend(mesh.positions[t.z]);
-    boxes[i] = b;
-    bounds_.extend(b);
-  }
+  const std::vector<AABB> boxes = mesh.triangle_bounds();
+  for (const AABB& b : boxes) bounds_.extend(b);
   bvh_ = build_bvh(boxes);
   tris_.resize(bvh_.prim_order.size());
   for (size_t i = 0; i < tris_.size(); ++i) {

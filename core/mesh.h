@@ -28,6 +28,16 @@ struct Mesh {
   [[nodiscard]] bool has_colors() const { return !colors.empty(); }
 
   [[nodiscard]] size_t triangle_count() const { return triangles.size(); }
+  /// One box per triangle, in triangle order (the BVH builders' input).
+  [[nodiscard]] std::vector<AABB> triangle_bounds() const {
+    std::vector<AABB> boxes(triangles.size());
+    for (size_t i = 0; i < triangles.size(); ++i) {
+      boxes[i].extend(positions[triangles[i].x]);
+      boxes[i].extend(positions[triangles[i].y]);
+      boxes[i].extend(positions[triangles[i].z]);
+    }
+    return boxes;
+  }
   [[nodiscard]] AABB bounds() const {
     // Over referenced vertices only: unreferenced ones may be anything (even NaN).
     AABB b;

@@ -8,16 +8,8 @@ namespace tessera {
 
 template <int N>
 WideBlas<N>::WideBlas(const Mesh& mesh, const WideBuildParams& params) {
-  std::vector<AABB> boxes(mesh.triangles.size());
-  for (size_t i = 0; i < mesh.triangles.size(); ++i) {
-    const uvec3 t = mesh.triangles[i];
-    AABB b;
-    b.extend(mesh.positions[t.x]);
-    b.extend(mesh.positions[t.y]);
-    b.extend(mesh.positions[t.z]);
-    boxes[i] = b;
-    bounds_.extend(b);
-  }
+  const std::vector<AABB> boxes = mesh.triangle_bounds();
+  for (const AABB& b : boxes) bounds_.extend(b);
   BvhBuildOptions opt;
   opt.max_leaf_size = params.max_leaf_size;
   opt.traversal_cost = params.traversal_cost;

@@ -107,6 +107,12 @@ void write_text_file(const std::string& path, const std::string& text) {
   if (!f) throw std::runtime_error(path + ": cannot write");
 }
 
+std::string format_g(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
 void draw_plot(const std::string& script, const std::string& csv, const std::string& png) {
   const ScriptResult r = run_tool_script(script, {"-", png}, csv);
   if (r.ok()) {

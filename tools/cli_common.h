@@ -49,6 +49,8 @@ class ProgressBar {
 [[nodiscard]] int parse_int(const std::string& text, const std::string& option, int lo, int hi);
 /// A number > 0 for `option`.
 [[nodiscard]] double parse_positive(const std::string& text, const std::string& option);
+/// `v` as printf's %.6g (the CSV columns' number format).
+[[nodiscard]] std::string format_g(double v);
 /// Writes `text` to `path` or throws naming it.
 void write_text_file(const std::string& path, const std::string& text);
 /// Runs tools/<script> - PNG with `csv` on its standard input; prints what

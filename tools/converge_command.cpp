@@ -35,12 +35,6 @@ options:
   -h, --help           this text
 )";
 
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
 }  // namespace
 
 int run_converge(int argc, char** argv) {
@@ -85,7 +79,7 @@ int run_converge(int argc, char** argv) {
   const std::vector<ConvergenceRow> rows = run_convergence(pool, scene, cfg, reference, opt, [](const ConvergenceRow& r) {
     std::printf("%-16s %8llu %5d %10.3f %12.5g %12.5g %12s %12.5g\n", std::string(sampler_type_name(r.sampler)).c_str(),
                 (unsigned long long)r.spp, r.seeds, r.seconds, r.mse, r.relmse,
-                r.est_relmse ? fmt(*r.est_relmse).c_str() : "n/a", r.efficiency());
+                r.est_relmse ? format_g(*r.est_relmse).c_str() : "n/a", r.efficiency());
     std::fflush(stdout);
   });
 
@@ -98,9 +92,9 @@ int run_converge(int argc, char** argv) {
   std::ostringstream csv;
   csv << "sampler,spp,seeds,seconds,mse,relmse,est_relmse,efficiency\n";
   for (const ConvergenceRow& r : rows)
-    csv << sampler_type_name(r.sampler) << ',' << r.spp << ',' << r.seeds << ',' << fmt(r.seconds) << ','
-        << fmt(r.mse) << ',' << fmt(r.relmse) << ',' << (r.est_relmse ? fmt(*r.est_relmse) : "") << ','
-        << fmt(r.efficiency()) << '\n';
+    csv << sampler_type_name(r.sampler) << ',' << r.spp << ',' << r.seeds << ',' << format_g(r.seconds) << ','
+        << format_g(r.mse) << ',' << format_g(r.relmse) << ',' << (r.est_relmse ? format_g(*r.est_relmse) : "") << ','
+        << format_g(r.efficiency()) << '\n';
   if (!csv_path.empty()) {
     write_text_file(csv_path, csv.str());
     std::printf("wrote %s\n", csv_path.c_str());

@@ -38,12 +38,6 @@ options:
   -h, --help            this text
 )";
 
-std::string fmt(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
 /// "lo" or "lo-hi" (snprintf: GCC 12 warns falsely on the string concatenation).
 std::string range_text(size_t lo, size_t hi) {
   char buf[48];
@@ -145,17 +139,17 @@ int run_scale(int argc, char** argv) {
   std::ostringstream csv;
   csv << "source,threads,seconds,speedup,efficiency,mrays_per_s,tiles_min,tiles_max,imbalance,identical,cpu_cores\n";
   for (const ScalingRun& r : rep.runs)
-    csv << "measured," << r.threads << ',' << fmt(r.seconds) << ',' << fmt(r.speedup) << ',' << fmt(r.efficiency) << ','
-        << fmt(r.mrays_per_second) << ',' << r.tiles_min << ',' << r.tiles_max << ',' << fmt(r.imbalance) << ','
-        << (r.difference.identical ? "yes" : "no") << ',' << fmt(r.cpu_cores) << '\n';
+    csv << "measured," << r.threads << ',' << format_g(r.seconds) << ',' << format_g(r.speedup) << ',' << format_g(r.efficiency) << ','
+        << format_g(r.mrays_per_second) << ',' << r.tiles_min << ',' << r.tiles_max << ',' << format_g(r.imbalance) << ','
+        << (r.difference.identical ? "yes" : "no") << ',' << format_g(r.cpu_cores) << '\n';
   for (const ProjectionRow& p : rep.projection) {
     const double one = p.greedy_efficiency * p.threads * p.greedy_seconds;
-    csv << "dynamic-queue," << p.threads << ',' << fmt(p.greedy_seconds) << ',' << fmt(one / p.greedy_seconds) << ','
-        << fmt(p.greedy_efficiency) << ",," << p.tiles_min << ',' << p.tiles_max << ',' << fmt(p.imbalance) << ",,\n";
-    csv << "lpt," << p.threads << ',' << fmt(p.lpt_seconds) << ',' << fmt(one / p.lpt_seconds) << ','
-        << fmt(p.lpt_efficiency) << ",,,,,,\n";
-    csv << "lower-bound," << p.threads << ',' << fmt(p.bound_seconds) << ',' << fmt(one / p.bound_seconds) << ','
-        << fmt(one / (p.threads * p.bound_seconds)) << ",,,,,,\n";
+    csv << "dynamic-queue," << p.threads << ',' << format_g(p.greedy_seconds) << ',' << format_g(one / p.greedy_seconds) << ','
+        << format_g(p.greedy_efficiency) << ",," << p.tiles_min << ',' << p.tiles_max << ',' << format_g(p.imbalance) << ",,\n";
+    csv << "lpt," << p.threads << ',' << format_g(p.lpt_seconds) << ',' << format_g(one / p.lpt_seconds) << ','
+        << format_g(p.lpt_efficiency) << ",,,,,,\n";
+    csv << "lower-bound," << p.threads << ',' << format_g(p.bound_seconds) << ',' << format_g(one / p.bound_seconds) << ','
+        << format_g(one / (p.threads * p.bound_seconds)) << ",,,,,,\n";
   }
   if (!csv_path.empty()) {
     write_text_file(csv_path, csv.str());
@@ -189,9 +183,9 @@ int run_scale(int argc, char** argv) {
       for (const ProjectionRow& p : l.projection_same_costs) std::printf(" %7.1f%%", 100.0 * p.greedy_efficiency);
       std::printf("  %s\n", l.difference.identical ? "identical" : ("DIFFERS: " + l.difference.reason).c_str());
       lcsv << l.tile_size << ',' << tile_order_name(l.order) << ',' << l.threads << ',' << l.tiles << ','
-           << fmt(l.seconds) << ',' << (l.difference.identical ? "yes" : "no");
-      for (const ProjectionRow& p : l.projection) lcsv << ',' << fmt(p.greedy_efficiency);
-      for (const ProjectionRow& p : l.projection_same_costs) lcsv << ',' << fmt(p.greedy_efficiency);
+           << format_g(l.seconds) << ',' << (l.difference.identical ? "yes" : "no");
+      for (const ProjectionRow& p : l.projection) lcsv << ',' << format_g(p.greedy_efficiency);
+      for (const ProjectionRow& p : l.projection_same_costs) lcsv << ',' << format_g(p.greedy_efficiency);
       lcsv << '\n';
     }
     if (!layout_csv_path.empty()) {
