@@ -9,6 +9,9 @@
 
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
+#include <string_view>
+#include <utility>
 
 namespace tessera {
 namespace {
@@ -100,6 +103,36 @@ test::GltfBuilder quad_scene(int material) {
   b.node(b.mesh({p}));
   b.orthographic_camera(glm::translate(mat4(1.0f), vec3(0, 0, 1)), 1.0f, 1.0f);
   return b;
+}
+
+/// quad_scene(0) whose material emits texture 0, the image embedded from
+/// `image_args` (as GltfBuilder::image takes them).
+template <class... ImageArgs>
+test::GltfBuilder emissive_quad(ImageArgs&&... image_args) {
+  test::GltfBuilder q = quad_scene(0);
+  q.image(std::forward<ImageArgs>(image_args)...);
+  q.texture(0);
+  q.material_json(emissive_textured(0));
+  return q;
+}
+
+/// The same with the image referenced by `uri`.
+test::GltfBuilder emissive_quad_uri(const std::string& uri) {
+  test::GltfBuilder q = quad_scene(0);
+  q.image_uri(uri);
+  q.texture(0);
+  q.material_json(emissive_textured(0));
+  return q;
+}
+
+/// Whether some warning of `s` contains every one of `parts`.
+bool warned(const Scene& s, std::initializer_list<std::string_view> parts) {
+  for (const std::string& w : s.warnings) {
+    bool all = true;
+    for (std::string_view part : parts) all = all && w.find(part) != std::string::npos;
+    if (all) return true;
+  }
+  return false;
 }
 
 /// 4×4 checker: even cells 230, odd cells 40 (sRGB codes), opaque.
@@ -215,10 +248,7 @@ TEST(TextureLoad, ChannelLayoutsBecomeRgba) {
   const std::vector<std::pair<int, std::vector<uint8_t>>> cases = {
       {1, {10, 20}}, {2, {10, 100, 20, 200}}, {3, {1, 2, 3, 4, 5, 6}}, {4, {1, 2, 3, 4, 5, 6, 7, 8}}};
   for (const auto& [ch, px] : cases) {
-    test::GltfBuilder q = quad_scene(0);
-    q.image(test::encode_png(2, 1, ch, px), "image/png", test::ImageStore::BufferView);
-    q.texture(0);
-    q.material_json(emissive_textured(0));
+    test::GltfBuilder q = emissive_quad(test::encode_png(2, 1, ch, px), "image/png", test::ImageStore::BufferView);
     const Scene s = q.load();
     ASSERT_EQ(s.textures.size(), 1u) << ch;
     const std::vector<uint8_t>& t = s.textures[0].rgba;
@@ -236,17 +266,12 @@ TEST(TextureLoad, ChannelLayoutsBecomeRgba) {
 }
 
 TEST(TextureLoad, SixteenBitImagesAreQuantisedWithANote) {
-  test::GltfBuilder q = quad_scene(0);
-  q.image(test::encode_png16(2, 1, {0, 65535}));
-  q.texture(0);
-  q.material_json(emissive_textured(0));
+  test::GltfBuilder q = emissive_quad(test::encode_png16(2, 1, {0, 65535}));
   const Scene s = q.load();
   ASSERT_EQ(s.textures.size(), 1u);
   EXPECT_EQ(s.textures[0].rgba[0], 0);
   EXPECT_EQ(s.textures[0].rgba[4], 255);
-  bool noted = false;
-  for (const std::string& w : s.warnings) noted |= w.find("quantised to 8") != std::string::npos;
-  EXPECT_TRUE(noted);
+  EXPECT_TRUE(warned(s, {"quantised to 8"}));
 }
 
 TEST(TextureLoad, OnlyUsedImagesAreDecoded) {
@@ -263,38 +288,25 @@ TEST(TextureLoad, OnlyUsedImagesAreDecoded) {
 }
 
 TEST(TextureLoad, UndecodableImagesAreNamedInWarnings) {
-  test::GltfBuilder q = quad_scene(0);
-  q.image(std::vector<uint8_t>{'G', 'I', 'F', '8', '9', 'a', 0, 0});
-  q.texture(0);
-  q.material_json(emissive_textured(0));
+  test::GltfBuilder q = emissive_quad(std::vector<uint8_t>{'G', 'I', 'F', '8', '9', 'a', 0, 0});
   const Scene s = q.load();
   EXPECT_TRUE(s.textures.empty());
   EXPECT_FALSE(s.materials[0].emissive_tex.used());
-  bool named = false;
-  for (const std::string& w : s.warnings) named |= w.find("images[0]") != std::string::npos && w.find("not a PNG or JPEG") != std::string::npos;
-  EXPECT_TRUE(named);
+  EXPECT_TRUE(warned(s, {"images[0]", "not a PNG or JPEG"}));
   // A truncated PNG: a decoder error, still a warning and no texture.
   std::vector<uint8_t> png = test::encode_png(4, 4, 4, checker_pixels());
   png.resize(png.size() / 2);
-  test::GltfBuilder t = quad_scene(0);
-  t.image(png);
-  t.texture(0);
-  t.material_json(emissive_textured(0));
+  test::GltfBuilder t = emissive_quad(png);
   EXPECT_TRUE(t.load().textures.empty());
 }
 
 TEST(TextureLoad, ImageLimits) {
-  test::GltfBuilder q = quad_scene(0);
-  q.image(test::encode_png(4, 4, 4, checker_pixels()));
-  q.texture(0);
-  q.material_json(emissive_textured(0));
+  test::GltfBuilder q = emissive_quad(test::encode_png(4, 4, 4, checker_pixels()));
   LoadOptions small;
   small.max_texture_pixels = 15;
   const Scene s = q.load(small);
   EXPECT_TRUE(s.textures.empty());
-  bool named = false;
-  for (const std::string& w : s.warnings) named |= w.find("exceeds the limit") != std::string::npos;
-  EXPECT_TRUE(named);
+  EXPECT_TRUE(warned(s, {"exceeds the limit"}));
   LoadOptions budget;
   budget.max_texture_bytes = 63;
   EXPECT_TRUE(q.load(budget).textures.empty());
@@ -304,10 +316,7 @@ TEST(TextureLoad, ImageLimits) {
 TEST(TextureLoad, JpegDecodes) {
   // A flat mid-grey JPEG survives compression closely.
   const std::vector<uint8_t> px(16 * 16 * 3, 128);
-  test::GltfBuilder q = quad_scene(0);
-  q.image(test::encode_jpeg(16, 16, px), "image/jpeg");
-  q.texture(0);
-  q.material_json(emissive_textured(0));
+  test::GltfBuilder q = emissive_quad(test::encode_jpeg(16, 16, px), "image/jpeg");
   const Scene s = q.load();
   ASSERT_EQ(s.textures.size(), 1u);
   EXPECT_NEAR(int(s.textures[0].rgba[0]), 128, 2);
@@ -331,10 +340,7 @@ class TextureFiles : public ::testing::Test {
 };
 
 TEST_F(TextureFiles, ImagesBesideTheSceneAreRead) {
-  test::GltfBuilder q = quad_scene(0);
-  q.image_uri("tex.png");
-  q.texture(0);
-  q.material_json(emissive_textured(0));
+  test::GltfBuilder q = emissive_quad_uri("tex.png");
   q.write((dir_ / "scene" / "a.gltf").string());
   const Scene s = load_gltf_file(dir_ / "scene" / "a.gltf");
   ASSERT_EQ(s.textures.size(), 1u);
@@ -342,10 +348,7 @@ TEST_F(TextureFiles, ImagesBesideTheSceneAreRead) {
 }
 
 TEST_F(TextureFiles, PercentEncodedUris) {
-  test::GltfBuilder q = quad_scene(0);
-  q.image_uri("my%20tex.png");
-  q.texture(0);
-  q.material_json(emissive_textured(0));
+  test::GltfBuilder q = emissive_quad_uri("my%20tex.png");
   q.write((dir_ / "scene" / "a.gltf").string());
   EXPECT_EQ(load_gltf_file(dir_ / "scene" / "a.gltf").textures.size(), 1u);
 }
@@ -365,38 +368,25 @@ TEST_F(TextureFiles, UnusedImageFilesAreNeverRead) {
   EXPECT_EQ(s.textures.size(), 1u);
   for (const std::string& w : s.warnings) EXPECT_EQ(w.find("missing.png"), std::string::npos) << w;
   // Used, it is reported as missing.
-  test::GltfBuilder u = quad_scene(0);
-  u.image_uri("missing.png");
-  u.texture(0);
-  u.material_json(emissive_textured(0));
+  test::GltfBuilder u = emissive_quad_uri("missing.png");
   u.write((dir_ / "scene" / "b.gltf").string());
   const Scene t = load_gltf_file(dir_ / "scene" / "b.gltf");
-  bool named = false;
-  for (const std::string& w : t.warnings) named |= w.find("'missing.png' no such file") != std::string::npos;
-  EXPECT_TRUE(named);
+  EXPECT_TRUE(warned(t, {"'missing.png' no such file"}));
 }
 
 TEST_F(TextureFiles, ImagesOutsideTheSceneFolderAreNeverRead) {
-  test::GltfBuilder q = quad_scene(0);
-  q.image_uri("../outside.png");
-  q.texture(0);
-  q.material_json(emissive_textured(0));
+  test::GltfBuilder q = emissive_quad_uri("../outside.png");
   q.write((dir_ / "scene" / "a.gltf").string());
   const Scene s = load_gltf_file(dir_ / "scene" / "a.gltf");
   EXPECT_TRUE(s.textures.empty());
-  bool named = false;
-  for (const std::string& w : s.warnings) named |= w.find("../outside.png") != std::string::npos;
-  EXPECT_TRUE(named);
+  EXPECT_TRUE(warned(s, {"../outside.png"}));
 }
 
 TEST_F(TextureFiles, InMemoryScenesReadNoImageFile) {
   // The file exists and is readable, yet an inline scene naming it is refused
   // (as for any file URI in an inline scene), naming the URI.
   const std::string path = (dir_ / "scene" / "tex.png").string();
-  test::GltfBuilder q = quad_scene(0);
-  q.image_uri(path);
-  q.texture(0);
-  q.material_json(emissive_textured(0));
+  test::GltfBuilder q = emissive_quad_uri(path);
   try {
     (void)q.load();
     FAIL() << "an inline scene read an image file";
