@@ -11,7 +11,6 @@
 #include "math.h"
 #include "ray.h"
 
-#include <limits>
 #include <type_traits>
 
 namespace tessera {
@@ -101,13 +100,6 @@ struct TriangleHit {
 };
 
 namespace detail {
-/// Bound on |float(a·b − c·d) − (a·b − c·d)| for floats a..d: two roundings
-/// of the products and one of the difference (< 2.01u·(|ab| + |cd|)), with
-/// margin for rounding the bound itself, plus an absolute term for products
-/// flushed to zero (the renderer runs with FTZ/DAZ).
-inline constexpr float kEdgeRelError = gamma(4);
-inline constexpr float kEdgeAbsError = 4.0f * std::numeric_limits<float>::min();
-
 /// Conservative bound on the rounding error of t = ts / det (pbrt-v4, section
 /// 6.8.4), from the sheared coordinates' largest magnitudes (z unscaled and
 /// scaled), the largest edge function and |1/det|. One formula, so the
@@ -128,12 +120,13 @@ inline F t_error_bound(F max_xt, F max_yt, F max_zu, F max_zt, F max_e, F abs_in
 
 /// Returns true when the ray hits the triangle at a t in (error bound, tmax).
 ///
-/// Two paths. The edge functions are first formed in float with an error
-/// bound: where all three certainly share one sign, the ray is certainly
-/// inside, no tie rule can apply, and the rest runs in float (pbrt-v4's test:
-/// t and its error bound from the float edge functions). Elsewhere the ray
-/// passes near an edge or vertex (or a float product overflowed) and every
-/// step is decided in double, where the edge functions' signs are exact.
+/// Two paths. The edge functions are first formed in float, whose nonzero
+/// signs are exact: where all three are nonzero and share one sign, the ray
+/// is certainly inside, no tie rule can apply, and the rest runs in float
+/// (pbrt-v4's test: t and its error bound from the float edge functions).
+/// Where one is zero (the ray passes within rounding of an edge or vertex)
+/// every step is decided in double, where a zero is a true zero and the tie
+/// rule breaks it.
 /// triangle_packet.h makes the same decisions four lanes at a time.
 [[nodiscard]] inline bool intersect_triangle(const WatertightRay& wr, const vec3& p0, const vec3& p1,
                                              const vec3& p2, float tmax, TriangleHit& hit) {
@@ -162,16 +155,17 @@ inline F t_error_bound(F max_xt, F max_yt, F max_zu, F max_zt, F max_e, F abs_in
   const float z0 = p0t.z * wr.sz, z1 = p1t.z * wr.sz, z2 = p2t.z * wr.sz;
   const float max_zt = max_component(glm::abs(vec3(z0, z1, z2)));
 
-  // Float edge functions, each with its error bound.
-  const float a0 = p1t.x * p2t.y, c0 = p1t.y * p2t.x;
-  const float a1 = p2t.x * p0t.y, c1 = p2t.y * p0t.x;
-  const float a2 = p0t.x * p1t.y, c2 = p0t.y * p1t.x;
-  const float f0 = a0 - c0, f1 = a1 - c1, f2 = a2 - c2;
-  const float r0 = detail::kEdgeRelError * (std::abs(a0) + std::abs(c0)) + detail::kEdgeAbsError;
-  const float r1 = detail::kEdgeRelError * (std::abs(a1) + std::abs(c1)) + detail::kEdgeAbsError;
-  const float r2 = detail::kEdgeRelError * (std::abs(a2) + std::abs(c2)) + detail::kEdgeAbsError;
-  const bool neg0 = f0 < -r0, neg1 = f1 < -r1, neg2 = f2 < -r2;
-  const bool pos0 = f0 > r0, pos1 = f1 > r1, pos2 = f2 > r2;
+  // Float edge functions. Rounding is monotonic (flushing to zero too), so
+  // fl(fl(ab) − fl(cd)) is never of the opposite sign to ab − cd: a nonzero
+  // float edge function has the exact sign, and only a zero one (the ray
+  // passes within rounding of the edge) needs the double path. That holds
+  // only without FMA contraction (fma(a, b, −fl(cd)) can flip the sign),
+  // which the build disables.
+  const float f0 = p1t.x * p2t.y - p1t.y * p2t.x;
+  const float f1 = p2t.x * p0t.y - p2t.y * p0t.x;
+  const float f2 = p0t.x * p1t.y - p0t.y * p1t.x;
+  const bool neg0 = f0 < 0.0f, neg1 = f1 < 0.0f, neg2 = f2 < 0.0f;
+  const bool pos0 = f0 > 0.0f, pos1 = f1 > 0.0f, pos2 = f2 > 0.0f;
   if ((neg0 || neg1 || neg2) && (pos0 || pos1 || pos2)) return false;  // certainly outside
 
   // t decided in double from the vertices; false when it is not positive.

@@ -6,14 +6,15 @@
 ///
 /// The decision is intersect_triangle()'s, exactly: the same float
 /// operations (the build disables FMA contraction, so both round
-/// identically) form the sheared coordinates and the edge functions with
-/// their error bound. A lane is dropped where two edge functions certainly
-/// differ in sign; where all three certainly share one, the scalar test's
+/// identically) form the sheared coordinates and the float edge functions,
+/// whose nonzero signs are exact. A lane is dropped where two of them differ
+/// in sign; where all three are nonzero and share one, the scalar test's
 /// float path (t, its error bound, the barycentrics) runs four lanes at a
-/// time, so t and the barycentrics are its bits. Every other lane (near an
-/// edge or vertex, where the tie rule decides in double; or t within its
-/// error bound, refined in double from the vertices) goes to
-/// intersect_triangle() itself. Unused lanes hold NaN vertices and are never
+/// time, so t and the barycentrics are its bits. Every other lane (an edge
+/// function of zero: the ray passes within rounding of an edge or vertex,
+/// and the double path with its tie rule decides; or t within its error
+/// bound, refined in double from the vertices) goes to intersect_triangle()
+/// itself. Unused lanes hold NaN vertices and are never
 /// tested.
 #include "simd.h"
 #include "triangle_intersect.h"
@@ -66,8 +67,9 @@ struct PacketRay {
 namespace detail {
 
 /// The float stage: sheared coordinates and edge functions, and which lanes
-/// are certainly inside (three edge functions certainly of one sign, so no
-/// tie rule applies) or undecided (the ray passes near an edge or vertex).
+/// are certainly inside (three nonzero edge functions of one sign, so no tie
+/// rule applies) or undecided (one is zero: the ray passes near an edge or
+/// vertex).
 template <class Isa>
 struct PacketStage {
   using F = vfloat<4, Isa>;
@@ -88,15 +90,13 @@ inline PacketStage<Isa> packet_stage(const PacketRay<Isa>& r, const TrianglePack
     st.y[k] = py + r.sy * pz;
     st.z[k] = pz;
   }
-  const F rel = F::broadcast(kEdgeRelError), abs_err = F::broadcast(kEdgeAbsError);
   const F zero = F::broadcast(0.0f);
   typename F::mask none = zero < zero;
   typename F::mask any_neg = none, any_pos = none, all_neg = zero == zero, all_pos = all_neg;
   auto edge = [&](int i, int j, F& e) {
     const F a = st.x[i] * st.y[j], b = st.y[i] * st.x[j];
-    e = a - b;
-    const F err = rel * (vabs(a) + vabs(b)) + abs_err;
-    const auto neg = e < zero - err, pos = e > err;
+    e = a - b;  // a nonzero sign is exact (see intersect_triangle)
+    const auto neg = e < zero, pos = e > zero;
     any_neg = any_neg | neg;
     any_pos = any_pos | pos;
     all_neg = all_neg & neg;

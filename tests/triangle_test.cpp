@@ -105,6 +105,63 @@ TEST(TriangleIntersect, RandomHitsHaveTheRightTAndBarycentrics) {
 // conservative t error bound (pbrt-v4's), which grows as 1/cosine, rejects
 // even a hit at t ≈ 16 in a triangle of size 1, a known limit of that bound
 // rather than of the edge test.
+/// The oracle for the float fast path: the whole decision in double from the
+/// same float sheared coordinates (as intersect_triangle forms them), where
+/// every edge function's sign is exact. Returns -1 when an edge function is
+/// exactly zero (the tie rule decides: not this oracle's business).
+int double_only_inside(const WatertightRay& wr, const Tri& t) {
+  dvec3 q[3];
+  for (int k = 0; k < 3; ++k) {
+    const vec3 d = t[size_t(k)] - wr.origin;
+    const float x = d[wr.kx], y = d[wr.ky], z = d[wr.kz];
+    q[k] = dvec3(x + wr.sx * z, y + wr.sy * z, double(z * wr.sz));
+  }
+  double e[3];
+  for (int i = 0; i < 3; ++i) {
+    const dvec3 &a = q[(i + 1) % 3], &b = q[(i + 2) % 3];
+    e[i] = a.x * b.y - a.y * b.x;
+    if (e[i] == 0.0) return -1;
+  }
+  const bool inside = (e[0] > 0 && e[1] > 0 && e[2] > 0) || (e[0] < 0 && e[1] < 0 && e[2] < 0);
+  if (!inside) return 0;
+  const double det = e[0] + e[1] + e[2];
+  const double ts = e[0] * q[0].z + e[1] * q[1].z + e[2] * q[2].z;
+  return ts / det > 0.0 ? 1 : 0;
+}
+
+TEST(TriangleIntersect, FloatPathDecidesAsTheExactEdgeSigns) {
+  // Rays aimed at points on an edge, pushed off it by a few ulps either way:
+  // half land within the float edge functions' error bound (the double
+  // path), half just outside it (the float path). Origins are far from the
+  // plane, so t is never near its bound: hit or miss is the exact edge signs.
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  size_t compared = 0, hit_count = 0, near = 0;
+  for (int it = 0; it < 200000; ++it) {
+    const Tri t{random_unit(rng), random_unit(rng), random_unit(rng)};
+    const int edge = it % 3;
+    const vec3 a = t[size_t(edge)], b = t[size_t((edge + 1) % 3)];
+    const vec3 on = glm::mix(a, b, u(rng));
+    const float push = std::ldexp(u(rng) - 0.5f, -18 - it % 8);  // 2^-19 .. 2^-26 of the unit size
+    const vec3 centre = (t[0] + t[1] + t[2]) / 3.0f;
+    const vec3 target = on + push * (centre - on);
+    const vec3 o = target + 4.0f * random_unit(rng);
+    const WatertightRay wr(o, target - o);
+    const int want = double_only_inside(wr, t);
+    if (want < 0) continue;
+    TriangleHit h;
+    const bool got = intersect_triangle(wr, t[0], t[1], t[2], kInfinity, h);
+    ASSERT_EQ(got, want == 1) << "iteration " << it;
+    ++compared;
+    hit_count += got;
+    near += std::abs(push) < 0x1p-22f;
+  }
+  EXPECT_GT(compared, 190000u);
+  EXPECT_GT(hit_count, compared / 4);
+  EXPECT_LT(hit_count, compared * 3 / 4);
+  EXPECT_GT(near, compared / 3);
+}
+
 TEST(TriangleIntersect, RayThroughSharedEdgeHitsOneOrBothNeverNone) {
   std::mt19937 rng(2);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f), us(0.05f, 0.95f), ut(0.5f, 20.0f), bend(-0.5f, 0.5f);
