@@ -3,8 +3,9 @@
 /// pbrt-v4's form: translate to the ray origin, permute so the ray's largest
 /// direction component is z, shear so the ray is +z, then test the signs of
 /// three 2D edge functions. No absolute epsilon anywhere: an edge shared by
-/// two triangles is evaluated with the same operands for both, in double so
-/// its sign is exact, so a ray can not slip through; a ray exactly on an edge
+/// two triangles is evaluated with the same operands for both, its sign
+/// exact (in float where it is nonzero, else in double), so a ray can not
+/// slip through; a ray exactly on an edge
 /// or vertex is given to exactly one triangle by a tie rule; and t carries a
 /// conservative error bound so a hit at t ≈ 0 (the surface the ray left) is
 /// rejected at any scale.

@@ -14,8 +14,7 @@
 /// function of zero: the ray passes within rounding of an edge or vertex,
 /// and the double path with its tie rule decides; or t within its error
 /// bound, refined in double from the vertices) goes to intersect_triangle()
-/// itself. Unused lanes hold NaN vertices and are never
-/// tested.
+/// itself. Unused lanes hold NaN vertices and are never tested.
 #include "simd.h"
 #include "triangle_intersect.h"
 
