@@ -134,6 +134,8 @@ TEST(TriangleIntersect, FloatPathDecidesAsTheExactEdgeSigns) {
   // half land within the float edge functions' error bound (the double
   // path), half just outside it (the float path). Origins are far from the
   // plane, so t is never near its bound: hit or miss is the exact edge signs.
+  // It also guards -ffp-contract=off: compiled with FMA contraction, ~0.6% of
+  // these rays get the wrong answer.
   std::mt19937 rng(17);
   std::uniform_real_distribution<float> u(0.0f, 1.0f);
   size_t compared = 0, hit_count = 0, near = 0;
