@@ -109,12 +109,10 @@ httplib::Server::HandlerWithContentReader guarded_body(size_t max_bytes, F f) {
         r.set_header("Connection", "close");  // the unread rest of the body cannot be skipped
         throw ApiError(413, "payload_too_large", "the request body exceeds this server's limit (--max-body-bytes)");
       }
-      if (!read && !q.has_header("Content-Length") && !q.has_header("Transfer-Encoding")) {
-        r.set_header("Connection", "close");
-        throw ApiError(411, "length_required", "a POST needs a body: send a Content-Length (or Transfer-Encoding: chunked)");
-      }
       if (!read) {
         r.set_header("Connection", "close");
+        if (!q.has_header("Content-Length") && !q.has_header("Transfer-Encoding"))
+          throw ApiError(411, "length_required", "a POST needs a body: send a Content-Length (or Transfer-Encoding: chunked)");
         throw ApiError(400, "malformed", "the request body could not be read (bad chunked encoding or a cut-off body)");
       }
       f(q, body, r);
