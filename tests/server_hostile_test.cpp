@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <utility>
 
 namespace tessera::test {
 namespace {
@@ -119,8 +120,7 @@ TEST(ServerHostile, ChunkedBodiesAreReadUnderTheBodyLimit) {
     ASSERT_TRUE(raw.connected());
     raw.send(head + hex(half) + "\r\n" + body.substr(0, half) + "\r\n" + hex(body.size() - half) + "\r\n" +
              body.substr(half) + "\r\n0\r\n\r\n");
-    bool closed = false;
-    const std::string answer = raw.read_all(10s, &closed);
+    const std::string answer = raw.read_all(10s);
     EXPECT_EQ(raw_status(answer), 200) << answer.substr(0, 300);
     EXPECT_NE(answer.find("image/x-exr"), std::string::npos) << answer.substr(0, 300);
   }
@@ -134,31 +134,25 @@ TEST(ServerHostile, ChunkedBodiesAreReadUnderTheBodyLimit) {
     for (int i = 0; i < 16; ++i)
       if (!raw.send("10000\r\n" + chunk + "\r\n")) break;  // the server may hang up mid-way
     raw.send("0\r\n\r\n");
-    bool closed = false;
-    const std::string answer = raw.read_all(5s, &closed);
+    const std::string answer = raw.read_all(5s);
     EXPECT_EQ(raw_status(answer), 413) << answer.substr(0, 300);
     EXPECT_NE(answer.find("Connection: close"), std::string::npos);
     EXPECT_NE(answer.find("payload_too_large"), std::string::npos);
   }
-  {
-    // No body at all, and nothing saying how long it is: 411, not a parse error.
+  // 411, not a parse error: no body and nothing saying how long it is, or
+  // another transfer coding, which has no length the server could read.
+  const std::pair<std::string, std::string> unsized[] = {
+      {"POST /v1/render HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n\r\n", "Content-Length"},
+      {"POST /v1/render HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nTransfer-Encoding: gzip\r\n\r\nxx",
+       "length_required"}};
+  for (const auto& [request, named] : unsized) {
+    SCOPED_TRACE(request);
     RawConnection raw(s.port());
     ASSERT_TRUE(raw.connected());
-    raw.send("POST /v1/render HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\n\r\n");
-    bool closed = false;
-    const std::string answer = raw.read_all(5s, &closed);
+    raw.send(request);
+    const std::string answer = raw.read_all(5s);
     EXPECT_EQ(raw_status(answer), 411) << answer.substr(0, 300);
-    EXPECT_NE(answer.find("Content-Length"), std::string::npos) << answer.substr(0, 300);
-  }
-  {
-    // Another transfer coding has no length the server could read.
-    RawConnection raw(s.port());
-    ASSERT_TRUE(raw.connected());
-    raw.send("POST /v1/render HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nTransfer-Encoding: gzip\r\n\r\nxx");
-    bool closed = false;
-    const std::string answer = raw.read_all(5s, &closed);
-    EXPECT_EQ(raw_status(answer), 411) << answer.substr(0, 300);
-    EXPECT_NE(answer.find("length_required"), std::string::npos);
+    EXPECT_NE(answer.find(named), std::string::npos) << answer.substr(0, 300);
   }
   expect_still_serves(s);
 }
