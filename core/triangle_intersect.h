@@ -144,18 +144,6 @@ inline F t_error_bound(F max_xt, F max_yt, F max_zu, F max_zt, F max_e, F abs_in
   p2t.x += wr.sx * p2t.z;
   p2t.y += wr.sy * p2t.z;
 
-  // The error of the sheared x = x_t + s_x·z_t is below γ5·(|x| + |s_x·z_t|)
-  // in the units of the translated z, before z is scaled by 1/d_z. pbrt-v4
-  // takes γ5·(|x| + |z|) with the scaled z: too large for a ray from far away
-  // (|z| ≫ |s_x·z|: a camera 1e6 away then hit nothing) or with a short
-  // direction (a ray to a nearby vertex slipped through), too small for a
-  // long one (a shadow ray across a large scene hit the surface it left).
-  const float max_zu = max_component(glm::abs(vec3(p0t.z, p1t.z, p2t.z)));
-  const float max_xt = max_component(glm::abs(vec3(p0t.x, p1t.x, p2t.x)));
-  const float max_yt = max_component(glm::abs(vec3(p0t.y, p1t.y, p2t.y)));
-  const float z0 = p0t.z * wr.sz, z1 = p1t.z * wr.sz, z2 = p2t.z * wr.sz;
-  const float max_zt = max_component(glm::abs(vec3(z0, z1, z2)));
-
   // Float edge functions. Rounding is monotonic (flushing to zero too), so
   // fl(fl(ab) − fl(cd)) is never of the opposite sign to ab − cd: a nonzero
   // float edge function has the exact sign, and only a zero one (the ray
@@ -168,6 +156,18 @@ inline F t_error_bound(F max_xt, F max_yt, F max_zu, F max_zt, F max_e, F abs_in
   const bool neg0 = f0 < 0.0f, neg1 = f1 < 0.0f, neg2 = f2 < 0.0f;
   const bool pos0 = f0 > 0.0f, pos1 = f1 > 0.0f, pos2 = f2 > 0.0f;
   if ((neg0 || neg1 || neg2) && (pos0 || pos1 || pos2)) return false;  // certainly outside
+
+  // The error of the sheared x = x_t + s_x·z_t is below γ5·(|x| + |s_x·z_t|)
+  // in the units of the translated z, before z is scaled by 1/d_z. pbrt-v4
+  // takes γ5·(|x| + |z|) with the scaled z: too large for a ray from far away
+  // (|z| ≫ |s_x·z|: a camera 1e6 away then hit nothing) or with a short
+  // direction (a ray to a nearby vertex slipped through), too small for a
+  // long one (a shadow ray across a large scene hit the surface it left).
+  const float max_zu = max_component(glm::abs(vec3(p0t.z, p1t.z, p2t.z)));
+  const float max_xt = max_component(glm::abs(vec3(p0t.x, p1t.x, p2t.x)));
+  const float max_yt = max_component(glm::abs(vec3(p0t.y, p1t.y, p2t.y)));
+  const float z0 = p0t.z * wr.sz, z1 = p1t.z * wr.sz, z2 = p2t.z * wr.sz;
+  const float max_zt = max_component(glm::abs(vec3(z0, z1, z2)));
 
   // t decided in double from the vertices; false when it is not positive.
   const auto refine_t = [&](float& t_out) {
