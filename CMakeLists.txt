@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(tessera LANGUAGES CXX VERSION 0.1.0)
+project(tessera LANGUAGES CXX VERSION 0.2.0)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -16,7 +16,9 @@ set_property(CACHE TESSERA_SANITIZE PROPERTY STRINGS "" address thread)
 if(TESSERA_SANITIZE AND NOT TESSERA_SANITIZE MATCHES "^(address|thread)$")
   message(FATAL_ERROR "TESSERA_SANITIZE must be empty, address or thread (got '${TESSERA_SANITIZE}')")
 endif()
-option(TESSERA_BUILD_TESTS "Build the GoogleTest suite" ON)
+# Off by default: the main build (tools/bootstrap.sh render) needs only the
+# `tessera` executable; the test build turns this on.
+option(TESSERA_BUILD_TESTS "Build the GoogleTest suite" OFF)
 
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 add_compile_options(-Wall -Wextra)
@@ -39,13 +41,23 @@ find_package(PkgConfig REQUIRED)
 # Debian's OpenImageIO CMake config demands the CLI tools and an OpenCV path: use pkg-config.
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO>=2.4)
 
-add_subdirectory(core)
-add_subdirectory(scheduler)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/server/CMakeLists.txt)
-  add_subdirectory(server)
-endif()
-add_subdirectory(tools)
-add_subdirectory(bench)
+include(GNUInstallDirs)
+
+# One library per folder, each linking only the ones below it
+# (docs/architecture.md; tests/layering_test.py checks the includes).
+add_subdirectory(core)       # math, rays, boxes, images, input errors
+add_subdirectory(sampling)   # samplers and warps
+add_subdirectory(scene)      # the scene description
+add_subdirectory(accel)      # BVHs, triangle tests, hit filters
+add_subdirectory(shading)    # BSDFs and material evaluation
+add_subdirectory(lights)     # light sampling
+add_subdirectory(io)         # glTF, EXR, textures, reference images
+add_subdirectory(render)     # the integrator and its variants, config, film
+add_subdirectory(scheduler)  # tiles on threads, sessions, stats
+add_subdirectory(server)     # the HTTP service
+add_subdirectory(lab)        # studies and the stability cases
+add_subdirectory(bench)      # benchmarks
+add_subdirectory(tools)      # the command-line front ends
 
 if(TESSERA_BUILD_TESTS)
   enable_testing()

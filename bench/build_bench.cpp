@@ -1,7 +1,7 @@
-#include "build_bench.h"
+#include "bench/build_bench.h"
 
-#include "accel.h"
-#include "bench_util.h"
+#include "accel/accel.h"
+#include "bench/bench_util.h"
 
 #include <tbb/task_arena.h>
 

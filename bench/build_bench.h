@@ -1,8 +1,8 @@
 #pragma once
 /// `tessera bench build`: accel build time per layout, on one thread and on
 /// all cores (median of several builds), with node counts and memory.
-#include "accel_info.h"
-#include "scene.h"
+#include "accel/accel_info.h"
+#include "scene/scene.h"
 
 #include <nlohmann/json.hpp>
 

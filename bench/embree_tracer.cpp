@@ -1,4 +1,4 @@
-#include "embree_tracer.h"
+#include "bench/embree_tracer.h"
 
 #include <embree3/rtcore.h>
 

@@ -4,8 +4,8 @@
 /// either flattened (every instance's triangles in world space, one BVH: how
 /// one would use Embree for a small static scene) or instanced (one scene per
 /// mesh under instance geometries, like Tessera's two levels).
-#include "ray_recorder.h"
-#include "scene.h"
+#include "render/ray_recorder.h"
+#include "scene/scene.h"
 
 #include <memory>
 #include <string>

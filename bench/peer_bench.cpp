@@ -8,10 +8,10 @@
 //     better sampler counts too.
 // Mitsuba is optional and bench-only (`pip install mitsuba`); point --python
 // at an interpreter that has it.
-#include "error_metrics.h"
-#include "exr_io.h"
-#include "gltf_loader.h"
-#include "renderer.h"
+#include "render/error_metrics.h"
+#include "io/exr_io.h"
+#include "io/gltf_loader.h"
+#include "scheduler/render_scene.h"
 
 #include <nlohmann/json.hpp>
 

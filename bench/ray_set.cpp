@@ -1,9 +1,9 @@
-#include "ray_set.h"
+#include "bench/ray_set.h"
 
-#include "accel.h"
-#include "area_lights.h"
-#include "path_integrator.h"
-#include "tile_order.h"
+#include "accel/accel.h"
+#include "lights/area_lights.h"
+#include "render/path_integrator.h"
+#include "scheduler/tile_order.h"
 
 #include <fstream>
 #include <stdexcept>

@@ -2,9 +2,9 @@
 /// Ray sets for the traversal benchmark, recorded from the real workload:
 /// the path tracer renders the scene under the given config and keeps the
 /// rays of one kind (camera rays; bounce rays, i.e. depth >= 1; shadow rays).
-#include "ray_recorder.h"
-#include "render_config.h"
-#include "scene.h"
+#include "render/ray_recorder.h"
+#include "render/render_config.h"
+#include "scene/scene.h"
 
 #include <optional>
 #include <string>

@@ -1,8 +1,8 @@
-#include "render_bench.h"
+#include "bench/render_bench.h"
 
-#include "arena_pool.h"
-#include "bench_util.h"
-#include "renderer.h"
+#include "scheduler/arena_pool.h"
+#include "bench/bench_util.h"
+#include "scheduler/render_scene.h"
 
 #include <cstdio>
 

@@ -1,10 +1,10 @@
 #pragma once
 /// `tessera bench render`: the seed setup (the config defaults, one thread)
 /// rendered once per accel and sampler, runs interleaved, time ratios.
-#include "accel_info.h"
-#include "render_config.h"
-#include "sampler_setup.h"
-#include "scene.h"
+#include "accel/accel_info.h"
+#include "render/render_config.h"
+#include "sampling/sampler_setup.h"
+#include "scene/scene.h"
 
 #include <nlohmann/json.hpp>
 

@@ -1,9 +1,9 @@
-#include "sampler_bench.h"
+#include "bench/sampler_bench.h"
 
-#include "arena_pool.h"
-#include "gltf_loader.h"
-#include "renderer.h"
-#include "sampler.h"
+#include "scheduler/arena_pool.h"
+#include "io/gltf_loader.h"
+#include "scheduler/render_scene.h"
+#include "sampling/sampler.h"
 
 #include <algorithm>
 #include <array>

@@ -4,8 +4,8 @@
 /// as a ratio to the independent sampler. Both interleave the samplers round
 /// by round (A B C A B C ...) and report medians, so a machine that other
 /// work loads unevenly over time biases no sampler against another.
-#include "render_config.h"
-#include "sampler_setup.h"
+#include "render/render_config.h"
+#include "sampling/sampler_setup.h"
 
 #include <cstdint>
 #include <string>

@@ -9,12 +9,12 @@
 //     whose per-tile setup dominates, and with the independent sampler, where
 //     the service's own cost shows) and for the named cornell-bunny (its BVH
 //     build, done per job, dominates).
-#include "base64.h"
-#include "exr_io.h"
-#include "gltf_loader.h"
-#include "render_server.h"
-#include "renderer.h"
-#include "stats_document.h"
+#include "server/base64.h"
+#include "io/exr_io.h"
+#include "io/gltf_loader.h"
+#include "server/render_server.h"
+#include "scheduler/render_scene.h"
+#include "scheduler/stats_document.h"
 
 #include <httplib.h>
 

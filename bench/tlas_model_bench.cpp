@@ -1,9 +1,9 @@
-#include "tlas_model_bench.h"
+#include "bench/tlas_model_bench.h"
 
-#include "accel.h"
-#include "bench_util.h"
-#include "pcg32.h"
-#include "tlas.h"
+#include "accel/accel.h"
+#include "bench/bench_util.h"
+#include "core/pcg32.h"
+#include "accel/tlas.h"
 
 #include <chrono>
 #include <cstdio>

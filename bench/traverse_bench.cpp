@@ -1,10 +1,10 @@
-#include "traverse_bench.h"
+#include "bench/traverse_bench.h"
 
-#include "accel.h"
-#include "bench_util.h"
+#include "accel/accel.h"
+#include "bench/bench_util.h"
 
 #if defined(TESSERA_HAVE_EMBREE)
-#include "embree_tracer.h"
+#include "bench/embree_tracer.h"
 #endif
 
 #include <chrono>

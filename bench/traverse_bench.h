@@ -2,10 +2,10 @@
 /// `tessera bench traverse`: one recorded ray set, every accel (and Embree
 /// when built with it) timed on the same rays, single thread, median of
 /// several interleaved runs; checks that all agree on hit/miss and closest t.
-#include "accel_info.h"
-#include "ray_set.h"
-#include "render_config.h"
-#include "scene.h"
+#include "accel/accel_info.h"
+#include "bench/ray_set.h"
+#include "render/render_config.h"
+#include "scene/scene.h"
 
 #include <nlohmann/json.hpp>
 

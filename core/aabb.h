@@ -1,7 +1,7 @@
 #pragma once
 /// Axis-aligned bounding box and the ray slab test.
-#include "math.h"
-#include "ray.h"
+#include "core/math.h"
+#include "core/ray.h"
 
 #include <algorithm>
 

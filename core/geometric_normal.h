@@ -1,7 +1,7 @@
 #pragma once
 /// The unit geometric normal of a triangle, shared by shading, the light
 /// table and the loader's degeneracy test so all three agree on it.
-#include "math.h"
+#include "core/math.h"
 
 namespace tessera {
 

@@ -4,7 +4,7 @@
 /// state, XSH-RR output. Chosen because it is tiny (16 bytes, cheap to copy per
 /// thread), has 2^63 selectable streams and an O(log n) `advance`, which lets a
 /// sampler jump straight to "dimension d" instead of carrying state around.
-#include "math.h"
+#include "core/math.h"
 
 #include <algorithm>
 #include <cstdint>

@@ -1,7 +1,7 @@
 #pragma once
 /// A ray with its inverse direction cached: the slab test runs per node, the
 /// division once per ray.
-#include "math.h"
+#include "core/math.h"
 
 namespace tessera {
 

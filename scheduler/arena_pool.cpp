@@ -1,4 +1,4 @@
-#include "arena_pool.h"
+#include "scheduler/arena_pool.h"
 
 #include <thread>
 

@@ -1,6 +1,6 @@
-#include "flip_metric.h"
+#include "scheduler/flip_metric.h"
 
-#include "script_runner.h"
+#include "scheduler/script_runner.h"
 
 #include <nlohmann/json.hpp>
 

@@ -3,7 +3,7 @@
 /// PyPI package `flip-evaluator`) of an image against a reference, through
 /// tools/flip_metric.py. Optional: when Python or the package is missing the
 /// value is empty and the note says why and how to install it.
-#include "exr_io.h"
+#include "core/image.h"
 
 #include <optional>
 #include <string>

@@ -1,4 +1,4 @@
-#include "progressive_plan.h"
+#include "scheduler/progressive_plan.h"
 
 #include <algorithm>
 

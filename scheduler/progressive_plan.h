@@ -13,7 +13,7 @@
 ///   time_limit_s   the next pass, predicted from the seconds per round of the
 ///                  pass just done, would end past the limit.
 /// The first pass always runs, so a render never returns an empty image.
-#include "render_config.h"
+#include "render/render_config.h"
 
 #include <cstdint>
 #include <optional>

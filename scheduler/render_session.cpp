@@ -1,6 +1,6 @@
-#include "render_session.h"
+#include "scheduler/render_session.h"
 
-#include "tile_order.h"
+#include "scheduler/tile_order.h"
 
 namespace tessera {
 

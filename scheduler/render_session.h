@@ -3,14 +3,14 @@
 /// the film, and how many samples per pixel it holds. add_samples() renders
 /// the next `count` sample indices of every pixel on the tile scheduler: the
 /// whole of a plain render, or one pass of a progressive one.
-#include "accel.h"
-#include "area_lights.h"
-#include "arena_pool.h"
-#include "film.h"
-#include "path_integrator.h"
-#include "render_config.h"
-#include "scene.h"
-#include "tile_scheduler.h"
+#include "accel/accel.h"
+#include "lights/area_lights.h"
+#include "scheduler/arena_pool.h"
+#include "render/film.h"
+#include "render/path_integrator.h"
+#include "render/render_config.h"
+#include "scene/scene.h"
+#include "scheduler/tile_scheduler.h"
 
 #include <chrono>
 #include <vector>

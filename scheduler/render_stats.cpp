@@ -1,4 +1,4 @@
-#include "render_stats.h"
+#include "scheduler/render_stats.h"
 
 namespace tessera {
 

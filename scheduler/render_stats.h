@@ -1,10 +1,10 @@
 #pragma once
 /// Everything a render reports besides its image: timings, ray and test
 /// counts, what the accel chose and why, warnings.
-#include "accel.h"
-#include "progressive_plan.h"
-#include "tile_scheduler.h"
-#include "trace_counters.h"
+#include "accel/accel.h"
+#include "scheduler/progressive_plan.h"
+#include "scheduler/tile_scheduler.h"
+#include "accel/trace_counters.h"
 
 #include <nlohmann/json.hpp>
 

@@ -1,4 +1,4 @@
-#include "script_runner.h"
+#include "scheduler/script_runner.h"
 
 #include <fcntl.h>
 #include <spawn.h>

@@ -3,10 +3,10 @@
 /// config. The CLI (--stats, EXR header) and the server (X-Tessera-Stats,
 /// job status, EXR header) both build it here, so one request gives the same
 /// document either way.
-#include "exr_io.h"
-#include "film.h"
-#include "render_config.h"
-#include "render_stats.h"
+#include "io/exr_io.h"
+#include "render/film.h"
+#include "render/render_config.h"
+#include "scheduler/render_stats.h"
 
 #include <nlohmann/json.hpp>
 

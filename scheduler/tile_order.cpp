@@ -1,4 +1,4 @@
-#include "tile_order.h"
+#include "scheduler/tile_order.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,7 +1,7 @@
 #pragma once
 /// Cutting the image into tiles, and the order they are handed out in.
-#include "render_config.h"
-#include "tile.h"
+#include "render/render_config.h"
+#include "render/tile.h"
 
 #include <vector>
 

@@ -1,4 +1,4 @@
-#include "tile_scheduler.h"
+#include "scheduler/tile_scheduler.h"
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_group.h>

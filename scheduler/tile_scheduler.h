@@ -4,9 +4,9 @@
 /// each thread takes the next tile when it finishes one), so the tile order
 /// chosen by the config is the order work starts in. Counters live per
 /// thread and are merged once; cancellation is checked between tiles.
-#include "arena_pool.h"
-#include "tile.h"
-#include "trace_counters.h"
+#include "scheduler/arena_pool.h"
+#include "render/tile.h"
+#include "accel/trace_counters.h"
 
 #include <atomic>
 #include <functional>

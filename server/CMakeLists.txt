@@ -19,5 +19,4 @@ add_library(tessera_server
   render_server.cpp
   scene_source.cpp
 )
-target_include_directories(tessera_server PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(tessera_server PUBLIC tessera_scheduler PkgConfig::HTTPLIB PRIVATE PkgConfig::OIIO)

@@ -1,4 +1,4 @@
-#include "api_error.h"
+#include "server/api_error.h"
 
 namespace tessera::server {
 

@@ -2,7 +2,7 @@
 /// An error the API answers with: an HTTP status and the JSON body
 /// {"error": {"code", "message", "field"}}. Bad outside input always becomes
 /// one of these (4xx), never a 500.
-#include "load_error.h"
+#include "core/input_error.h"
 
 #include <nlohmann/json.hpp>
 

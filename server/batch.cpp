@@ -1,6 +1,6 @@
-#include "batch.h"
+#include "server/batch.h"
 
-#include "api_error.h"
+#include "server/api_error.h"
 
 #include <cstdio>
 

@@ -5,8 +5,8 @@
 /// keys, in the order written, the last key varying fastest. The summary
 /// compares every job with the first: speed-up t0 / t and efficiency
 /// speed-up / (threads / threads0).
-#include "job_store.h"
-#include "render_request.h"
+#include "server/job_store.h"
+#include "server/render_request.h"
 
 #include <vector>
 

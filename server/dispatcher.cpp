@@ -1,7 +1,7 @@
-#include "dispatcher.h"
+#include "server/dispatcher.h"
 
-#include "flip_metric.h"
-#include "metrics.h"
+#include "scheduler/flip_metric.h"
+#include "server/metrics.h"
 
 #include <algorithm>
 

@@ -4,9 +4,9 @@
 /// (ArenaPool), so a job's `threads` is exactly the parallelism it gets and
 /// no two renders compete for cores. HTTP threads only submit, cancel and
 /// wait.
-#include "arena_pool.h"
-#include "job.h"
-#include "server_options.h"
+#include "scheduler/arena_pool.h"
+#include "server/job.h"
+#include "server/server_options.h"
 
 #include <condition_variable>
 #include <deque>

@@ -1,8 +1,9 @@
-#include "job.h"
+#include "server/job.h"
 
-#include "metrics.h"
-#include "preview_png.h"
-#include "stats_document.h"
+#include "server/metrics.h"
+#include "server/preview_png.h"
+#include "scheduler/stats_document.h"
+#include "io/exr_io.h"
 
 namespace tessera::server {
 namespace {

@@ -4,9 +4,9 @@
 /// dispatcher drives the state; HTTP threads read it and wait on it. The EXR
 /// and the PNG preview are encoded on first request, by the HTTP thread that
 /// asks, so the dispatcher only renders.
-#include "exr_io.h"
-#include "render_request.h"
-#include "renderer.h"
+#include "core/image.h"
+#include "server/render_request.h"
+#include "scheduler/render_scene.h"
 
 #include <atomic>
 #include <chrono>

@@ -2,7 +2,7 @@
 /// Jobs and batches by id, for GET and DELETE. Ids are random 64-bit hex,
 /// so one client cannot guess another's. Finished jobs beyond `jobs_kept`
 /// are forgotten oldest first (their images with them); so are batches.
-#include "job.h"
+#include "server/job.h"
 
 #include <deque>
 #include <map>

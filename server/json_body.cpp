@@ -1,6 +1,6 @@
-#include "json_body.h"
+#include "server/json_body.h"
 
-#include "api_error.h"
+#include "server/api_error.h"
 
 namespace tessera::server {
 namespace {

@@ -1,6 +1,6 @@
-#include "metrics.h"
+#include "server/metrics.h"
 
-#include "job.h"
+#include "server/job.h"
 
 #include <cstdio>
 #include <sstream>

@@ -1,4 +1,4 @@
-#include "peer_watch.h"
+#include "server/peer_watch.h"
 
 #include <arpa/inet.h>
 #include <dirent.h>

@@ -1,4 +1,4 @@
-#include "preview_png.h"
+#include "server/preview_png.h"
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>

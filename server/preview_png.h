@@ -2,7 +2,7 @@
 /// A PNG for people and browsers: the linear render clamped to [0, 1],
 /// through the sRGB transfer function, 8 bits per channel, encoded in
 /// memory by OpenImageIO.
-#include "exr_io.h"
+#include "core/image.h"
 
 #include <cstdint>
 #include <vector>

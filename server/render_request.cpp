@@ -1,7 +1,8 @@
-#include "render_request.h"
+#include "server/render_request.h"
 
-#include "api_error.h"
-#include "reference_image.h"
+#include "server/api_error.h"
+#include "io/reference_image.h"
+#include "render/config_reference.h"
 
 #include <thread>
 

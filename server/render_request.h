@@ -2,11 +2,11 @@
 /// A render request body {"scene": SCENE, "config": CONFIG} turned into a
 /// loaded scene and a validated config, held to the server's limits. All
 /// of it runs on the HTTP worker, before anything is queued.
-#include "exr_io.h"
-#include "json_body.h"
-#include "render_config.h"
-#include "scene_source.h"
-#include "server_options.h"
+#include "core/image.h"
+#include "server/json_body.h"
+#include "render/render_config.h"
+#include "server/scene_source.h"
+#include "server/server_options.h"
 
 namespace tessera::server {
 

@@ -1,11 +1,11 @@
-#include "render_server.h"
+#include "server/render_server.h"
 
-#include "api_error.h"
-#include "base64.h"
-#include "batch.h"
-#include "json_body.h"
-#include "peer_watch.h"
-#include "render_request.h"
+#include "server/api_error.h"
+#include "server/base64.h"
+#include "server/batch.h"
+#include "server/json_body.h"
+#include "server/peer_watch.h"
+#include "server/render_request.h"
 
 #include <httplib.h>
 #include <sys/socket.h>

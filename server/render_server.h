@@ -3,11 +3,11 @@
 /// (see server/openapi.yaml), the job store and the dispatcher. HTTP worker
 /// threads parse and validate requests, queue jobs, wait for them and encode
 /// answers; the dispatcher's single thread renders.
-#include "dispatcher.h"
-#include "job_store.h"
-#include "metrics.h"
-#include "scene_source.h"
-#include "server_options.h"
+#include "server/dispatcher.h"
+#include "server/job_store.h"
+#include "server/metrics.h"
+#include "server/scene_source.h"
+#include "server/server_options.h"
 
 #include <atomic>
 #include <memory>

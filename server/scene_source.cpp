@@ -1,8 +1,8 @@
-#include "scene_source.h"
+#include "server/scene_source.h"
 
-#include "api_error.h"
-#include "base64.h"
-#include "gltf_loader.h"
+#include "server/api_error.h"
+#include "server/base64.h"
+#include "io/gltf_loader.h"
 
 #include <algorithm>
 #include <chrono>

@@ -4,8 +4,8 @@
 /// data: URIs) or {"glb_base64": "..."}. Named scenes may read only files in
 /// the scene folder; inline scenes may read no file at all (core's sandboxed
 /// loader). Named scenes are cached, keyed by file, size and time.
-#include "json_body.h"
-#include "scene.h"
+#include "server/json_body.h"
+#include "scene/scene.h"
 
 #include <filesystem>
 #include <map>

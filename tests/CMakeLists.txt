@@ -1,8 +1,9 @@
-# One GoogleTest executable per *_test.cpp file, discovered by ctest. A new
-# test file needs no edit here.
+# One GoogleTest executable per <folder>/*_test.cpp file, discovered by
+# ctest; the folders mirror the libraries. A new test file needs no edit here.
 include(GoogleTest)
-file(GLOB TESSERA_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
-add_library(tessera_test_support STATIC test_scenes.cpp)
+file(GLOB_RECURSE TESSERA_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+# Helpers shared by the tests, included as "support/...".
+add_library(tessera_test_support STATIC support/test_scenes.cpp)
 target_include_directories(tessera_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # OpenImageIO too: the CLI test reads the EXR header attributes back.
 target_link_libraries(tessera_test_support PUBLIC tessera_scheduler GTest::gtest PkgConfig::OIIO)
@@ -12,11 +13,8 @@ target_compile_definitions(tessera_test_support PUBLIC
 foreach(src ${TESSERA_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE tessera_test_support tessera_cli GTest::gtest_main)
-  if(TARGET tessera_server)
-    target_link_libraries(${name} PRIVATE tessera_server)
-  endif()
-  add_dependencies(${name} tessera)
+  target_link_libraries(${name} PRIVATE tessera_test_support tessera_lab tessera_server GTest::gtest_main)
+  add_dependencies(${name} tessera tessera-lab)
   # *_slow_test.cpp: tests of tens of seconds, labelled "slow" (ctest -LE slow skips them).
   set(labels "")
   if(name MATCHES "_slow_test$")
@@ -34,3 +32,7 @@ foreach(src ${TESSERA_TEST_SOURCES})
     gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
   endif()
 endforeach()
+
+# The folders' include graph follows their CMake links, one way.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME layering COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.py ${PROJECT_SOURCE_DIR})

@@ -1,12 +1,12 @@
 /// `tessera bench`: argument parsing only; the benchmarks live in bench/.
-#include "bench_sampler_command.h"
-#include "cli_args.h"
-#include "cli_common.h"
-#include "build_bench.h"
-#include "gltf_loader.h"
-#include "render_bench.h"
-#include "tlas_model_bench.h"
-#include "traverse_bench.h"
+#include "tools/bench_sampler_command.h"
+#include "tools/cli_args.h"
+#include "tools/cli_common.h"
+#include "bench/build_bench.h"
+#include "io/gltf_loader.h"
+#include "bench/render_bench.h"
+#include "bench/tlas_model_bench.h"
+#include "bench/traverse_bench.h"
 
 #include <cstdio>
 #include <fstream>

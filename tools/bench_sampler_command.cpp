@@ -1,9 +1,9 @@
 /// `tessera bench sampler`: a thin front end over bench/sampler_bench.h.
-#include "bench_sampler_command.h"
+#include "tools/bench_sampler_command.h"
 
-#include "cli_args.h"
-#include "cli_common.h"
-#include "sampler_bench.h"
+#include "tools/cli_args.h"
+#include "tools/cli_common.h"
+#include "bench/sampler_bench.h"
 
 #include <nlohmann/json.hpp>
 

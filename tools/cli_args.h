@@ -3,7 +3,7 @@
 /// order, take an option's value, and end with the same usage errors, so all
 /// commands word them alike ("--x needs a value", "unknown option '--x' (see
 /// tessera COMMAND --help)", "unexpected argument 'x'").
-#include "cli_common.h"
+#include "tools/cli_common.h"
 
 #include <string>
 

@@ -1,8 +1,8 @@
-#include "cli_common.h"
+#include "tools/cli_common.h"
 
-#include "exr_io.h"
-#include "stats_document.h"
-#include "script_runner.h"
+#include "io/exr_io.h"
+#include "scheduler/stats_document.h"
+#include "scheduler/script_runner.h"
 
 #include <unistd.h>
 

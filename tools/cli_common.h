@@ -1,9 +1,9 @@
 #pragma once
 /// Pieces shared by the `tessera` subcommands: argument errors, loading a
 /// config from --config/--set, and writing a render's outputs.
-#include "film.h"
-#include "render_config.h"
-#include "render_stats.h"
+#include "render/film.h"
+#include "render/render_config.h"
+#include "scheduler/render_stats.h"
 
 #include <nlohmann/json.hpp>
 

@@ -1,11 +1,11 @@
 /// `tessera converge`: error against time for several samplers (the study
 /// itself is scheduler/convergence_study.h); this file parses, prints, writes.
-#include "cli_args.h"
-#include "cli_common.h"
-#include "convergence_study.h"
-#include "error_metrics.h"
-#include "gltf_loader.h"
-#include "reference_image.h"
+#include "tools/cli_args.h"
+#include "tools/cli_common.h"
+#include "lab/convergence_study.h"
+#include "render/error_metrics.h"
+#include "io/gltf_loader.h"
+#include "io/reference_image.h"
 
 #include <cstdio>
 #include <sstream>

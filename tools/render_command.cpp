@@ -1,12 +1,13 @@
 /// `tessera render`: one scene, one config, one EXR.
-#include "arena_pool.h"
-#include "cli_args.h"
-#include "cli_common.h"
-#include "error_metrics.h"
-#include "flip_metric.h"
-#include "gltf_loader.h"
-#include "reference_image.h"
-#include "renderer.h"
+#include "scheduler/arena_pool.h"
+#include "tools/cli_args.h"
+#include "tools/cli_common.h"
+#include "render/error_metrics.h"
+#include "scheduler/flip_metric.h"
+#include "io/gltf_loader.h"
+#include "io/reference_image.h"
+#include "render/config_reference.h"
+#include "scheduler/render_scene.h"
 
 #include <chrono>
 #include <cstdio>

@@ -1,10 +1,10 @@
 /// `tessera scale`: thread scaling, its projection and the tile layout
 /// comparison (the study is scheduler/scaling_study.h); this file parses,
 /// prints and writes.
-#include "cli_args.h"
-#include "cli_common.h"
-#include "gltf_loader.h"
-#include "scaling_study.h"
+#include "tools/cli_args.h"
+#include "tools/cli_common.h"
+#include "io/gltf_loader.h"
+#include "lab/scaling_study.h"
 
 #include <cstdio>
 #include <sstream>

@@ -1,7 +1,7 @@
 /// `tessera serve`: the HTTP render service (server/), until SIGINT or SIGTERM.
-#include "cli_args.h"
-#include "cli_common.h"
-#include "render_server.h"
+#include "tools/cli_args.h"
+#include "tools/cli_common.h"
+#include "server/render_server.h"
 
 #include <poll.h>
 #include <pthread.h>

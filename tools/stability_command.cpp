@@ -1,7 +1,7 @@
 /// `tessera stability`: runs the stability cases and prints their table.
-#include "cli_args.h"
-#include "cli_common.h"
-#include "stability_cases.h"
+#include "tools/cli_args.h"
+#include "tools/cli_common.h"
+#include "lab/stability_cases.h"
 
 #include <chrono>
 #include <cstdio>

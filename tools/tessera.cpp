@@ -1,54 +1,37 @@
-/// The `tessera` command line: a thin front end; the logic lives in the libraries.
-#include "cli_common.h"
-#include "load_error.h"
+/// `tessera`: the product's command line (render, serve). The lab commands
+/// (tools/commands.h) run in `tessera-lab`, found beside this executable.
+#include "tools/cli_common.h"
+#include "tools/cli_main.h"
 
-#include <cstdio>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstring>
-#include <exception>
+#include <filesystem>
+#include <stdexcept>
 #include <string>
 
 namespace {
 
-constexpr const char* kHelp = R"(usage: tessera COMMAND [options]
+tessera::cli::CommandFn product_command(std::string_view name) {
+  if (name == "render") return tessera::cli::run_render;
+  if (name == "serve") return tessera::cli::run_serve;
+  return nullptr;
+}
 
-Tessera: a multi-threaded path tracer for glTF 2.0 scenes, writing OpenEXR.
-
-commands:
-  render    render one scene to an EXR        (tessera render --help)
-  serve     the HTTP render service           (tessera serve --help)
-  converge  error against time per sampler    (tessera converge --help)
-  scale     thread scaling and its projection (tessera scale --help)
-  bench     benchmarks: traverse, build, render, tlas-model, sampler (tessera bench --help)
-  stability run the numerical-stability cases (tessera stability --help)
-
-options:
-  -h, --help  this text
-)";
+/// Replaces this process by tessera-lab with the same arguments.
+int exec_lab(const tessera::cli::CommandInfo& info, int, char** argv) {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::filesystem::path lab = self.parent_path() / tessera::cli::kLabExecutable;
+  if (ec || !std::filesystem::exists(lab, ec))
+    throw std::runtime_error("'" + std::string(info.name) + "' runs in " + std::string(tessera::cli::kLabExecutable) +
+                             ", which is not installed beside " + self.string() +
+                             " (build it: cmake --build build --target tessera-lab)");
+  ::execv(lab.c_str(), argv);
+  throw std::runtime_error("cannot run " + lab.string() + ": " + std::strerror(errno));
+}
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  if (argc < 2 || !std::strcmp(argv[1], "-h") || !std::strcmp(argv[1], "--help")) {
-    std::fputs(kHelp, argc < 2 ? stderr : stdout);
-    return argc < 2 ? 2 : 0;
-  }
-  const std::string cmd = argv[1];
-  try {
-    if (cmd == "render") return tessera::cli::run_render(argc - 2, argv + 2);
-    if (cmd == "serve") return tessera::cli::run_serve(argc - 2, argv + 2);
-    if (cmd == "converge") return tessera::cli::run_converge(argc - 2, argv + 2);
-    if (cmd == "scale") return tessera::cli::run_scale(argc - 2, argv + 2);
-    if (cmd == "bench") return tessera::cli::run_bench(argc - 2, argv + 2);
-    if (cmd == "stability") return tessera::cli::run_stability(argc - 2, argv + 2);
-    throw tessera::cli::UsageError("unknown command '" + cmd + "' (see tessera --help)");
-  } catch (const tessera::cli::UsageError& e) {
-    std::fprintf(stderr, "tessera: %s\n", e.what());
-    return 2;
-  } catch (const tessera::InputError& e) {
-    std::fprintf(stderr, "tessera: %s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "tessera: error: %s\n", e.what());
-    return 1;
-  }
-}
+int main(int argc, char** argv) { return tessera::cli::run_main(argc, argv, product_command, exec_lab); }

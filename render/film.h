@@ -1,0 +1,65 @@
+#pragma once
+/// The image being rendered: per pixel, the sum and the sum of squares of its
+/// sample values in double (the error estimate needs the variance; float sums
+/// lose it at high sample counts), and the number of finite samples.
+/// A box pixel filter: each sample lands in exactly one pixel.
+#include "core/math.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace tessera {
+
+struct FilmPixel {
+  double sum[3] = {0, 0, 0};
+  double sum_sq[3] = {0, 0, 0};
+  uint64_t n = 0;
+
+  void add(const vec3& v) {
+    for (int c = 0; c < 3; ++c) {
+      sum[c] += v[c];
+      sum_sq[c] += double(v[c]) * double(v[c]);
+    }
+    ++n;
+  }
+  void merge(const FilmPixel& o) {
+    for (int c = 0; c < 3; ++c) {
+      sum[c] += o.sum[c];
+      sum_sq[c] += o.sum_sq[c];
+    }
+    n += o.n;
+  }
+  [[nodiscard]] double mean(int c) const { return n ? sum[c] / double(n) : 0.0; }
+  /// Unbiased sample variance of one sample value, channel c.
+  [[nodiscard]] double sample_variance(int c) const {
+    if (n < 2) return 0.0;
+    const double m = sum[c] / double(n);
+    return std::max(0.0, (sum_sq[c] - double(n) * m * m) / double(n - 1));
+  }
+  /// Estimated variance of the pixel's mean.
+  [[nodiscard]] double variance_of_mean(int c) const { return n ? sample_variance(c) / double(n) : 0.0; }
+};
+
+class Film {
+ public:
+  Film() = default;
+  Film(int width, int height) : width_(width), height_(height), pixels_(size_t(width) * size_t(height)) {}
+
+  [[nodiscard]] int width() const { return width_; }
+  [[nodiscard]] int height() const { return height_; }
+  [[nodiscard]] FilmPixel& at(int x, int y) { return pixels_[size_t(y) * size_t(width_) + size_t(x)]; }
+  [[nodiscard]] const FilmPixel& at(int x, int y) const { return pixels_[size_t(y) * size_t(width_) + size_t(x)]; }
+  [[nodiscard]] const std::vector<FilmPixel>& pixels() const { return pixels_; }
+
+  /// Interleaved RGB float means, row-major from the top row.
+  [[nodiscard]] std::vector<float> rgb() const;
+  /// Mean of each channel over the image.
+  [[nodiscard]] dvec3 mean_rgb() const;
+  [[nodiscard]] static constexpr size_t bytes_per_pixel() { return sizeof(FilmPixel); }
+
+ private:
+  int width_ = 0, height_ = 0;
+  std::vector<FilmPixel> pixels_;
+};
+
+}  // namespace tessera

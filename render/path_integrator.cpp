@@ -1,0 +1,78 @@
+#include "render/path_integrator.h"
+
+#include "core/denormals.h"
+#include "sampling/sampler.h"
+
+namespace tessera {
+namespace {
+
+float scene_radius(const Scene& scene) {
+  const AABB b = scene.world_bounds();
+  return b.empty() ? 1.0f : std::max(1e-6f, 0.5f * glm::length(b.extent()));
+}
+
+std::string feature_list(FeatureSet f) {
+  std::string s;
+  for (int i = 0; i < feat::kCount; ++i)
+    if (f & (1u << i)) s += (s.empty() ? "" : ", ") + std::string(feature_name(1u << i));
+  return s;
+}
+
+}  // namespace
+
+PathIntegrator::PathIntegrator(const Scene& scene, const Accel& accel, const AreaLights& lights, const RenderConfig& cfg)
+    : scene_(scene),
+      accel_(accel),
+      lights_(lights, scene.punctual_lights, scene_radius(scene)),
+      cfg_(cfg),
+      aspect_(float(cfg.width) / float(cfg.height)),
+      alpha_{&scene} {
+  features_ = scene_features(scene, lights_, accel);
+  const FeatureSet needed = features_.used & feat::kCompiledBits;
+  path_ = choose_variant(needed);
+  if (cfg.render_path != "auto") {
+    size_t i = 0;
+    while (i < kRenderVariants.size() && cfg.render_path != kRenderVariants[i].name) ++i;
+    if (i == kRenderVariants.size())
+      throw InputError(InputError::Kind::Invalid, "config.render_path", "unknown render path '" + cfg.render_path + "'");
+    const FeatureSet missing = needed & ~kRenderVariants[i].features;
+    if (missing)
+      throw InputError(InputError::Kind::Invalid, "config.render_path",
+                       "render path '" + cfg.render_path + "' lacks what the scene needs: " + feature_list(missing));
+    path_ = i;
+  }
+  const SamplerSetup setup{cfg_.sampler, cfg_.seed, cfg_.width, cfg_.height};
+  with_sampler(setup, [&](auto& prototype) {
+    tile_fn_ = [this, prototype](const Tile& tile, Film& film, TraceCounters& c, uint64_t first, uint64_t count) {
+      NoRayRecorder none;
+      with_variant(path_, [&](auto fs) {
+        render_tile_with<decltype(fs)::value>(prototype, tile, &film, c, first, count, none);
+      });
+    };
+  });
+}
+
+template <typename Sampler>
+vec3 PathIntegrator::radiance(Ray ray, Sampler& sampler, TraceCounters& c) const {
+  NoRayRecorder none;
+  return with_variant(path_, [&](auto fs) { return radiance_path<decltype(fs)::value>(ray, sampler, c, none); });
+}
+
+void PathIntegrator::render_tile(const Tile& tile, Film& film, TraceCounters& counters, uint64_t first_sample,
+                                 uint64_t count) const {
+  DenormalsOff denormals_off;
+  tile_fn_(tile, film, counters, first_sample, count);
+}
+
+// The path loop of each render path is compiled in its own translation unit
+// (path_integrator_paths.cpp, once per path): one unit holding all of them
+// exhausts the compiler's inlining budget and leaves the traversal's slab
+// test and triangle test as calls in the cheap paths.
+static_assert(kRenderVariants.size() == TESSERA_VARIANT_COUNT, "core/CMakeLists.txt compiles one unit per render path");
+
+// radiance() is a public template defined here: instantiate it for every sampler.
+#define TESSERA_INSTANTIATE_RADIANCE(S) template vec3 PathIntegrator::radiance(Ray, S&, TraceCounters&) const;
+TESSERA_FOR_EACH_SAMPLER(TESSERA_INSTANTIATE_RADIANCE)
+#undef TESSERA_INSTANTIATE_RADIANCE
+
+}  // namespace tessera

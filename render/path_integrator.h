@@ -1,0 +1,79 @@
+#pragma once
+/// Unidirectional path tracing with next-event estimation (emissive
+/// triangles and punctual lights) and MIS (power heuristic) between BSDF and
+/// area-light sampling. Knows nothing of threads: it fills the film pixels of
+/// one tile and counts.
+///
+/// The path loop is a template on the scene's feature set (render_features.h):
+/// the constructor compiles the scene into its features and picks the
+/// cheapest compiled render path covering them; render_tile() runs it.
+#include "accel/accel.h"
+#include "accel/hit_filters.h"
+
+#include <functional>
+#include "lights/area_lights.h"
+#include "render/film.h"
+#include "lights/light_sampler.h"
+#include "render/ray_recorder.h"
+#include "render/render_config.h"
+#include "render/render_variants.h"
+#include "scene/scene.h"
+#include "render/tile.h"
+#include "accel/trace_counters.h"
+
+namespace tessera {
+
+class PathIntegrator {
+ public:
+  /// Lights: `lights` (the emissive triangles) plus the scene's punctual lights.
+  /// Throws InputError when cfg.render_path names a path that lacks a feature the scene needs.
+  PathIntegrator(const Scene& scene, const Accel& accel, const AreaLights& lights, const RenderConfig& cfg);
+
+  /// Renders samples [first_sample, first_sample + count) of every pixel in
+  /// `tile`, adding them to the film. Each sample is a pure function of
+  /// (seed, pixel, sample index), so tiles may run on any thread in any order.
+  void render_tile(const Tile& tile, Film& film, TraceCounters& counters, uint64_t first_sample, uint64_t count) const;
+  void render_tile(const Tile& tile, Film& film, TraceCounters& counters) const {
+    render_tile(tile, film, counters, 0, uint64_t(cfg_.samples_per_pixel()));
+  }
+
+  /// Traces the same paths as render_tile() but writes no film: every ray
+  /// goes to `rec` (for `tessera bench traverse`). Compiled apart from the
+  /// render paths (path_integrator_record.cpp), so rendering pays nothing.
+  void record_tile(const Tile& tile, RayRecorder& rec, TraceCounters& counters, uint64_t first_sample,
+                   uint64_t count) const;
+
+  /// One camera path's radiance through the chosen render path.
+  template <typename Sampler>
+  [[nodiscard]] vec3 radiance(Ray ray, Sampler& sampler, TraceCounters& c) const;
+
+  [[nodiscard]] const SceneFeatures& features() const { return features_; }
+  /// Index into kRenderVariants of the path render_tile() runs.
+  [[nodiscard]] size_t render_path() const { return path_; }
+  [[nodiscard]] const LightSampler& lights() const { return lights_; }
+
+ private:
+  /// `rec` sees every ray traced (NoRayRecorder: compiled away); a
+  /// recorder whose kRecords is true also leaves the film alone (null).
+  template <FeatureSet F, typename Sampler, typename Recorder>
+  [[nodiscard]] vec3 radiance_path(Ray ray, Sampler& sampler, TraceCounters& c, Recorder& rec) const;
+  template <FeatureSet F, typename Sampler, typename Recorder>
+  void render_tile_with(Sampler sampler, const Tile& tile, Film* film, TraceCounters& c, uint64_t first,
+                        uint64_t count, Recorder& rec) const;
+
+  const Scene& scene_;
+  const Accel& accel_;
+  LightSampler lights_;
+  RenderConfig cfg_;
+  float aspect_;
+  AlphaTest alpha_;
+  SceneFeatures features_;
+  size_t path_ = kFullVariant;
+  /// render_tile_with() bound to a sampler built once here: building one
+  /// (Owen prefix tables, ~5 ms) per tile cost more than a small tile's
+  /// samples, and a progressive render pays it every pass. Each tile copies
+  /// the prototype (its tables are shared, read-only).
+  std::function<void(const Tile&, Film&, TraceCounters&, uint64_t, uint64_t)> tile_fn_;
+};
+
+}  // namespace tessera

@@ -1,0 +1,20 @@
+/// PathIntegrator::record_tile(): the path loop instantiated with a
+/// RayRecorder, for every render path and sampler, in a unit of its own so
+/// the render paths (path_integrator_paths.cpp) never see a recorder.
+#include "core/denormals.h"
+#include "render/path_integrator_impl.h"
+
+namespace tessera {
+
+void PathIntegrator::record_tile(const Tile& tile, RayRecorder& rec, TraceCounters& counters, uint64_t first_sample,
+                                 uint64_t count) const {
+  DenormalsOff denormals_off;
+  const SamplerSetup setup{cfg_.sampler, cfg_.seed, cfg_.width, cfg_.height};
+  with_sampler(setup, [&](auto& sampler) {
+    with_variant(path_, [&](auto fs) {
+      render_tile_with<decltype(fs)::value>(sampler, tile, nullptr, counters, first_sample, count, rec);
+    });
+  });
+}
+
+}  // namespace tessera

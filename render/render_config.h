@@ -1,0 +1,65 @@
+#pragma once
+/// The render configuration: every key optional, defaults are the seed's
+/// profiling setup. Parsing validates each key and throws InputError naming
+/// the key, the value and what is allowed.
+#include "accel/accel_info.h"
+#include "core/input_error.h"
+#include "render/render_variants.h"
+#include "sampling/sampler.h"
+
+#include <nlohmann/json.hpp>
+
+#include <array>
+#include <optional>
+#include <string>
+
+namespace tessera {
+
+enum class TileOrder { RowMajor, Morton, Spiral };
+
+struct RenderConfig {
+  int width = 500;
+  int height = 500;
+  std::array<int, 2> spp{3, 3};            ///< jittered strata per pixel: X × Y samples
+  std::array<int, 2> light_samples{1, 1};  ///< stratified light samples per shading point
+  int max_depth = 10;                      ///< scattering events (pbrt's convention)
+  bool nee_at_max_depth = true;
+  TlasMode tlas = TlasMode::Auto;   ///< "auto": the measured cost model picks (accel.cpp)
+  AccelType accel = kDefaultAccel;  ///< ray-query layout: "bvh2", "bvh4", "bvh8"
+  int threads = 1;  ///< 0 = all cores
+  SamplerType sampler = SamplerType::HaltonOwen;
+  uint64_t seed = 0;
+  int tile_size = 32;
+  TileOrder tile_order = TileOrder::RowMajor;
+  int rr_depth = 0;  ///< Russian roulette from this depth on; 0 = off
+  float clamp = 0.0f;  ///< max sample luminance-scaled value; 0 = off
+  int scene_index = -1;
+  bool half_float = false;  ///< EXR channels as half instead of float
+  // Progressive rendering (off while both rules are 0): passes of 1, 1, 2, 4 …
+  // rounds of spp X×Y samples until a rule is met or max_spp is reached.
+  double time_limit_s = 0.0;   ///< no pass is started that is predicted to end past this; 0 = off
+  double target_relmse = 0.0;  ///< stop once the estimated relMSE is at most this; 0 = off
+  uint64_t max_spp = 0;        ///< cap on samples per pixel in progressive mode (whole rounds); 0 = 2^24
+  std::string reference;       ///< reference image, a file name inside the scene's folder; "" = none
+  /// "auto": the cheapest compiled render path covering the scene's features;
+  /// or a path's name from render_features.h ("full" = every feature).
+  std::string render_path = "auto";
+
+  [[nodiscard]] int samples_per_pixel() const { return spp[0] * spp[1]; }
+  [[nodiscard]] bool progressive() const { return time_limit_s > 0.0 || target_relmse > 0.0; }
+  [[nodiscard]] int light_samples_per_point() const { return light_samples[0] * light_samples[1]; }
+  /// The effective thread count (threads = 0 resolved to the machine's cores).
+  [[nodiscard]] int resolved_threads() const;
+
+  /// Parses and validates a JSON object; keys absent keep their defaults.
+  static RenderConfig from_json(const nlohmann::json& j, const RenderConfig& base);
+  static RenderConfig from_json(const nlohmann::json& j) { return from_json(j, RenderConfig()); }
+  /// Applies one `key=JSON` override, as the CLI's --set does.
+  void set(const std::string& key, const nlohmann::json& value);
+  [[nodiscard]] nlohmann::json to_json() const;
+};
+
+[[nodiscard]] std::string_view tlas_mode_name(TlasMode m);
+[[nodiscard]] std::string_view tile_order_name(TileOrder o);
+
+}  // namespace tessera

@@ -1,0 +1,2 @@
+add_library(tessera_sampling halton_sampler.cpp owen_scrambling.cpp)
+target_link_libraries(tessera_sampling PUBLIC tessera_core)

@@ -1,0 +1,93 @@
+#include "scheduler/render_scene.h"
+
+#include "render/error_metrics.h"
+#include "scheduler/progressive_plan.h"
+#include "scheduler/render_session.h"
+
+#include <chrono>
+
+namespace tessera {
+
+RenderResult render_scene(ArenaPool& pool, const Scene& scene, const RenderConfig& cfg, const RenderCallbacks& cb) {
+  using Clock = std::chrono::steady_clock;
+  RenderResult out;
+  RenderStats& st = out.stats;
+  RenderSession session(pool, scene, cfg);
+  if (cb.reference) check_same_size(session.film(), *cb.reference, "reference");
+  st.build_seconds = session.build_seconds();
+  st.accel = session.accel().info();
+  st.lights = session.lights().size();
+  st.instances = scene.instances.size();
+  for (const Mesh& m : scene.meshes) st.triangles += m.triangle_count();
+  st.instanced_triangles = scene.instanced_triangle_count();
+  st.warnings = scene.warnings;
+  const SceneFeatures& features = session.integrator().features();
+  st.features_used = features.used_names;
+  st.features_left_out = features.left_out_names;
+  st.features_used.push_back("accel: " + std::string(accel_type_name(st.accel.accel)) + " (" + st.accel.isa +
+                             " node test), config.accel");
+  (st.accel.tlas_used ? st.features_used : st.features_left_out).push_back("tlas: " + st.accel.tlas_reason);
+  if (session.lights().empty() && scene.punctual_lights.empty())
+    st.features_left_out.push_back("next-event estimation: the scene has no emissive triangles");
+  st.render_path = kRenderVariants[session.integrator().render_path()].name;
+  st.punctual_lights = scene.punctual_lights.size();
+  st.textures = scene.textures.size();
+  st.texture_bytes = scene.texture_bytes();
+  if (cfg.clamp > 0.0f) st.warnings.push_back("clamp " + std::to_string(cfg.clamp) + " is on: sample values are clamped (biased)");
+
+  const size_t n_tiles = session.tiles().size();
+  const int threads = session.threads();
+  out.tile_records.resize(n_tiles);
+  st.thread_busy_seconds.assign(size_t(threads), 0.0);
+  st.thread_tiles.assign(size_t(threads), 0);
+  st.progressive = cfg.progressive();
+  st.relmse_epsilon = kRelMseEpsilon;
+
+  const auto t0 = Clock::now();
+  for (;;) {
+    const PassDecision next = st.progressive ? next_progressive_pass(cfg, st.passes)
+                              : st.passes.empty() ? PassDecision{samples_per_round(cfg), StopReason::Complete, 0.0}
+                                                  : PassDecision{};
+    if (next.samples == 0) {
+      st.stop_reason = next.reason;
+      break;
+    }
+    ScheduleResult sr = session.add_samples(next.samples, cb.progress, cb.cancel);
+    const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+    st.counters += sr.counters;
+    for (size_t i = 0; i < n_tiles; ++i) {  // a tile's cost over all passes
+      out.tile_records[i].seconds += sr.tiles[i].seconds;
+      out.tile_records[i].cpu_seconds += sr.tiles[i].cpu_seconds;
+      out.tile_records[i].rays += sr.tiles[i].rays;
+      if (sr.tiles[i].thread >= 0) out.tile_records[i].thread = sr.tiles[i].thread;
+    }
+    for (size_t t = 0; t < size_t(threads); ++t) {
+      st.thread_busy_seconds[t] += sr.thread_busy_seconds[t];
+      st.thread_tiles[t] += sr.thread_tiles[t];
+    }
+    st.render_seconds = elapsed;
+    if (sr.cancelled) {
+      st.cancelled = true;
+      st.stop_reason = StopReason::Cancelled;
+      break;
+    }
+    PassRecord p{session.samples_per_pixel(), elapsed, estimated_relmse(session.film()), std::nullopt};
+    if (cb.reference) p.relmse = reference_error(session.film(), *cb.reference).relmse;
+    st.passes.push_back(p);
+  }
+
+  st.threads = threads;
+  for (size_t t = 0; t < size_t(threads); ++t) st.threads_used += st.thread_tiles[t] > 0;
+  st.tiles = n_tiles;
+  st.samples_per_pixel = session.samples_per_pixel();
+  if (!st.passes.empty()) st.est_relmse = st.passes.back().est_relmse;
+  if (cb.reference) {
+    const ReferenceError e = reference_error(session.film(), *cb.reference);
+    st.mse = e.mse;
+    st.relmse = e.relmse;
+  }
+  out.film = std::move(session.film());
+  return out;
+}
+
+}  // namespace tessera

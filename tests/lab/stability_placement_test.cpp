@@ -1,0 +1,83 @@
+// cornell-bunny (camera included) translated far from the origin and scaled
+// to extremes, through the real loader: the image mean must stay within 1%
+// of the original's, with no non-finite sample. Translations are checked
+// both with the loader's rebase (the default) and without it, so the float
+// pipeline's own limit stays measured.
+#include "support/stability_report.h"
+#include "lab/stability_scenes.h"
+#include "support/test_scenes.h"
+
+namespace tessera::stability {
+namespace {
+
+class StabilityPlacement : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    CornellSettings s;
+    s.scene_dir = test::source_path("scenes");
+    base_ = new CornellBase(cornell_base(s));
+  }
+  static void TearDownTestSuite() {
+    delete base_;
+    base_ = nullptr;
+  }
+  static const CornellBase& base() { return *base_; }
+
+ private:
+  static inline CornellBase* base_ = nullptr;
+};
+
+TEST_F(StabilityPlacement, TranslatedWithRebase) {
+  for (double f : {1e3, 1e4, 1e5}) {
+    const PlacementResult r = translated_cornell(base(), f, true);
+    report(r.row());
+    EXPECT_LE(r.diff, 0.01) << r.what;
+    EXPECT_EQ(r.nonfinite, 0u) << r.what;
+  }
+}
+
+TEST_F(StabilityPlacement, TranslatedWithoutRebase) {
+  for (double f : {1e3, 1e4, 1e5}) {
+    const PlacementResult r = translated_cornell(base(), f, false);
+    report(r.row());
+    EXPECT_LE(r.diff, 0.01) << r.what;
+    EXPECT_EQ(r.nonfinite, 0u) << r.what;
+  }
+}
+
+TEST_F(StabilityPlacement, Scaled) {
+  for (double f : {1e-4, 1e-3, 1e3, 1e4}) {
+    const PlacementResult r = scaled_cornell(base(), f);
+    report(r.row());
+    EXPECT_LE(r.diff, 0.01) << r.what;
+    EXPECT_EQ(r.nonfinite, 0u) << r.what;
+  }
+}
+
+TEST_F(StabilityPlacement, RebaseMovesAFarSceneAroundItsCentreOnly) {
+  GltfDocument doc = cornell_bunny_document(test::source_path("scenes"));
+  const Scene untouched = doc.load();
+  EXPECT_EQ(untouched.origin_in_file, dvec3(0.0));
+  EXPECT_TRUE(untouched.instances[0].identity) << "a scene around its origin keeps identity instances";
+  doc.wrap_roots(glm::translate(dmat4(1.0), dvec3(1e5, -2e5, 3e5)));
+  const Scene far = doc.load();
+  EXPECT_NEAR(far.origin_in_file.x, 1e5, 1.0);
+  EXPECT_NEAR(far.origin_in_file.y, -2e5, 1.0);
+  EXPECT_NEAR(far.origin_in_file.z, 3e5, 1.0);
+  // The camera keeps its place relative to the scene, (0, 0, 3.5) from the
+  // box's centre, and the walls (placed by the translation alone) are
+  // identity instances again: the rebase undoes the offset exactly.
+  EXPECT_NEAR(far.camera.to_world[3].x, 0.0f, 1e-6f);
+  EXPECT_NEAR(far.camera.to_world[3].y, 0.0f, 1e-6f);
+  EXPECT_NEAR(far.camera.to_world[3].z, 3.5f, 1e-6f);
+  EXPECT_TRUE(far.instances[0].identity);
+  bool warned = false;
+  for (const std::string& w : far.warnings) warned |= w.find("far from its origin") != std::string::npos;
+  EXPECT_TRUE(warned);
+  LoadOptions off;
+  off.rebase = false;
+  EXPECT_EQ(doc.load(off).origin_in_file, dvec3(0.0));
+}
+
+}  // namespace
+}  // namespace tessera::stability

@@ -1,0 +1,226 @@
+// Asynchronous jobs and batches: lifecycle, cancellation (DELETE and a
+// client that hangs up), the thread sweep and its summary, a full queue.
+#include "support/server_fixture.h"
+
+namespace tessera::test {
+namespace {
+
+using namespace std::chrono_literals;
+
+/// Polls a job until it is final or `limit` passes; returns its last status.
+nlohmann::json wait_job(const TestServer& s, const std::string& id, std::chrono::seconds limit = 60s) {
+  auto c = s.client();
+  const auto end = std::chrono::steady_clock::now() + limit;
+  nlohmann::json st;
+  while (std::chrono::steady_clock::now() < end) {
+    auto r = c.Get(("/v1/jobs/" + id).c_str());
+    if (!r) break;
+    st = nlohmann::json::parse(r->body);
+    const std::string state = st.value("state", "");
+    if (state == "done" || state == "failed" || state == "cancelled") return st;
+    std::this_thread::sleep_for(10ms);
+  }
+  return st;
+}
+
+/// A render that takes many seconds (so it is still running when cancelled),
+/// in small tiles (so it stops soon after).
+nlohmann::json slow_body() {
+  return render_body(named("cornell-bunny"),
+                     {{"width", 256}, {"height", 256}, {"spp", {8, 8}}, {"tile_size", 8}, {"max_depth", 10}});
+}
+
+TEST(ServerJobs, LifecycleFromQueuedToDoneWithImageAndPreview) {
+  TestServer s;
+  auto c = s.client();
+  auto r = post_json(c, "/v1/jobs", render_body(named("cornell-bunny"), tiny_config(24, 2)));
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 202) << r->body;
+  const nlohmann::json links = nlohmann::json::parse(r->body);
+  const std::string id = links["id"];
+  EXPECT_EQ(links["status_url"], "/v1/jobs/" + id);
+  EXPECT_EQ(r->get_header_value("Location"), "/v1/jobs/" + id);
+
+  const nlohmann::json st = wait_job(s, id);
+  ASSERT_EQ(st["state"], "done") << st.dump();
+  EXPECT_EQ(st["progress"], 1.0);
+  EXPECT_EQ(st["stats"]["config"]["width"], 24);
+  EXPECT_TRUE(st["error"].is_null());
+
+  auto img = c.Get(links["image_url"].get<std::string>().c_str());
+  ASSERT_TRUE(img);
+  ASSERT_EQ(img->status, 200);
+  const RgbImage exr = decode(img->body);
+  EXPECT_EQ(exr.width, 24);
+  EXPECT_EQ(exr.height, 24);
+
+  auto png = c.Get(links["preview_url"].get<std::string>().c_str());
+  ASSERT_TRUE(png);
+  ASSERT_EQ(png->status, 200);
+  EXPECT_EQ(png->get_header_value("Content-Type"), "image/png");
+  ASSERT_GT(png->body.size(), 8u);
+  EXPECT_EQ(png->body.substr(1, 3), "PNG");
+
+  // A finished job cannot be cancelled; an unknown one is not found.
+  auto del = c.Delete(("/v1/jobs/" + id).c_str());
+  ASSERT_TRUE(del);
+  EXPECT_EQ(del->status, 409);
+  auto missing = c.Get("/v1/jobs/j0000000000000000");
+  ASSERT_TRUE(missing);
+  EXPECT_EQ(missing->status, 404);
+  EXPECT_EQ(error_code(missing), "not_found");
+}
+
+TEST(ServerJobs, DeleteCancelsARunningJobWithinATileAndAQueuedOneAtOnce) {
+  TestServer s;
+  auto c = s.client();
+  auto a = post_json(c, "/v1/jobs", slow_body());
+  auto b = post_json(c, "/v1/jobs", slow_body());
+  ASSERT_TRUE(a && b);
+  ASSERT_EQ(a->status, 202);
+  ASSERT_EQ(b->status, 202);
+  const std::string ida = nlohmann::json::parse(a->body)["id"], idb = nlohmann::json::parse(b->body)["id"];
+
+  // Wait until the first is running and has done some tiles.
+  const auto end = std::chrono::steady_clock::now() + 30s;
+  nlohmann::json st;
+  while (std::chrono::steady_clock::now() < end) {
+    st = nlohmann::json::parse(c.Get(("/v1/jobs/" + ida).c_str())->body);
+    if (st["state"] == "running" && st["progress"].get<double>() > 0.0) break;
+    std::this_thread::sleep_for(5ms);
+  }
+  ASSERT_EQ(st["state"], "running");
+  auto early = c.Get(("/v1/jobs/" + ida + "/image.exr").c_str());
+  ASSERT_TRUE(early);
+  EXPECT_EQ(early->status, 409);
+  EXPECT_EQ(error_code(early), "not_ready");
+
+  // The queued one is cancelled at once.
+  auto db = c.Delete(("/v1/jobs/" + idb).c_str());
+  ASSERT_TRUE(db);
+  EXPECT_EQ(db->status, 202);
+  EXPECT_EQ(nlohmann::json::parse(db->body)["state"], "cancelled");
+
+  const auto t0 = std::chrono::steady_clock::now();
+  auto da = c.Delete(("/v1/jobs/" + ida).c_str());
+  ASSERT_TRUE(da);
+  EXPECT_EQ(da->status, 202);
+  const nlohmann::json fin = wait_job(s, ida, 10s);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(fin["state"], "cancelled");
+  EXPECT_TRUE(fin["stats"]["cancelled"].get<bool>());
+  EXPECT_LT(fin["progress"].get<double>(), 1.0);
+  // One 8x8 tile of 64 spp takes well under a second even under a sanitizer.
+  EXPECT_LT(seconds, 5.0);
+  auto img = c.Get(("/v1/jobs/" + ida + "/image.exr").c_str());
+  ASSERT_TRUE(img);
+  EXPECT_EQ(img->status, 409);
+  EXPECT_EQ(error_code(img), "no_image");
+  EXPECT_EQ(server_metric(s, "tessera_jobs{state=\"cancelled\"}"), 2.0);
+  expect_still_serves(s);
+}
+
+TEST(ServerJobs, ClientThatHangsUpCancelsItsRender) {
+  TestServer s;
+  {
+    auto c = s.client(/*read_timeout_s=*/1);  // gives up after a second and closes the socket
+    auto r = post_json(c, "/v1/render", slow_body());
+    EXPECT_FALSE(r) << "the slow render cannot have finished in a second";
+  }
+  const auto end = std::chrono::steady_clock::now() + 10s;
+  while (std::chrono::steady_clock::now() < end && server_metric(s, "tessera_jobs{state=\"cancelled\"}") < 1.0)
+    std::this_thread::sleep_for(20ms);
+  EXPECT_EQ(server_metric(s, "tessera_jobs{state=\"cancelled\"}"), 1.0);
+  EXPECT_EQ(server_metric(s, "tessera_jobs{state=\"running\"}"), 0.0);
+  // The dispatcher is free again: a tiny render comes back promptly.
+  const auto t0 = std::chrono::steady_clock::now();
+  expect_still_serves(s);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 10.0);
+}
+
+TEST(ServerJobs, ThreadAndSamplerSweepWithSummary) {
+  TestServer s;
+  auto c = s.client();
+  // ordered_json: the sweep's keys go out in the order written here.
+  const nlohmann::ordered_json body = {
+      {"scene", {{"name", "cornell-bunny"}}},
+      {"config", {{"width", 32}, {"height", 32}, {"spp", {2, 1}}, {"max_depth", 3}, {"tile_size", 8}}},
+      {"sweep", {{"threads", {1, 2}}, {"sampler", {"halton-owen", "independent"}}}}};
+  auto r = c.Post("/v1/batches", body.dump(), "application/json");
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 202) << r->body;
+  const nlohmann::json b = nlohmann::json::parse(r->body);
+  ASSERT_EQ(b["jobs"].size(), 4u);
+  const std::string id = b["id"];
+  for (const auto& j : b["jobs"]) EXPECT_EQ(wait_job(s, j["id"])["state"], "done");
+
+  auto g = c.Get(("/v1/batches/" + id).c_str());
+  ASSERT_TRUE(g);
+  ASSERT_EQ(g->status, 200);
+  const nlohmann::json rep = nlohmann::json::parse(g->body);
+  EXPECT_EQ(rep["state"], "done");
+  const auto& rows = rep["summary"]["rows"];
+  ASSERT_EQ(rows.size(), 4u);
+  // Written order, the last key fastest: (1, owen), (1, independent), (2, owen), (2, independent).
+  const int threads[] = {1, 1, 2, 2};
+  const char* samplers[] = {"halton-owen", "independent", "halton-owen", "independent"};
+  for (size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(rows[i]["label"]["threads"], threads[i]);
+    EXPECT_EQ(rows[i]["label"]["sampler"], samplers[i]);
+    EXPECT_EQ(rep["jobs"][i]["stats"]["config"]["threads"], threads[i]);
+    EXPECT_EQ(rep["jobs"][i]["stats"]["threads"], threads[i]);
+    EXPECT_EQ(rep["jobs"][i]["stats"]["config"]["sampler"], samplers[i]);
+    const double t = rows[i]["render_seconds"];
+    const double t0 = rows[0]["render_seconds"];
+    EXPECT_DOUBLE_EQ(rows[i]["speedup"].get<double>(), t0 / t);
+    EXPECT_DOUBLE_EQ(rows[i]["efficiency"].get<double>(), (t0 / t) / threads[i]);
+  }
+  EXPECT_DOUBLE_EQ(rows[0]["speedup"].get<double>(), 1.0);
+  const std::string table = rep["summary"]["table"];
+  std::printf("%s", table.c_str());
+  EXPECT_NE(table.find("speed-up"), std::string::npos) << table;
+  EXPECT_NE(table.find("independent"), std::string::npos) << table;
+}
+
+TEST(ServerJobs, ListedBatchAndAFullQueue) {
+  server::ServerOptions o = test_options();
+  o.max_queue = 2;
+  TestServer s(o);
+  auto c = s.client();
+  const nlohmann::json list = {{"jobs", {render_body(inline_box()), render_body(named("cornell-bunny"))}}};
+  auto r = post_json(c, "/v1/batches", list);
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 202) << r->body;
+  const nlohmann::json b = nlohmann::json::parse(r->body);
+  for (const auto& j : b["jobs"]) EXPECT_EQ(wait_job(s, j["id"])["state"], "done");
+  auto g = c.Get(("/v1/batches/" + b["id"].get<std::string>()).c_str());
+  ASSERT_TRUE(g);
+  EXPECT_EQ(nlohmann::json::parse(g->body)["summary"]["rows"][1]["label"]["entry"], 1);
+
+  // Three more than fit: one slow job runs, two wait, the next is refused.
+  std::vector<std::string> ids;
+  for (int i = 0; i < 3; ++i) {
+    auto a = post_json(c, "/v1/jobs", slow_body());
+    ASSERT_TRUE(a);
+    ASSERT_EQ(a->status, 202) << i << " " << a->body;
+    ids.push_back(nlohmann::json::parse(a->body)["id"]);
+    if (i == 0) {  // let the dispatcher take the first, so two can queue behind it
+      for (int k = 0; k < 2000 && server_metric(s, "tessera_jobs{state=\"running\"}") < 1.0; ++k) std::this_thread::sleep_for(1ms);
+    }
+  }
+  auto full = post_json(c, "/v1/jobs", render_body(inline_box()));
+  ASSERT_TRUE(full);
+  EXPECT_EQ(full->status, 503);
+  EXPECT_EQ(error_code(full), "queue_full");
+  EXPECT_EQ(full->get_header_value("Retry-After"), "1");
+  auto too_big = post_json(c, "/v1/batches", {{"jobs", {render_body(inline_box()), render_body(inline_box()), render_body(inline_box())}}});
+  ASSERT_TRUE(too_big);
+  EXPECT_EQ(too_big->status, 422);
+  EXPECT_EQ(error_code(too_big), "limit_exceeded");
+  for (const std::string& id : ids) c.Delete(("/v1/jobs/" + id).c_str());
+  for (const std::string& id : ids) EXPECT_EQ(wait_job(s, id, 10s)["state"], "cancelled");
+  expect_still_serves(s);
+}
+
+}  // namespace
+}  // namespace tessera::test

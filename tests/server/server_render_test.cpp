@@ -1,0 +1,136 @@
+// POST /v1/render end to end: the EXR that comes back decodes with
+// OpenImageIO and equals the CLI's image for the same scene and config, bit
+// for bit; the JSON form carries the same image; stats, metrics, scenes.
+#include "server/base64.h"
+#include "support/server_fixture.h"
+#include "io/exr_io.h"
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+
+namespace tessera::test {
+namespace {
+
+bool same_bits(const RgbImage& a, const RgbImage& b) {
+  return a.width == b.width && a.height == b.height && a.rgb.size() == b.rgb.size() &&
+         std::memcmp(a.rgb.data(), b.rgb.data(), a.rgb.size() * sizeof(float)) == 0;
+}
+
+/// `tessera render` on the same scene and config, read back with OpenImageIO.
+RgbImage cli_render(const std::string& scene, const std::vector<std::string>& sets) {
+  const std::string out = (std::filesystem::temp_directory_path() / ("tessera_cli_" + std::to_string(getpid()) + ".exr")).string();
+  std::string cmd = std::string(TESSERA_BINARY) + " render " + scene + " -o " + out + " --quiet";
+  for (const std::string& s : sets) cmd += " --set '" + s + "'";
+  EXPECT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  RgbImage img = read_image(out);
+  std::filesystem::remove(out);
+  return img;
+}
+
+TEST(ServerRender, ExrEqualsTheCliImageBitForBit) {
+  TestServer s;
+  auto c = s.client();
+  const nlohmann::json cfg = {{"width", 32}, {"height", 24}, {"spp", {2, 1}}, {"max_depth", 4}, {"threads", 2}};
+  auto r = post_json(c, "/v1/render", render_body(named("cornell-bunny"), cfg));
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  EXPECT_EQ(r->get_header_value("Content-Type"), "image/x-exr");
+  const RgbImage served = decode(r->body);
+  ASSERT_EQ(served.width, 32);
+  ASSERT_EQ(served.height, 24);
+
+  const RgbImage cli = cli_render(source_path("scenes/cornell-bunny.gltf"),
+                                  {"width=32", "height=24", "spp=[2,1]", "max_depth=4", "threads=2"});
+  EXPECT_TRUE(same_bits(served, cli)) << "the server's image differs from the CLI's";
+  double sum = 0.0;
+  for (float v : served.rgb) sum += v;
+  EXPECT_GT(sum, 0.0) << "a lit Cornell box cannot be black";
+
+  // The stats header is the CLI's stats document: same keys, the effective config.
+  const nlohmann::json st = nlohmann::json::parse(r->get_header_value("X-Tessera-Stats"));
+  EXPECT_EQ(st["config"]["width"], 32);
+  EXPECT_EQ(st["config"]["threads"], 2);
+  EXPECT_EQ(st["threads"], 2);
+  EXPECT_GT(st["rays"]["total"].get<uint64_t>(), 32u * 24u * 2u);
+  EXPECT_FALSE(st["cancelled"].get<bool>());
+  for (const char* k : {"load_seconds", "build_seconds", "render_seconds", "triangle_tests", "box_tests", "hits", "tlas"})
+    EXPECT_TRUE(st.contains(k)) << k;
+}
+
+TEST(ServerRender, JsonAnswerCarriesTheSameImageAndStats) {
+  TestServer s;
+  auto c = s.client();
+  const nlohmann::json body = render_body(named("cornell-bunny"), tiny_config(16, 2));
+  auto exr = post_json(c, "/v1/render", body);
+  auto js = post_json(c, "/v1/render", body, {{"Accept", "application/json"}});
+  ASSERT_TRUE(exr && js);
+  ASSERT_EQ(js->status, 200) << js->body;
+  EXPECT_EQ(js->get_header_value("Content-Type"), "application/json");
+  const nlohmann::json j = nlohmann::json::parse(js->body);
+  const auto bytes = server::base64_decode(j["image_exr_base64"].get<std::string>());
+  ASSERT_TRUE(bytes);
+  EXPECT_TRUE(same_bits(decode_exr(*bytes), decode(exr->body)));
+  EXPECT_EQ(j["stats"]["config"], nlohmann::json::parse(exr->get_header_value("X-Tessera-Stats"))["config"]);
+  EXPECT_EQ(j["stats"]["rays"], nlohmann::json::parse(exr->get_header_value("X-Tessera-Stats"))["rays"]);
+}
+
+TEST(ServerRender, InlineGltfAndGlbRender) {
+  TestServer s;
+  auto c = s.client();
+  auto r = post_json(c, "/v1/render", render_body(inline_box(), tiny_config(16, 4)));
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  const RgbImage img = decode(r->body);
+  // Furnace: albedo 0.5, emission 0.5, depth 3 → 0.5 (1 + 0.5 + 0.25 + 0.125) everywhere.
+  double mean = 0.0;
+  for (float v : img.rgb) mean += v;
+  mean /= double(img.rgb.size());
+  EXPECT_NEAR(mean, 0.9375, 0.02);
+
+  // The same document as a GLB: JSON chunk, no BIN chunk (buffers stay data: URIs).
+  std::string text = furnace_box(vec3(0.5f), vec3(0.5f)).text();
+  while (text.size() % 4) text += ' ';
+  std::string glb(20, '\0');
+  const uint32_t header[5] = {0x46546C67u, 2u, uint32_t(20 + text.size()), uint32_t(text.size()), 0x4E4F534Au};
+  std::memcpy(glb.data(), header, sizeof header);
+  glb += text;
+  auto g = post_json(c, "/v1/render",
+                     render_body({{"glb_base64", server::base64_encode(reinterpret_cast<const uint8_t*>(glb.data()), glb.size())}},
+                                 tiny_config(16, 4)));
+  ASSERT_TRUE(g);
+  ASSERT_EQ(g->status, 200) << g->body;
+  EXPECT_TRUE(same_bits(decode(g->body), img));
+}
+
+TEST(ServerRender, ScenesAreListedAndCountedInMetrics) {
+  TestServer s;
+  auto c = s.client();
+  auto list = c.Get("/v1/scenes");
+  ASSERT_TRUE(list);
+  ASSERT_EQ(list->status, 200);
+  bool found = false;
+  const nlohmann::json scenes = nlohmann::json::parse(list->body)["scenes"];
+  for (const auto& e : scenes) found |= e["name"] == "cornell-bunny";
+  EXPECT_TRUE(found) << list->body;
+
+  auto r = post_json(c, "/v1/render", render_body(named("cornell-bunny"), tiny_config()));
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200);
+  const uint64_t rays = nlohmann::json::parse(r->get_header_value("X-Tessera-Stats"))["rays"]["total"];
+  wait_metric(s, "tessera_http_requests_total{route=\"GET /v1/scenes\",code=\"200\"}", 1.0);
+  wait_metric(s, "tessera_http_requests_total{route=\"POST /v1/render\",code=\"200\"}", 1.0);
+  auto m = c.Get("/metrics");
+  ASSERT_TRUE(m);
+  EXPECT_EQ(m->status, 200);
+  EXPECT_EQ(metric(m->body, "tessera_rays_traced_total"), double(rays));
+  EXPECT_EQ(metric(m->body, "tessera_jobs{state=\"done\"}"), 1.0);
+  EXPECT_EQ(metric(m->body, "tessera_http_requests_total{route=\"POST /v1/render\",code=\"200\"}"), 1.0);
+  EXPECT_EQ(metric(m->body, "tessera_http_requests_total{route=\"GET /v1/scenes\",code=\"200\"}"), 1.0);
+  EXPECT_EQ(metric(m->body, "tessera_queue_length"), 0.0);
+  EXPECT_GT(metric(m->body, "tessera_render_seconds_total"), 0.0);
+}
+
+}  // namespace
+}  // namespace tessera::test
