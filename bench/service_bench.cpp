@@ -150,7 +150,7 @@ int main(int argc, char** argv) {
   auto library = [&](bool encode) {
     const auto t0 = Clock::now();
     RenderResult r = render_scene(pool, scene, cfg);
-    if (encode) (void)encode_exr(film_image(r.film), film_exr_options(r.stats, cfg));
+    if (encode) (void)encode_exr(r.film.image(), film_exr_options(r.stats, cfg));
     last_inner = r.stats.build_seconds + r.stats.render_seconds;
     return since(t0);
   };

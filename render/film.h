@@ -3,6 +3,7 @@
 /// sample values in double (the error estimate needs the variance; float sums
 /// lose it at high sample counts), and the number of finite samples.
 /// A box pixel filter: each sample lands in exactly one pixel.
+#include "core/image.h"
 #include "core/math.h"
 
 #include <cstdint>
@@ -53,6 +54,8 @@ class Film {
 
   /// Interleaved RGB float means, row-major from the top row.
   [[nodiscard]] std::vector<float> rgb() const;
+  /// The same means as an image (what encoders and metrics take).
+  [[nodiscard]] RgbImage image() const { return RgbImage{width_, height_, rgb()}; }
   /// Mean of each channel over the image.
   [[nodiscard]] dvec3 mean_rgb() const;
   [[nodiscard]] static constexpr size_t bytes_per_pixel() { return sizeof(FilmPixel); }

@@ -1,5 +1,6 @@
 add_library(tessera_scheduler arena_pool.cpp flip_metric.cpp progressive_plan.cpp render_scene.cpp render_session.cpp
   render_stats.cpp script_runner.cpp tile_order.cpp tile_scheduler.cpp)
 target_link_libraries(tessera_scheduler PUBLIC tessera_render TBB::tbb)
-# Where the helper scripts (tools/*.py) and an optional .venv live.
-target_compile_definitions(tessera_scheduler PRIVATE TESSERA_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
+# The helper scripts (tools/*.py) and an optional venv live in this folder
+# relative to the executable's parent (script_runner.cpp).
+target_compile_definitions(tessera_scheduler PRIVATE TESSERA_DATA_SUBDIR="${CMAKE_INSTALL_DATADIR}/tessera")

@@ -1,5 +1,7 @@
 #include "scheduler/render_scene.h"
 
+#include "scheduler/flip_metric.h"
+
 #include "render/error_metrics.h"
 #include "scheduler/progressive_plan.h"
 #include "scheduler/render_session.h"
@@ -85,6 +87,12 @@ RenderResult render_scene(ArenaPool& pool, const Scene& scene, const RenderConfi
     const ReferenceError e = reference_error(session.film(), *cb.reference);
     st.mse = e.mse;
     st.relmse = e.relmse;
+    st.reference = cb.reference_name;
+    if (cb.flip && !st.cancelled) {
+      const FlipResult f = hdr_flip(session.film().image(), *cb.reference);
+      st.flip = f.value;
+      st.flip_note = f.note;
+    }
   }
   out.film = std::move(session.film());
   return out;

@@ -4,7 +4,8 @@
 /// the stats. The CLI and the server both call this, so the same request
 /// gives the same image through either. A config with time_limit_s or
 /// target_relmse renders progressively (progressive_plan.h); otherwise one
-/// pass of spp X×Y samples.
+/// pass of spp X×Y samples. With a reference, the comparison (MSE, relMSE,
+/// FLIP) is part of the render, so every caller reports the same figures.
 #include "scheduler/arena_pool.h"
 #include "core/image.h"
 #include "render/film.h"
@@ -19,9 +20,13 @@ struct RenderCallbacks {
   ProgressFn progress;
   const CancelToken* cancel = nullptr;
   /// Compare against this image (same size, else InputError): every pass
-  /// and the final stats then carry the true relMSE, the stats the MSE.
-  /// FLIP is the caller's (flip_metric.h): it runs an outside tool.
+  /// and the final stats then carry the true relMSE, the stats the MSE and
+  /// `reference_name`.
   const RgbImage* reference = nullptr;
+  std::string reference_name;
+  /// Also compute FLIP against the reference once the render is done
+  /// (flip_metric.h: an outside tool, about a second; skipped when cancelled).
+  bool flip = false;
 };
 
 struct RenderResult {

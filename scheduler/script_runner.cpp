@@ -48,10 +48,20 @@ std::string ScriptResult::last_line() const {
   return last;
 }
 
+std::filesystem::path data_dir() {
+  // The executable's own folder, not a path compiled in: the same lookup
+  // serves the build tree (build/<folder>/exe, build/share/tessera) and an
+  // install (<prefix>/bin/tessera, <prefix>/share/tessera).
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec) return {};
+  return (exe.parent_path().parent_path() / TESSERA_DATA_SUBDIR).lexically_normal();
+}
+
 std::string python_interpreter() {
   if (const char* p = std::getenv("TESSERA_PYTHON"); p && *p) return p;
   std::error_code ec;
-  const std::filesystem::path venv = std::filesystem::path(TESSERA_SOURCE_ROOT) / ".venv/bin/python3";
+  const std::filesystem::path venv = data_dir() / "venv/bin/python3";
   if (std::filesystem::exists(venv, ec)) return venv.string();
   if (std::filesystem::exists("/usr/bin/python3", ec)) return "/usr/bin/python3";
   return "python3";
@@ -59,7 +69,7 @@ std::string python_interpreter() {
 
 std::string tools_dir() {
   if (const char* p = std::getenv("TESSERA_TOOLS_DIR"); p && *p) return p;
-  return std::string(TESSERA_SOURCE_ROOT) + "/tools";
+  return (data_dir() / "tools").string();
 }
 
 ScriptResult run_tool_script(const std::string& script, const std::vector<std::string>& args, std::string_view input) {

@@ -2,6 +2,7 @@
 /// Running Tessera's helper scripts in tools/ (FLIP, plots) with Python.
 /// These are optional extras: a missing interpreter or module is reported,
 /// never fatal, and nothing the core renders depends on them.
+#include <filesystem>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -17,10 +18,14 @@ struct ScriptResult {
   [[nodiscard]] std::string last_line() const;
 };
 
-/// The interpreter: $TESSERA_PYTHON, else the repository's .venv, else
-/// /usr/bin/python3 (Debian's, which has python3-matplotlib), else python3.
+/// Tessera's data folder beside its executables: <exe>/../share/tessera
+/// (the build tree mirrors the install; tools/CMakeLists.txt fills it).
+[[nodiscard]] std::filesystem::path data_dir();
+/// The interpreter: $TESSERA_PYTHON, else the data folder's venv (in the
+/// build tree a link to the repository's .venv), else /usr/bin/python3
+/// (Debian's, which has python3-matplotlib), else python3.
 [[nodiscard]] std::string python_interpreter();
-/// tools/ of the source tree ($TESSERA_TOOLS_DIR overrides).
+/// The helper scripts: the data folder's tools/ ($TESSERA_TOOLS_DIR overrides).
 [[nodiscard]] std::string tools_dir();
 
 /// Runs `python tools/<script> args...` with `input` as its standard input

@@ -27,6 +27,4 @@ namespace tessera {
   return opt;
 }
 
-[[nodiscard]] inline RgbImage film_image(const Film& film) { return RgbImage{film.width(), film.height(), film.rgb()}; }
-
 }  // namespace tessera

@@ -1,6 +1,5 @@
 #include "server/dispatcher.h"
 
-#include "scheduler/flip_metric.h"
 #include "server/metrics.h"
 
 #include <algorithm>
@@ -76,13 +75,9 @@ void Dispatcher::run() {
       cb.progress = [&job](size_t done, size_t total) { job->on_progress(done, total); };
       cb.cancel = &job->cancel_token();
       cb.reference = job->reference();
+      cb.reference_name = job->config().reference;
+      cb.flip = true;
       RenderResult r = render_scene(pool_, *scene, job->config(), cb);
-      if (cb.reference && !r.stats.cancelled) {
-        r.stats.reference = job->config().reference;
-        const FlipResult f = hdr_flip(RgbImage{r.film.width(), r.film.height(), r.film.rgb()}, *cb.reference);
-        r.stats.flip = f.value;
-        r.stats.flip_note = f.note;
-      }
       metrics_.render(r.stats.counters.rays(), r.stats.render_seconds);
       scene.reset();
       job->finish(std::move(r));

@@ -76,7 +76,7 @@ void Job::finish(RenderResult&& r) {
   std::lock_guard lock(mu_);
   stats_ = std::move(r.stats);
   has_stats_ = true;
-  if (!stats_.cancelled) image_ = film_image(r.film);
+  if (!stats_.cancelled) image_ = r.film.image();
   set_state(stats_.cancelled ? JobState::Cancelled : JobState::Done);
 }
 

@@ -36,3 +36,6 @@ endforeach()
 # The folders' include graph follows their CMake links, one way.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME layering COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/layering_test.py ${PROJECT_SOURCE_DIR})
+
+# An install into a temporary prefix works without the source tree.
+add_test(NAME install COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/install_test.sh ${PROJECT_BINARY_DIR})

@@ -12,4 +12,17 @@ add_executable(tessera-lab tessera_lab.cpp bench_command.cpp bench_sampler_comma
   scale_command.cpp stability_command.cpp)
 target_link_libraries(tessera-lab PRIVATE tessera_cli tessera_lab tessera_bench)
 
+# The helper scripts beside the executables, in the build tree as in an
+# install (scheduler/script_runner.cpp finds them from the executable).
+set(TESSERA_SCRIPTS flip_metric.py plot_common.py plot_convergence.py plot_scaling.py)
+set(data_dir ${PROJECT_BINARY_DIR}/${CMAKE_INSTALL_DATADIR}/tessera)
+foreach(script ${TESSERA_SCRIPTS})
+  configure_file(${script} ${data_dir}/tools/${script} COPYONLY)
+endforeach()
+# The build tree's venv is the repository's .venv (tools/bootstrap.sh flip).
+file(CREATE_LINK ${PROJECT_SOURCE_DIR}/.venv ${data_dir}/venv SYMBOLIC)
+
 install(TARGETS tessera tessera-lab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${TESSERA_SCRIPTS} DESTINATION ${CMAKE_INSTALL_DATADIR}/tessera/tools)
+install(FILES ${PROJECT_SOURCE_DIR}/scenes/cornell-bunny.gltf ${PROJECT_SOURCE_DIR}/scenes/cornell-bunny.bin
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/tessera/scenes)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Tessera's one entry point for a fresh Debian 12 machine (run as root):
-#   tools/bootstrap.sh render   install packages, build, render the default scene
+#   tools/bootstrap.sh render   install the product's packages, build `tessera` only,
+#                               render the default scene
 #   tools/bootstrap.sh test     install packages (and, if PyPI answers, FLIP), build,
 #                               run the whole test suite
 #   tools/bootstrap.sh flip     optional: NVIDIA's FLIP (PyPI flip-evaluator) in .venv,
@@ -10,10 +11,13 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 mode="${1:-render}"
 
-PACKAGES=(cmake ninja-build g++ pkg-config
+# What `tessera` needs to build and run, and what the test suite adds
+# (GoogleTest, Embree for the traversal benchmark's comparison, the plot
+# scripts' matplotlib and numpy, curl for the server tests).
+PRODUCT_PACKAGES=(cmake ninja-build g++ pkg-config
   libtbb-dev libglm-dev libtinygltf-dev libopenimageio-dev openimageio-tools
-  libcpp-httplib-dev nlohmann-json3-dev libgtest-dev libbenchmark-dev
-  python3 python3-matplotlib python3-numpy curl)
+  libcpp-httplib-dev nlohmann-json3-dev python3)
+TEST_PACKAGES=(libgtest-dev libembree-dev python3-matplotlib python3-numpy curl)
 
 install_packages() {
   local missing=()
@@ -28,10 +32,9 @@ install_packages() {
   fi
 }
 
-build() {  # build DIR [cmake args...]
+configure() {  # configure DIR [cmake args...]
   local dir="$1"; shift
   cmake -S . -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
-  cmake --build "$dir" --parallel "$(nproc)"
 }
 
 install_flip() {
@@ -43,17 +46,22 @@ install_flip() {
   .venv/bin/python3 -c "import flip_evaluator; print('bootstrap: flip-evaluator ready in .venv')"
 }
 
-install_packages
 case "$mode" in
   render)
-    build build
+    PACKAGES=("${PRODUCT_PACKAGES[@]}")
+    install_packages
+    configure build
+    cmake --build build --target tessera --parallel "$(nproc)"
     ./build/tools/tessera render scenes/cornell-bunny.gltf -o cornell-bunny.exr --stats cornell-bunny.json
     ;;
   test)
+    PACKAGES=("${PRODUCT_PACKAGES[@]}" "${TEST_PACKAGES[@]}")
+    install_packages
     # FLIP is optional: without PyPI the FLIP tests check the "not installed" note instead.
     [[ -x .venv/bin/python3 ]] && .venv/bin/python3 -c "import flip_evaluator" 2>/dev/null ||
       (install_flip) || echo "bootstrap: flip-evaluator not installed (no PyPI?); FLIP tests check its absence"
-    build build -DTESSERA_BUILD_TESTS=ON
+    configure build -DTESSERA_BUILD_TESTS=ON
+    cmake --build build --parallel "$(nproc)"
     ctest --test-dir build --output-on-failure --parallel "$(nproc)" --timeout 900
     ;;
   flip)

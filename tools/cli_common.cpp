@@ -45,10 +45,9 @@ RenderConfig load_config(const std::string& config_path, const std::vector<std::
   return cfg;
 }
 
-nlohmann::json stats_document(const RenderStats& st, const RenderConfig& cfg) { return tessera::stats_document(st, cfg); }
 
 void write_film_exr(const std::string& path, const Film& film, const RenderStats& st, const RenderConfig& cfg) {
-  write_exr(path, film_image(film), film_exr_options(st, cfg));
+  write_exr(path, film.image(), film_exr_options(st, cfg));
 }
 
 std::vector<std::string> split_list(const std::string& text, const std::string& option) {
@@ -105,12 +104,6 @@ void write_text_file(const std::string& path, const std::string& text) {
   std::ofstream f(path);
   f << text;
   if (!f) throw std::runtime_error(path + ": cannot write");
-}
-
-std::string format_g(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
 }
 
 void draw_plot(const std::string& script, const std::string& csv, const std::string& png) {

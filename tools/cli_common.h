@@ -22,9 +22,6 @@ struct UsageError : std::runtime_error {
 /// Reads --config FILE (a JSON object) and applies each --set key=JSON in order.
 [[nodiscard]] RenderConfig load_config(const std::string& config_path, const std::vector<std::string>& sets);
 
-/// The stats JSON plus the effective config, as written by --stats and into EXR headers.
-[[nodiscard]] nlohmann::json stats_document(const RenderStats& st, const RenderConfig& cfg);
-
 /// Writes the film to an EXR with the stats and config as header attributes.
 void write_film_exr(const std::string& path, const Film& film, const RenderStats& st, const RenderConfig& cfg);
 
@@ -49,8 +46,6 @@ class ProgressBar {
 [[nodiscard]] int parse_int(const std::string& text, const std::string& option, int lo, int hi);
 /// A number > 0 for `option`.
 [[nodiscard]] double parse_positive(const std::string& text, const std::string& option);
-/// `v` as printf's %.6g (the CSV columns' number format).
-[[nodiscard]] std::string format_g(double v);
 /// Writes `text` to `path` or throws naming it.
 void write_text_file(const std::string& path, const std::string& text);
 /// Runs tools/<script> - PNG with `csv` on its standard input; prints what

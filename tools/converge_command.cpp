@@ -2,6 +2,7 @@
 /// itself is scheduler/convergence_study.h); this file parses, prints, writes.
 #include "tools/cli_args.h"
 #include "tools/cli_common.h"
+#include "lab/number_format.h"
 #include "lab/convergence_study.h"
 #include "render/error_metrics.h"
 #include "io/gltf_loader.h"

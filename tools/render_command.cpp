@@ -8,6 +8,7 @@
 #include "io/reference_image.h"
 #include "render/config_reference.h"
 #include "scheduler/render_scene.h"
+#include "scheduler/stats_document.h"
 
 #include <chrono>
 #include <cstdio>
@@ -124,20 +125,15 @@ int run_render(int argc, char** argv) {
   ProgressBar bar(!quiet);
   RenderCallbacks cb;
   cb.progress = [&](size_t d, size_t t) { bar.update(d, t); };
-  if (reference) cb.reference = &*reference;
+  if (reference) {
+    cb.reference = &*reference;
+    cb.reference_name = reference_name;
+    cb.flip = flip;
+  }
   RenderResult r = render_scene(pool, scene, cfg, cb);
   bar.finish();
   r.stats.load_seconds = load_seconds;
-  if (reference) {
-    r.stats.reference = reference_name;
-    if (flip) {
-      const FlipResult f = hdr_flip(RgbImage{r.film.width(), r.film.height(), r.film.rgb()}, *reference);
-      r.stats.flip = f.value;
-      r.stats.flip_note = f.note;
-    } else {
-      r.stats.flip_note = "flip skipped (--no-flip)";
-    }
-  }
+  if (reference && !flip) r.stats.flip_note = "flip skipped (--no-flip)";
 
   write_film_exr(out_path, r.film, r.stats, cfg);
   if (!stats_path.empty()) {

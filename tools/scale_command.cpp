@@ -1,13 +1,12 @@
 /// `tessera scale`: thread scaling, its projection and the tile layout
-/// comparison (the study is scheduler/scaling_study.h); this file parses,
-/// prints and writes.
+/// comparison (the study is lab/scaling_study.h, its report lab/scaling_report.h);
+/// this file parses arguments and writes files.
 #include "tools/cli_args.h"
 #include "tools/cli_common.h"
 #include "io/gltf_loader.h"
-#include "lab/scaling_study.h"
+#include "lab/scaling_report.h"
 
 #include <cstdio>
-#include <sstream>
 #include <thread>
 
 namespace tessera::cli {
@@ -38,24 +37,11 @@ options:
   -h, --help            this text
 )";
 
-/// "lo" or "lo-hi" (snprintf: GCC 12 warns falsely on the string concatenation).
-std::string range_text(size_t lo, size_t hi) {
-  char buf[48];
-  if (lo == hi) std::snprintf(buf, sizeof buf, "%zu", lo);
-  else std::snprintf(buf, sizeof buf, "%zu-%zu", lo, hi);
-  return buf;
-}
-
 TileOrder parse_order(const std::string& s) {
   if (s == "row-major") return TileOrder::RowMajor;
   if (s == "morton") return TileOrder::Morton;
   if (s == "spiral") return TileOrder::Spiral;
   throw UsageError("--tile-orders: unknown order '" + s + "' (row-major, morton, spiral)");
-}
-
-void print_projection_header() {
-  std::printf("%8s %10s %9s %9s %9s %9s %14s %10s\n", "threads", "queue s", "speed-up", "queue eff", "LPT eff",
-              "bound eff", "tiles/thread", "imbalance");
 }
 
 }  // namespace
@@ -99,63 +85,13 @@ int run_scale(int argc, char** argv) {
   };
 
   const ScalingReport rep = run_scaling(pool, scene, cfg, threads, projected, repeats, log);
-  std::printf("%8s %9s %9s %10s %9s %14s %10s %10s  %s\n", "threads", "seconds", "speed-up", "efficiency", "Mrays/s",
-              "tiles/thread", "imbalance", "cores got", "image");
-  for (size_t i = 0; i < rep.runs.size(); ++i) {
-    const ScalingRun& r = rep.runs[i];
-    const std::string tiles = range_text(r.tiles_min, r.tiles_max);
-    std::printf("%8d %9.3f %9.3f %9.1f%% %9.2f %14s %10.3f %10.2f  %s\n", r.threads, r.seconds, r.speedup,
-                100.0 * r.efficiency, r.mrays_per_second, tiles.c_str(), r.imbalance, r.cpu_cores,
-                !r.difference.identical ? ("DIFFERS: " + r.difference.reason).c_str()
-                : i == 0                ? "baseline"
-                                        : "bit-identical");
-  }
-  std::printf("\nqueue overhead %.3g us per tile, start %.3g us (measured with empty tiles); %zu tiles of %d px, %s order\n",
-              rep.overhead.per_tile * 1e6, rep.overhead.startup * 1e6, rep.tile_count, cfg.tile_size,
-              std::string(tile_order_name(cfg.tile_order)).c_str());
-  for (const ModelCheck& m : rep.checks) {
-    std::printf("model check, %d threads: measured %.3f s with %.2f cores got; simulated %.3f s from the %d-thread "
-                "tile costs (%+.1f%%), %.3f s from its own tile costs (%+.1f%%); its tiles cost %.3fx the CPU time\n",
-                m.threads, m.measured, m.cores_got, m.predicted, rep.runs.front().threads, 100.0 * m.error(),
-                m.predicted_own, 100.0 * m.error_own(), m.cost_ratio);
-    if (m.predicted_adjusted() != m.predicted)
-      std::printf("  with each thread on %.2f of a core (cores got / threads): simulated %.3f s (%+.1f%%)\n",
-                  m.cores_got / m.threads, m.predicted_adjusted(), 100.0 * m.error_adjusted());
-  }
-  if (!rep.checks.empty() && rep.checks.front().cores_got < 0.9 * rep.checks.front().threads)
-    std::printf("note: the runs got fewer cores than threads (other processes share this machine): wall-clock "
-                "speed-ups here say little; the projection uses per-tile CPU time, which preemption does not inflate\n");
-  std::printf("\nprojection from the %d-thread tile CPU costs (each thread on its own core, as fast as that run's):\n",
-              rep.runs.front().threads);
-  print_projection_header();
-  for (const ProjectionRow& p : rep.projection) {
-    const std::string tiles = range_text(p.tiles_min, p.tiles_max);
-    const double one = p.greedy_efficiency * p.threads * p.greedy_seconds;
-    std::printf("%8d %10.3f %9.2f %8.1f%% %8.1f%% %8.1f%% %14s %10.3f\n", p.threads, p.greedy_seconds,
-                one / p.greedy_seconds, 100.0 * p.greedy_efficiency, 100.0 * p.lpt_efficiency,
-                100.0 * one / (p.threads * p.bound_seconds), tiles.c_str(), p.imbalance);
-  }
-
-  std::ostringstream csv;
-  csv << "source,threads,seconds,speedup,efficiency,mrays_per_s,tiles_min,tiles_max,imbalance,identical,cpu_cores\n";
-  for (const ScalingRun& r : rep.runs)
-    csv << "measured," << r.threads << ',' << format_g(r.seconds) << ',' << format_g(r.speedup) << ',' << format_g(r.efficiency) << ','
-        << format_g(r.mrays_per_second) << ',' << r.tiles_min << ',' << r.tiles_max << ',' << format_g(r.imbalance) << ','
-        << (r.difference.identical ? "yes" : "no") << ',' << format_g(r.cpu_cores) << '\n';
-  for (const ProjectionRow& p : rep.projection) {
-    const double one = p.greedy_efficiency * p.threads * p.greedy_seconds;
-    csv << "dynamic-queue," << p.threads << ',' << format_g(p.greedy_seconds) << ',' << format_g(one / p.greedy_seconds) << ','
-        << format_g(p.greedy_efficiency) << ",," << p.tiles_min << ',' << p.tiles_max << ',' << format_g(p.imbalance) << ",,\n";
-    csv << "lpt," << p.threads << ',' << format_g(p.lpt_seconds) << ',' << format_g(one / p.lpt_seconds) << ','
-        << format_g(p.lpt_efficiency) << ",,,,,,\n";
-    csv << "lower-bound," << p.threads << ',' << format_g(p.bound_seconds) << ',' << format_g(one / p.bound_seconds) << ','
-        << format_g(one / (p.threads * p.bound_seconds)) << ",,,,,,\n";
-  }
+  std::fputs(scaling_report_text(rep, cfg).c_str(), stdout);
+  const std::string csv = scaling_report_csv(rep);
   if (!csv_path.empty()) {
-    write_text_file(csv_path, csv.str());
+    write_text_file(csv_path, csv);
     std::printf("wrote %s\n", csv_path.c_str());
   }
-  if (!plot_path.empty()) draw_plot("plot_scaling.py", csv.str(), plot_path);
+  if (!plot_path.empty()) draw_plot("plot_scaling.py", csv, plot_path);
 
   bool layouts_identical = true;
   if (!tile_sizes.empty() || !orders.empty()) {
@@ -163,33 +99,11 @@ int run_scale(int argc, char** argv) {
     if (orders.empty()) orders = {cfg.tile_order};
     RenderConfig lc = cfg;
     lc.threads = *std::max_element(threads.begin(), threads.end());
-    const std::vector<int> lp = {16, 64, 256};
-    const auto layouts = compare_tile_layouts(pool, scene, lc, tile_sizes, orders, lp, repeats, log);
-    std::printf("\ntile layouts at %d threads; projected dynamic-queue efficiency from each layout's own tile costs,\n"
-                "and [same costs]: the first order's costs replayed in this order (the order's effect alone):\n",
-                lc.threads);
-    std::printf("%6s %10s %7s %9s %8s %8s %8s   %8s %8s %8s  %s\n", "tile", "order", "tiles", "seconds", "eff@16",
-                "eff@64", "eff@256", "[@16", "@64", "@256]", "image");
-    std::ostringstream lcsv;
-    lcsv << "tile_size,order,threads,tiles,seconds,identical";
-    for (const int t : lp) lcsv << ",efficiency_at_" << t;
-    for (const int t : lp) lcsv << ",same_costs_efficiency_at_" << t;
-    lcsv << '\n';
-    for (const TileLayoutRun& l : layouts) {
-      layouts_identical = layouts_identical && l.difference.identical;
-      std::printf("%6d %10s %7zu %9.3f", l.tile_size, std::string(tile_order_name(l.order)).c_str(), l.tiles, l.seconds);
-      for (const ProjectionRow& p : l.projection) std::printf(" %7.1f%%", 100.0 * p.greedy_efficiency);
-      std::printf("  ");
-      for (const ProjectionRow& p : l.projection_same_costs) std::printf(" %7.1f%%", 100.0 * p.greedy_efficiency);
-      std::printf("  %s\n", l.difference.identical ? "identical" : ("DIFFERS: " + l.difference.reason).c_str());
-      lcsv << l.tile_size << ',' << tile_order_name(l.order) << ',' << l.threads << ',' << l.tiles << ','
-           << format_g(l.seconds) << ',' << (l.difference.identical ? "yes" : "no");
-      for (const ProjectionRow& p : l.projection) lcsv << ',' << format_g(p.greedy_efficiency);
-      for (const ProjectionRow& p : l.projection_same_costs) lcsv << ',' << format_g(p.greedy_efficiency);
-      lcsv << '\n';
-    }
+    const auto layouts = compare_tile_layouts(pool, scene, lc, tile_sizes, orders, kLayoutProjectedThreads, repeats, log);
+    std::fputs(tile_layouts_text(layouts, lc.threads).c_str(), stdout);
+    for (const TileLayoutRun& l : layouts) layouts_identical = layouts_identical && l.difference.identical;
     if (!layout_csv_path.empty()) {
-      write_text_file(layout_csv_path, lcsv.str());
+      write_text_file(layout_csv_path, tile_layouts_csv(layouts));
       std::printf("wrote %s\n", layout_csv_path.c_str());
     }
   }

@@ -50,7 +50,7 @@ const Reference& reference() {
     RenderSession ref(pool, cornell(), config(SamplerType::Independent, 1000));
     (void)ref.add_samples(kRefSpp);
     Reference out;
-    out.image = RgbImage{ref.film().width(), ref.film().height(), ref.film().rgb()};
+    out.image = ref.film().image();
     // E[(I − R)²] = Var(I) + Var(R): take the reference's (unbiased, iid) share out.
     for (const FilmPixel& p : ref.film().pixels())
       for (int c = 0; c < 3; ++c) out.own_relmse += p.variance_of_mean(c) / (p.mean(c) * p.mean(c) + kRelMseEpsilon);
