@@ -1,2 +1,2 @@
-add_library(tessera_lights area_lights.cpp light_sampler.cpp)
+add_library(tessera_lights area_lights.cpp environment_light.cpp light_sampler.cpp)
 target_link_libraries(tessera_lights PUBLIC tessera_scene tessera_sampling)
