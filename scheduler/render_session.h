@@ -44,6 +44,7 @@ class RenderSession {
   Accel accel_;
   AreaLights lights_;
   PathIntegrator integrator_;  // builds the sampler's tables: part of the build time
+  // The shading tables too (render_session.cpp), before build_seconds_ is taken.
   double build_seconds_;
   std::vector<Tile> tiles_;
   Film film_;

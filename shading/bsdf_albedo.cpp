@@ -2,12 +2,24 @@
 
 #include "shading/bsdf_ggx.h"
 
+#include <atomic>
+
 namespace tessera {
 
+namespace {
+std::atomic<bool> g_built{false};
+}  // namespace
+
 const SpecularAlbedo& SpecularAlbedo::get() {
-  static const SpecularAlbedo table;
+  static const SpecularAlbedo table = [] {
+    SpecularAlbedo t;
+    g_built.store(true, std::memory_order_release);  // once, not on every lookup
+    return t;
+  }();
   return table;
 }
+
+bool SpecularAlbedo::built() { return g_built.load(std::memory_order_acquire); }
 
 SpecularAlbedo::SpecularAlbedo() {
   // Stratified visible-normal quadrature: f·cos/pdf of the lobe is

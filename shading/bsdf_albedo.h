@@ -17,8 +17,12 @@ class SpecularAlbedo {
   static constexpr int kMu = 32;     ///< √cos θ samples, 0..1
   static constexpr int kAlpha = 32;  ///< √α samples, 0..1
 
-  /// The process-wide table (built on first use, ~30 ms, thread-safe).
+  /// The process-wide table (built on first use, tens to hundreds of ms,
+  /// thread-safe). A render builds it before its timed loop
+  /// (scheduler/render_session.cpp), so no sample pays for it.
   [[nodiscard]] static const SpecularAlbedo& get();
+  /// Whether the table has been built in this process.
+  [[nodiscard]] static bool built();
 
   /// E(μ) for F0 (bilinear in μ and α).
   [[nodiscard]] float E(float mu, float alpha, float f0) const {
