@@ -26,13 +26,6 @@ bool finite(const mat4& m) {
   return true;
 }
 
-/// A validated, strided view of an accessor's bytes.
-struct AccessorView {
-  const uint8_t* data = nullptr;
-  size_t count = 0;
-  size_t stride = 0;
-  int component_type = 0;
-};
 /// Extensions whose meaning Tessera renders (others are named in a warning).
 bool supported_extension(const std::string& e) {
   return e == "KHR_materials_emissive_strength" || e == "KHR_materials_ior" || e == "KHR_materials_transmission" ||

@@ -30,7 +30,6 @@ class LightSampler {
   [[nodiscard]] bool has_punctual() const { return !punctual_.empty(); }
   [[nodiscard]] const AreaLights& area() const { return *area_; }
   [[nodiscard]] const std::vector<PunctualLight>& punctual() const { return punctual_; }
-  [[nodiscard]] float area_probability() const { return p_area_; }
 
   [[nodiscard]] LightChoice choose(float u) const {
     LightChoice c;

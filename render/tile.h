@@ -4,7 +4,6 @@ namespace tessera {
 
 struct Tile {
   int x0, y0, x1, y1;  ///< half-open: [x0, x1) × [y0, y1)
-  [[nodiscard]] int pixel_count() const { return (x1 - x0) * (y1 - y0); }
 };
 
 }  // namespace tessera
