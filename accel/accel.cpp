@@ -1,6 +1,6 @@
 #include "accel/accel.h"
 
-#include <tbb/parallel_for.h>
+#include "accel/instance_accel_build.h"
 
 #include <chrono>
 #include <cstdio>
@@ -9,28 +9,7 @@ namespace tessera {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-template <class B>
-constexpr AccelType accel_type_of() {
-  if constexpr (std::is_same_v<B, WideBlas<8>>) return AccelType::Bvh8;
-  else if constexpr (std::is_same_v<B, WideBlas<4>>) return AccelType::Bvh4;
-  else return AccelType::Bvh2;
-}
-
-struct BlasFigures {
-  size_t nodes, leaves;
-};
-BlasFigures figures(const Blas& b) {
-  size_t leaves = 0;
-  for (const BvhNode& n : b.bvh().nodes) leaves += n.is_leaf();
-  return {b.bvh().nodes.size(), leaves};
-}
-template <int N>
-BlasFigures figures(const WideBlas<N>& b) {
-  return {b.bvh().nodes.size(), b.bvh().leaves};
-}
+using detail::seconds_since;
 
 std::string fmt(const char* f, double a, double b, double c) {
   char buf[160];
@@ -81,64 +60,6 @@ bool tlas_cost_model_prefers_tlas(AccelType type, size_t n, double node_visits, 
   return tlas;
 }
 
-template <class BlasT, class TlasT, class Isa, class Test>
-InstanceAccel<BlasT, TlasT, Isa, Test>::InstanceAccel(const Scene& scene, TlasMode mode, AccelInfo& info)
-    : instances_(scene.instances) {
-  const auto t0 = Clock::now();
-  // Only meshes some instance references get a BLAS built.
-  std::vector<uint32_t> used;
-  {
-    std::vector<bool> seen(scene.meshes.size(), false);
-    for (const Instance& i : scene.instances)
-      if (!seen[i.mesh]) {
-        seen[i.mesh] = true;
-        used.push_back(i.mesh);
-      }
-  }
-  blas_.resize(scene.meshes.size());
-  tbb::parallel_for(size_t(0), used.size(), [&](size_t k) { blas_[used[k]] = BlasT(scene.meshes[used[k]]); });
-  for (uint32_t m : used) {
-    const BlasFigures f = figures(blas_[m]);
-    info.blas_count++;
-    info.bvh_nodes += f.nodes;
-    info.bvh_leaves += f.leaves;
-    info.triangles += scene.meshes[m].triangle_count();
-    info.blas_memory_bytes += blas_[m].memory_bytes();
-  }
-  info.memory_bytes = info.blas_memory_bytes;
-  info.blas_build_seconds = seconds_since(t0);
-
-  const auto t1 = Clock::now();
-  const size_t n = instances_.size();
-  auto build_tlas = [&] {
-    std::vector<AABB> boxes(n);
-    for (size_t i = 0; i < n; ++i) boxes[i] = instances_[i].world_bounds;
-    tlas_ = TlasT(boxes);
-  };
-  switch (mode) {
-    case TlasMode::Off:
-      info.tlas_reason = "config tlas=\"off\": instances tested as a linear list";
-      break;
-    case TlasMode::On:
-      use_tlas_ = true;
-      info.tlas_reason = "config tlas=\"on\"";
-      break;
-    case TlasMode::Auto:
-      build_tlas();
-      use_tlas_ = tlas_cost_model_prefers_tlas(accel_type_of<BlasT>(), n, tlas_.expected_node_visits(), info);
-      if (!use_tlas_) tlas_ = TlasT();
-      break;
-  }
-  use_tlas_ = use_tlas_ && n > 0;
-  if (use_tlas_) {
-    if (mode == TlasMode::On) build_tlas();
-    info.bvh_nodes += tlas_.node_count();
-    info.memory_bytes += tlas_.memory_bytes();
-  }
-  info.tlas_used = use_tlas_;
-  info.tlas_build_seconds = seconds_since(t1);
-}
-
 template class InstanceAccel<Blas, Bvh2Tlas, isa::Scalar>;
 template class InstanceAccel<WideBlas<4>, WideTlas<4>, isa::Scalar>;
 template class InstanceAccel<WideBlas<8>, WideTlas<8>, isa::Scalar>;
@@ -151,8 +72,6 @@ template class InstanceAccel<WideBlas<8>, WideTlas<8>, isa::Avx2>;
 #if defined(__AVX512F__) && defined(__AVX512VL__)
 template class InstanceAccel<WideBlas<8>, WideTlas<8>, isa::Avx512>;
 #endif
-// Bench only: what the watertight test costs against Möller–Trumbore.
-template class InstanceAccel<WideBlas<8>, WideTlas<8>, BestIsa<8>, MollerTest>;
 
 Accel::Accel(const Scene& scene, TlasMode mode, AccelType type) {
   const auto t0 = Clock::now();

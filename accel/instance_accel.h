@@ -182,6 +182,5 @@ using WideAccel = InstanceAccel<WideBlas<N>, WideTlas<N>, Isa, Test>;
 extern template class InstanceAccel<Blas, Bvh2Tlas, isa::Scalar>;
 extern template class InstanceAccel<WideBlas<4>, WideTlas<4>, BestIsa<4>>;
 extern template class InstanceAccel<WideBlas<8>, WideTlas<8>, BestIsa<8>>;
-extern template class InstanceAccel<WideBlas<8>, WideTlas<8>, BestIsa<8>, MollerTest>;
 
 }  // namespace tessera

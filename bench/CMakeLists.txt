@@ -11,6 +11,9 @@ add_library(tessera_bench STATIC
   traverse_bench.cpp
 )
 target_link_libraries(tessera_bench PUBLIC tessera_scheduler)
+# The lab's reference variants that the benchmarks time beside the product's
+# (Möller–Trumbore triangles).
+target_link_libraries(tessera_bench PRIVATE tessera_lab)
 find_package(embree 3 QUIET)
 if(embree_FOUND)
   message(STATUS "Embree ${embree_VERSION} found: tessera bench traverse compares against it")

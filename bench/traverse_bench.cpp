@@ -2,6 +2,7 @@
 
 #include "accel/accel.h"
 #include "bench/bench_util.h"
+#include "lab/moller_test.h"
 
 #if defined(TESSERA_HAVE_EMBREE)
 #include "bench/embree_tracer.h"
@@ -39,8 +40,6 @@ nlohmann::json compare(const std::vector<Result>& ref, const std::vector<Result>
   }
   return {{"hit_miss", hit_miss}, {"t", t_diff}, {"max_rel_t", max_rel}, {"t_tolerance", rel_tol}};
 }
-
-using MollerAccel = WideAccel<8, BestIsa<8>, MollerTest>;
 
 struct Config {
   AccelType type;
