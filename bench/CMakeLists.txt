@@ -12,7 +12,7 @@ add_library(tessera_bench STATIC
 )
 target_link_libraries(tessera_bench PUBLIC tessera_scheduler)
 # The lab's reference variants that the benchmarks time beside the product's
-# (Möller–Trumbore triangles).
+# (Möller–Trumbore triangles, pbrt-v4's exact Owen loop).
 target_link_libraries(tessera_bench PRIVATE tessera_lab)
 find_package(embree 3 QUIET)
 if(embree_FOUND)

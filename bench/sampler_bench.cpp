@@ -2,6 +2,7 @@
 
 #include "scheduler/arena_pool.h"
 #include "io/gltf_loader.h"
+#include "lab/halton_owen_pbrt.h"
 #include "scheduler/render_scene.h"
 #include "sampling/sampler.h"
 

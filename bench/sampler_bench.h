@@ -19,8 +19,9 @@ struct SamplerTimingOptions {
   int samples_per_pixel = 16;  ///< sample indices 0..spp-1 of every pixel
   int tile = 64;               ///< pixels: a tile x tile block of a 500 x 500 film
   uint64_t seed = 0;
-  /// Also time pbrt-v4's exact Owen loop (HaltonOwenPbrtSampler, not a
-  /// config choice), listed as "halton-owen-pbrt", for comparison.
+  /// Also time pbrt-v4's exact Owen loop (lab/halton_owen_pbrt.h's
+  /// HaltonOwenPbrtSampler, not a config choice), listed as
+  /// "halton-owen-pbrt", for comparison.
   bool include_pbrt_owen = true;
 };
 

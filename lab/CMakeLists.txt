@@ -5,6 +5,7 @@ add_library(tessera_lab STATIC convergence_study.cpp scaling_report.cpp scaling_
   stability_cases.cpp stability_geometry_cases.cpp stability_limit_cases.cpp stability_render_cases.cpp
   stability_scenes.cpp stability_shading_cases.cpp)
 target_link_libraries(tessera_lab PUBLIC tessera_scheduler)
-# The reference variant the traversal benchmark compares the product against:
-# Möller–Trumbore triangles (tessera_bench links the lab for it).
-target_sources(tessera_lab PRIVATE moller_test.cpp)
+# The reference variants the benchmarks and tests compare the product
+# against: Möller–Trumbore triangles and pbrt-v4's exact Owen loop
+# (tessera_bench links the lab for them).
+target_sources(tessera_lab PRIVATE halton_owen_pbrt.cpp moller_test.cpp)

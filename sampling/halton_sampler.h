@@ -20,9 +20,9 @@
 namespace tessera {
 
 /// Owen is the fast nested scramble (owen_fast_radical_inverse: same
-/// distribution, not bit-identical to pbrt); OwenPbrt is pbrt-v4's exact
-/// loop, kept as the reference (not a config choice).
-enum class HaltonRandomization { None, PermuteDigits, Owen, OwenPbrt };
+/// distribution, not bit-identical to pbrt; pbrt-v4's exact loop, the
+/// reference, is lab/halton_owen_pbrt.h's HaltonOwenPbrtSampler).
+enum class HaltonRandomization { None, PermuteDigits, Owen };
 
 /// Number of base-`base` digits a float resolves, pbrt's DigitPermutation
 /// loop condition `1 - (base - 1) * invBaseM < 1`.
@@ -137,7 +137,6 @@ class HaltonSampler {
       : mapping_(setup.width, setup.height), seed_(setup.seed), seed_mix_(mix_bits(setup.seed)) {
     if constexpr (R == HaltonRandomization::PermuteDigits) permutations_ = DigitPermutationTable::shared(setup.seed);
     if constexpr (R == HaltonRandomization::Owen) owen_fast_ = OwenFastTable::shared(seed_mix_);
-    if constexpr (R == HaltonRandomization::OwenPbrt) owen_prefixes_ = OwenPrefixTable::shared(seed_mix_);
   }
 
   /// Halton index = offset(pixel) + sample_index * stride, in 64 bits: with
@@ -184,13 +183,9 @@ class HaltonSampler {
       return radical_inverse(dim, halton_index_);
     } else if constexpr (R == HaltonRandomization::PermuteDigits) {
       return scrambled_radical_inverse(dim, halton_index_, *permutations_);
-    } else if constexpr (R == HaltonRandomization::Owen) {
-      return owen_fast_radical_inverse(owen_fast_->dim(dim), halton_index_);
     } else {
-      const uint32_t h = owen_dimension_hash(dim, seed_mix_);
-      if (const OwenPrefixTable::Prefix* prefix = owen_prefixes_->prefix(dim))
-        return owen_scrambled_radical_inverse(dim, halton_index_, h, *prefix);
-      return owen_scrambled_radical_inverse(dim, halton_index_, h);
+      static_assert(R == HaltonRandomization::Owen);
+      return owen_fast_radical_inverse(owen_fast_->dim(dim), halton_index_);
     }
   }
 
@@ -199,7 +194,6 @@ class HaltonSampler {
   uint64_t seed_ = 0, seed_mix_ = 0;
   std::shared_ptr<const DigitPermutationTable> permutations_;  // PermuteDigits only
   std::shared_ptr<const OwenFastTable> owen_fast_;            // Owen only
-  std::shared_ptr<const OwenPrefixTable> owen_prefixes_;       // OwenPbrt only
   glm::ivec2 pixel_{0, 0};
   uint64_t sample_index_ = 0;
   uint64_t halton_index_ = 0;
@@ -209,6 +203,5 @@ class HaltonSampler {
 using HaltonNoneSampler = HaltonSampler<HaltonRandomization::None>;
 using HaltonPermuteSampler = HaltonSampler<HaltonRandomization::PermuteDigits>;
 using HaltonOwenSampler = HaltonSampler<HaltonRandomization::Owen>;
-using HaltonOwenPbrtSampler = HaltonSampler<HaltonRandomization::OwenPbrt>;
 
 }  // namespace tessera

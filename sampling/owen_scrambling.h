@@ -1,7 +1,8 @@
 #pragma once
-/// Owen scrambling of radical inverses: the pbrt-v4-exact digit loop (the
-/// reference), its table-accelerated equivalent, and the fast variant the
-/// halton-owen sampler uses (owen_fast_radical_inverse below).
+/// Owen scrambling of radical inverses, the fast variant the halton-owen
+/// sampler uses (owen_fast_radical_inverse below). pbrt-v4's exact digit
+/// loop, the reference it is checked and timed against, is in
+/// lab/halton_owen_pbrt.h.
 #include "core/hash.h"
 #include "core/math.h"
 #include "sampling/primes.h"
@@ -16,100 +17,6 @@
 #include <vector>
 
 namespace tessera {
-
-/// Owen-scrambled radical inverse (pbrt-v4 OwenScrambledRadicalInverse): the
-/// permutation applied to each digit is hashed from `hash` and all more
-/// significant output digits, i.e. a nested uniform scramble, which is
-/// unbiased and keeps the sequence's stratification. Like pbrt it loops over
-/// the digits a float resolves (until base^-k < 2^-24: 25 digits in base 2,
-/// 11 in base 5, 2 for the largest primes), not over all digits of the
-/// 64-bit index: deeper output digits cannot change the float. Digits above
-/// the index's top digit are 0 (no division) but still scrambled, as they
-/// must be. This is the reference; the sampler uses the equivalent
-/// table-accelerated version below where it can.
-[[nodiscard]] inline float owen_scrambled_radical_inverse(int base_index, uint64_t a, uint32_t hash) {
-  const FastDivisor& div = kPrimeDivisors[base_index];
-  const float inv_base = 1.0f / static_cast<float>(div.d);
-  float inv_base_m = 1.0f;
-  uint64_t reversed = 0;
-  while (1.0f - inv_base_m < 1.0f) {
-    uint64_t next = 0;
-    uint32_t digit = 0;
-    if (a != 0) div.div_mod(a, next, digit);
-    const auto digit_hash = static_cast<uint32_t>(mix_bits(hash ^ reversed));
-    digit = permutation_element_with(digit, div.d, digit_hash, [&div](uint32_t x) { return div.mod(x); });
-    reversed = reversed * div.d + digit;
-    inv_base_m *= inv_base;
-    a = next;
-  }
-  return std::min(inv_base_m * static_cast<float>(reversed), kOneMinusEpsilon);
-}
-
-/// Per-dimension hash of the Owen scramble: pbrt-v4's MixBits(1 + (dim << 4)),
-/// xor the mixed seed. mix_bits(0) == 0, so seed 0 reproduces pbrt exactly.
-[[nodiscard]] constexpr uint32_t owen_dimension_hash(int dim, uint64_t seed_mix) {
-  return static_cast<uint32_t>(mix_bits(1 + (static_cast<uint64_t>(dim) << 4)) ^ seed_mix);
-}
-
-/// The first L output digits of an Owen scramble depend only on the first L
-/// input digits, so for each dimension they can be tabulated: entry x (the
-/// index's low L digits) holds `reversed` after L steps of the loop above.
-/// One lookup then replaces L serial hash + permutation steps (~30 ns each),
-/// with bit-identical results. Tables cover dims [2, kDims) with at most
-/// kMaxEntries entries each (~0.5 MB and ~4 ms to build per seed).
-class OwenPrefixTable {
- public:
-  static constexpr int kDims = 128;
-  static constexpr uint32_t kMaxEntries = 1u << 14;
-
-  struct Prefix {
-    const uint16_t* reversed = nullptr;  // base^levels entries
-    FastDivisor size;                    // base^levels
-    float inv_base_m = 1.0f;             // base^-levels, computed as the loop does
-    int levels = 0;
-  };
-
-  explicit OwenPrefixTable(uint64_t seed_mix);
-  /// Cached like DigitPermutationTable::shared(): building takes milliseconds,
-  /// and samplers may be constructed once per tile.
-  [[nodiscard]] static std::shared_ptr<const OwenPrefixTable> shared(uint64_t seed_mix);
-  OwenPrefixTable(const OwenPrefixTable&) = delete;
-  OwenPrefixTable& operator=(const OwenPrefixTable&) = delete;
-
-  /// nullptr when `dim` has no table.
-  [[nodiscard]] const Prefix* prefix(int dim) const {
-    return (dim >= 2 && dim < kDims && prefixes_[dim].levels > 0) ? &prefixes_[dim] : nullptr;
-  }
-
- private:
-  std::array<Prefix, kDims> prefixes_{};
-  std::unique_ptr<uint16_t[]> storage_;
-};
-
-/// owen_scrambled_radical_inverse() with its first prefix.levels digits taken
-/// from the table (prefix must come from a table built for the same hash).
-[[nodiscard]] inline float owen_scrambled_radical_inverse(int base_index, uint64_t a, uint32_t hash,
-                                                          const OwenPrefixTable::Prefix& prefix) {
-  const FastDivisor& div = kPrimeDivisors[base_index];
-  uint64_t next;
-  uint32_t low_digits;
-  prefix.size.div_mod(a, next, low_digits);
-  uint64_t reversed = prefix.reversed[low_digits];
-  a = next;
-  const float inv_base = 1.0f / static_cast<float>(div.d);
-  float inv_base_m = prefix.inv_base_m;
-  while (1.0f - inv_base_m < 1.0f) {
-    uint64_t q = 0;
-    uint32_t digit = 0;
-    if (a != 0) div.div_mod(a, q, digit);
-    const auto digit_hash = static_cast<uint32_t>(mix_bits(hash ^ reversed));
-    digit = permutation_element_with(digit, div.d, digit_hash, [&div](uint32_t x) { return div.mod(x); });
-    reversed = reversed * div.d + digit;
-    inv_base_m *= inv_base;
-    a = q;
-  }
-  return std::min(inv_base_m * static_cast<float>(reversed), kOneMinusEpsilon);
-}
 
 // ---------------------------------------------------------------------------
 // Fast Owen scrambling: Owen's mean, variance and stratification, not pbrt's bits
@@ -144,7 +51,7 @@ class OwenPrefixTable {
 // are sums over pairs of points; Owen 1997), so both are Owen's. What
 // differs is the joint law of three or more points once cells hold several
 // points (cells share sigma_1), and the bits: the values are not pbrt-v4's.
-// The `OwenPbrt` randomization keeps pbrt's exact loop as the reference.
+// lab/halton_owen_pbrt.h keeps pbrt's exact loop as the reference.
 
 /// Largest group tables, in entries: group 0 may hold up to 2^12 (8 KB),
 /// group 1 up to 2^10 (2 KB). The tables of the ~50 dimensions a path of
@@ -167,7 +74,7 @@ inline constexpr std::array<OwenBaseInfo, kPrimeTableSize> kOwenBaseInfo = [] {
     const int base = kPrimes[i];
     OwenBaseInfo& b = info[i];
     const float inv_base = 1.0f / static_cast<float>(base);
-    while (1.0f - b.inv_base_digits < 1.0f) {  // owen_scrambled_radical_inverse's loop condition
+    while (1.0f - b.inv_base_digits < 1.0f) {  // the loop condition of pbrt's OwenScrambledRadicalInverse
       ++b.float_digits;
       b.inv_base_digits *= inv_base;
     }
@@ -211,7 +118,7 @@ class OwenFastTable {
   static_assert(sizeof(Dim) == 64);
 
   explicit OwenFastTable(uint64_t seed_mix);
-  /// Cached per seed like OwenPrefixTable::shared().
+  /// Cached per seed like DigitPermutationTable::shared().
   [[nodiscard]] static std::shared_ptr<const OwenFastTable> shared(uint64_t seed_mix);
   OwenFastTable(const OwenFastTable&) = delete;
   OwenFastTable& operator=(const OwenFastTable&) = delete;

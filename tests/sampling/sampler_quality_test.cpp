@@ -12,6 +12,7 @@
 #include "sampling/base2_scramble.h"
 #include "sampling/halton_sampler.h"
 #include "sampling/owen_scrambling.h"
+#include "lab/halton_owen_pbrt.h"
 #include "core/pcg32.h"
 #include "sampling/radical_inverse.h"
 #include "sampling/sobol_matrices.h"
