@@ -2,7 +2,7 @@
 /// The scene's ray-query structure: one BLAS per mesh, and over the
 /// instances either a linear list (few objects) or a TLAS (a BVH over the
 /// instances' world boxes), in one of three layouts (config `accel`): the
-/// seed's binary BVH, or the 4- or 8-wide SoA BVH over triangle packets. The
+/// binary BVH, or the 4- or 8-wide SoA BVH over triangle packets. The
 /// TLAS choice is the config's `tlas`; "auto" asks a cost model measured on
 /// this project's machines. What was chosen and why is in info().
 #include "accel/accel_info.h"

@@ -10,7 +10,7 @@ namespace tessera {
 
 enum class TlasMode { Off, On, Auto };
 
-/// The ray-query layout: the seed's binary BVH, or the 4- and 8-wide SoA BVHs.
+/// The ray-query layout: the binary BVH, or the 4- and 8-wide SoA BVHs.
 enum class AccelType { Bvh2, Bvh4, Bvh8 };
 
 /// The fastest layout measured (bench/README.md): 8 wide where the build

@@ -54,7 +54,7 @@ struct BlasQuery<WideBlas<N>, Isa, Test> {
   }
 };
 
-/// `Test` is the wide BLASes' triangle test (the seed's BLAS has its own).
+/// `Test` is the wide BLASes' triangle test (the binary BLAS has its own).
 template <class BlasT, class TlasT, class Isa, class Test = WatertightTest>
 class InstanceAccel {
   using Query = BlasQuery<BlasT, Isa, Test>;
@@ -113,16 +113,16 @@ class InstanceAccel {
   [[nodiscard]] bool tlas_used() const { return use_tlas_; }
 
  private:
-  static constexpr bool kSeedBlas = std::is_same_v<BlasT, Blas>;
+  static constexpr bool kBinaryBlas = std::is_same_v<BlasT, Blas>;
 
   template <class Fn>
   bool tlas_closest(Ray& ray, const RayData& world, TraversalCounters& tc, Fn&& fn) const {
-    if constexpr (kSeedBlas) return tlas_.template closest<Isa>(ray, ray.tmax, tc, fn);
+    if constexpr (kBinaryBlas) return tlas_.template closest<Isa>(ray, ray.tmax, tc, fn);
     else return tlas_.template closest<Isa>(world.node, ray.tmax, tc, fn);
   }
   template <class Fn>
   bool tlas_any(const Ray& ray, const RayData& world, TraversalCounters& tc, Fn&& fn) const {
-    if constexpr (kSeedBlas) return tlas_.template any<Isa>(ray, ray.tmax, tc, fn);
+    if constexpr (kBinaryBlas) return tlas_.template any<Isa>(ray, ray.tmax, tc, fn);
     else return tlas_.template any<Isa>(world.node, ray.tmax, tc, fn);
   }
 

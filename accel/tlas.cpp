@@ -6,7 +6,7 @@ namespace tessera {
 namespace {
 
 /// Instances are few and each costs a BLAS traversal: small leaves. The
-/// seed's binary TLAS keeps two per leaf; the wide ones one, so every
+/// binary TLAS keeps two per leaf; the wide ones one, so every
 /// instance has its own box in a node and is entered only when the ray
 /// enters that box (a wide node tests all its boxes at once anyway).
 BvhBuildOptions tlas_options(int max_leaf) {

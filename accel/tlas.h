@@ -13,7 +13,7 @@
 
 namespace tessera {
 
-/// The seed's binary TLAS.
+/// The binary TLAS: a BVH2 over the instance boxes.
 class Bvh2Tlas {
  public:
   Bvh2Tlas() = default;

@@ -10,7 +10,7 @@ struct TraceCounters {
   uint64_t bounce_rays = 0;
   uint64_t shadow_rays = 0;
   uint64_t box_tests = 0;       ///< ray–box slab tests (BLAS and TLAS nodes, instance boxes)
-  uint64_t triangle_tests = 0;  ///< ray–triangle tests: the seed's "hit count"
+  uint64_t triangle_tests = 0;  ///< ray–triangle tests, hit or not (a wide leaf counts every packet lane)
   uint64_t hits = 0;            ///< queries that found geometry (closest hits and occluded shadow rays)
   uint64_t nonfinite_samples = 0;
 

@@ -1,11 +1,12 @@
-// Tessera beside a peer renderer (Mitsuba 3) on the seed setup, in one run:
+// Tessera beside a peer renderer (Mitsuba 3) on the profiling setup
+// (cornell-bunny 500², 3×3 spp, depth 10), in one run:
 //  1. render time, 1 thread: Mitsuba's `mitsuba_render.py` (render only, its
 //     own timer) and Tessera's render_seconds, interleaved round by round,
-//     ratio of medians (issue target: Mitsuba / Tessera >= 10);
-//  2. time to equal error: Mitsuba's relMSE at the seed setup's 9 spp against
-//     the reference, and the render time Tessera needs for the same relMSE
-//     (a ladder of spp, interpolated in log relMSE against log seconds), so a
-//     better sampler counts too.
+//     ratio of medians (the project's target: Mitsuba / Tessera >= 10);
+//  2. time to equal error: Mitsuba's relMSE at the profiling setup's 9 spp
+//     against the reference, and the render time Tessera needs for the same
+//     relMSE (a ladder of spp, interpolated in log relMSE against log
+//     seconds), so a better sampler counts too.
 // Mitsuba is optional and bench-only (`pip install mitsuba`); point --python
 // at an interpreter that has it.
 #include "render/error_metrics.h"
@@ -33,7 +34,7 @@ namespace fs = std::filesystem;
 
 constexpr const char* kHelp = R"(usage: tessera_peer_bench [options]
 
-Times Mitsuba 3 and Tessera on the seed setup (500x500, 9 spp, depth 10,
+Times Mitsuba 3 and Tessera on the profiling setup (500x500, 9 spp, depth 10,
 1 thread) in one run, and the render time each needs for equal error.
 
 options:
@@ -62,7 +63,7 @@ struct PeerRun {
   double relmse = 0.0;
 };
 
-/// One Mitsuba render of the seed setup; its own timer covers the render only.
+/// One Mitsuba render of the profiling setup; its own timer covers the render only.
 PeerRun run_mitsuba(const std::string& python, const std::string& script, const std::string& scene_dir,
                     const RgbImage& reference, int spp) {
   const fs::path out = fs::temp_directory_path() / ("tessera_peer_" + std::to_string(getpid()) + ".exr");
@@ -144,16 +145,16 @@ int run(int argc, char** argv) {
 
   const RgbImage reference = read_image(reference_path);
   const Scene scene = load_gltf_file(scene_path);
-  RenderConfig seed;  // the defaults are the seed setup
-  seed.width = reference.width;
-  seed.height = reference.height;
-  const int seed_spp = seed.samples_per_pixel();
+  RenderConfig setup;  // the defaults are the profiling setup
+  setup.width = reference.width;
+  setup.height = reference.height;
+  const int setup_spp = setup.samples_per_pixel();
   ArenaPool pool;
 
   std::vector<double> mitsuba_s, tessera_s, mitsuba_err, tessera_err;
   for (int r = 0; r < rounds; ++r) {
-    const PeerRun m = run_mitsuba(python, script, mitsuba_scene, reference, seed_spp);
-    const PeerRun t = run_tessera(pool, scene, seed, reference);
+    const PeerRun m = run_mitsuba(python, script, mitsuba_scene, reference, setup_spp);
+    const PeerRun t = run_tessera(pool, scene, setup, reference);
     mitsuba_s.push_back(m.seconds);
     mitsuba_err.push_back(m.relmse);
     tessera_s.push_back(t.seconds);
@@ -162,10 +163,10 @@ int run(int argc, char** argv) {
   }
   const double mitsuba_relmse = median(mitsuba_err);
 
-  // Tessera's error ladder (square strata, like the seed setup's 3x3).
+  // Tessera's error ladder (square strata, like the profiling setup's 3x3).
   std::vector<Rung> ladder;
   for (int k : {1, 2, 3, 4, 6, 8}) {
-    RenderConfig c = seed;
+    RenderConfig c = setup;
     c.spp = {k, k};
     ladder.push_back({k * k, run_tessera(pool, scene, c, reference)});
     std::fprintf(stderr, "ladder %d spp: %.3f s, relMSE %.5f\n", k * k, ladder.back().run.seconds,
@@ -176,8 +177,8 @@ int run(int argc, char** argv) {
 
   const double ms = median(mitsuba_s), ts = median(tessera_s);
   nlohmann::json out = {
-      {"setup", {{"width", seed.width}, {"height", seed.height}, {"spp", seed_spp}, {"max_depth", seed.max_depth},
-                 {"threads", 1}, {"sampler", std::string(sampler_type_name(seed.sampler))}, {"rounds", rounds}}},
+      {"setup", {{"width", setup.width}, {"height", setup.height}, {"spp", setup_spp}, {"max_depth", setup.max_depth},
+                 {"threads", 1}, {"sampler", std::string(sampler_type_name(setup.sampler))}, {"rounds", rounds}}},
       {"mitsuba", {{"median_render_seconds", ms}, {"relmse", mitsuba_relmse}, {"render_seconds", mitsuba_s}}},
       {"tessera", {{"median_render_seconds", ts}, {"relmse", median(tessera_err)}, {"render_seconds", tessera_s}}},
       {"ratio_mitsuba_over_tessera", ms / ts},
@@ -191,11 +192,11 @@ int run(int argc, char** argv) {
     std::printf("%s\n", out.dump(2).c_str());
     return 0;
   }
-  std::printf("seed setup (%dx%d, %d spp, depth %d, 1 thread), %d interleaved rounds, medians\n", seed.width,
-              seed.height, seed_spp, seed.max_depth, rounds);
+  std::printf("profiling setup (%dx%d, %d spp, depth %d, 1 thread), %d interleaved rounds, medians\n", setup.width,
+              setup.height, setup_spp, setup.max_depth, rounds);
   std::printf("  mitsuba 3  %8.3f s  relMSE %.5f\n", ms, mitsuba_relmse);
   std::printf("  tessera    %8.3f s  relMSE %.5f  (%s)\n", ts, median(tessera_err),
-              std::string(sampler_type_name(seed.sampler)).c_str());
+              std::string(sampler_type_name(setup.sampler)).c_str());
   std::printf("  render time ratio mitsuba / tessera: %.2f\n", ms / ts);
   std::printf("  tessera reaches mitsuba's relMSE in %.3f s: time-to-equal-error ratio %.2f\n", equal_error_s,
               ms / equal_error_s);

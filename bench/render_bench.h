@@ -1,6 +1,7 @@
 #pragma once
-/// `tessera bench render`: the seed setup (the config defaults, one thread)
-/// rendered once per accel and sampler, runs interleaved, time ratios.
+/// `tessera bench render`: the profiling setup (the config defaults:
+/// cornell-bunny 500², 3×3 spp, depth 10; one thread) rendered once per
+/// accel and sampler, runs interleaved, time ratios.
 #include "accel/accel_info.h"
 #include "render/render_config.h"
 #include "sampling/sampler_setup.h"
@@ -17,7 +18,7 @@ struct RenderBenchOptions {
   std::vector<AccelType> accels{AccelType::Bvh2, AccelType::Bvh4, AccelType::Bvh8};
   std::vector<SamplerType> samplers;  ///< empty: the config's sampler
   int runs = 1;
-  RenderConfig cfg;  ///< the seed setup unless overridden (threads forced to 1 unless set)
+  RenderConfig cfg;  ///< the profiling setup unless overridden (threads forced to 1 unless set)
 };
 
 [[nodiscard]] nlohmann::json run_render_bench(const std::string& scene_path, const Scene& scene,

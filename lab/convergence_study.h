@@ -48,7 +48,7 @@ struct LogLogFit {
 
 struct SamplerSlopes {
   SamplerType sampler;
-  LogLogFit vs_seconds;  ///< log relMSE against log seconds (what the issue asks)
+  LogLogFit vs_seconds;  ///< log relMSE against log seconds (error against the time paid for it)
   LogLogFit vs_spp;      ///< log relMSE against log spp (free of timing noise)
 };
 [[nodiscard]] std::vector<SamplerSlopes> convergence_slopes(const std::vector<ConvergenceRow>& rows);

@@ -1,6 +1,6 @@
 #pragma once
-/// The stability cases of the robustness work, as plain functions shared by
-/// the `tessera stability` command and the tests/stability_*_test suites:
+/// The numerical-stability cases, as plain functions shared by the
+/// `tessera stability` command and the tests/lab/stability_*_test suites:
 /// each runs one stiff or extreme case, measures its figure and judges it
 /// against the check of the stability table (README).
 #include "render/film.h"

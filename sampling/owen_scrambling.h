@@ -55,9 +55,10 @@ namespace tessera {
 
 /// Largest group tables, in entries: group 0 may hold up to 2^12 (8 KB),
 /// group 1 up to 2^10 (2 KB). The tables of the ~50 dimensions a path of
-/// the seed setup uses then take ~80 KB, which keeps them in L1/L2 beside
-/// the BVH (2^13 for both gave visibly slower renders here), while each base
-/// keeps at least 2 exact digits and base^exact_digits >= 4489.
+/// the profiling setup (cornell-bunny 500², 3×3 spp, depth 10) uses then
+/// take ~80 KB, which keeps them in L1/L2 beside the BVH (2^13 for both
+/// gave visibly slower renders here), while each base keeps at least 2
+/// exact digits and base^exact_digits >= 4489.
 inline constexpr int kOwenGroupBits[2] = {12, 10};
 
 struct OwenBaseInfo {

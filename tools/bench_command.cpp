@@ -22,8 +22,8 @@ kinds:
                    per sampler (tessera bench sampler --help: its own options)
   traverse SCENE   time every accel (and Embree, when built with it) on one
                    ray set recorded from the path tracer, 1 thread
-  render [SCENE]   the seed setup (config defaults, 1 thread) per accel and
-                   sampler, with time ratios (default scene:
+  render [SCENE]   the profiling setup (config defaults, 1 thread) per
+                   accel and sampler, with time ratios (default scene:
                    scenes/cornell-bunny.gltf)
   build SCENE      accel build time per layout, 1 thread and all cores
   tlas-model       measure the TLAS cost model's constants

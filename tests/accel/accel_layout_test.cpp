@@ -1,6 +1,6 @@
 // The three layouts at scene level: with instances (the per-instance ray
 // transform), TLAS off / on / auto, every ISA compiled in — all must agree
-// with the seed's binary BVH over a linear list; a small render must give
+// with the binary BVH over a linear list; a small render must give
 // the same image; `tlas: "auto"` must pick the TLAS for a field of instances.
 #include "accel/accel.h"
 #include "io/gltf_loader.h"

@@ -1,5 +1,5 @@
-// Every traversal path against the brute-force reference: the seed's binary
-// BVH and the 4- and 8-wide BVHs, each with every ISA compiled in (the scalar
+// Every traversal path against the brute-force reference: the binary BVH
+// and the 4- and 8-wide BVHs, each with every ISA compiled in (the scalar
 // lanes included), on 100k random rays — closest hits bit for bit, any-hit
 // agreement — and a watertightness check on rays aimed at shared edges.
 #include "accel/blas.h"

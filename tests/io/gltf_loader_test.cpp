@@ -372,8 +372,8 @@ TEST(GltfLoader, UnsupportedFeaturesAreWarnedByName) {
   d.node({{"mesh", d.mesh({Doc::primitive(pos, -1, 0), Doc::primitive(pos, -1, 1), Doc::primitive(pos, -1, 2)})}});
   d.node({{"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}, {"translation", {0.0, 1.0, 0.0}}});
   const Scene s = d.load();
-  // Textures, metals and punctual lights are rendered since issue 6: no
-  // warning for them; clearcoat still is not, and must be named.
+  // Textures, metals and punctual lights are rendered: no warning for them;
+  // clearcoat is not, and must be named.
   EXPECT_FALSE(has_warning(s, "baseColorTexture")) << warnings_of(s);
   EXPECT_FALSE(has_warning(s, "metallicFactor")) << warnings_of(s);
   EXPECT_EQ(s.punctual_lights.size(), 1u);

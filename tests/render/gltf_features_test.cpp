@@ -1,8 +1,9 @@
-// The glTF features beyond the foundation, each in a small file written by
-// the test: vertex attributes, sparse accessors, byte strides, materials and
-// their extensions, alpha masking, emission, scenes, cameras, GLB, the
-// feature set and render paths; and malformed variants giving clear errors,
-// and unsupported features named in warnings.
+// The glTF features past plain triangle meshes (gltf_loader_test's ground),
+// each in a small file written by the test: vertex attributes, sparse
+// accessors, byte strides, materials and their extensions, alpha masking,
+// emission, scenes, cameras, GLB, the feature set and render paths; and
+// malformed variants giving clear errors, and unsupported features named in
+// warnings.
 #include "scheduler/render_scene.h"
 #include "support/test_scenes.h"
 

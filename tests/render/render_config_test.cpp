@@ -1,9 +1,10 @@
-// RenderConfig: the defaults are the seed's profiling setup; every key
-// rejects a wrong type and an out-of-range value, and unknown keys are
-// rejected, each with an InputError whose field names the key and whose
-// message names the value and what is allowed. Values are parsed from JSON
-// text, as the CLI and the server get them (nlohmann parses non-negative
-// numbers as unsigned, a case a hand-built json(0) would not exercise).
+// RenderConfig: the defaults are the profiling setup (cornell-bunny 500²,
+// 3×3 spp, depth 10); every key rejects a wrong type and an out-of-range
+// value, and unknown keys are rejected, each with an InputError whose field
+// names the key and whose message names the value and what is allowed.
+// Values are parsed from JSON text, as the CLI and the server get them
+// (nlohmann parses non-negative numbers as unsigned, a case a hand-built
+// json(0) would not exercise).
 #include "render/render_config.h"
 
 #include <gtest/gtest.h>
