@@ -6,6 +6,7 @@
 #include "accel/blas.h"
 #include "accel/bvh_builder.h"
 #include "io/gltf_loader.h"
+#include "support/random_unit.h"
 #include "support/test_scenes.h"
 
 #include <gtest/gtest.h>
@@ -84,14 +85,7 @@ class BruteForce {
   std::vector<float> cx_, cy_, cz_, r_, r2_;
 };
 
-vec3 random_unit(std::mt19937& rng) {
-  std::normal_distribution<float> n;
-  for (;;) {
-    const vec3 v(n(rng), n(rng), n(rng));
-    const float l = glm::length(v);
-    if (l > 1e-3f) return v / l;
-  }
-}
+using test::random_unit;
 
 struct TestRay {
   vec3 o, d;

@@ -5,6 +5,7 @@
 // nodes that reference one mesh share one BLAS.
 #include "accel/accel.h"
 #include "io/gltf_loader.h"
+#include "support/random_unit.h"
 #include "support/test_scenes.h"
 
 #include <gtest/gtest.h>
@@ -16,14 +17,7 @@
 namespace tessera {
 namespace {
 
-vec3 random_unit(std::mt19937& rng) {
-  std::normal_distribution<float> n;
-  for (;;) {
-    const vec3 v(n(rng), n(rng), n(rng));
-    const float l = glm::length(v);
-    if (l > 1e-3f) return v / l;
-  }
-}
+using test::random_unit;
 
 Mesh soup(size_t n, uint32_t seed) {
   std::mt19937 rng(seed);

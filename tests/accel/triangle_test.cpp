@@ -4,6 +4,7 @@
 // the test depends on an absolute epsilon (it is invariant under power-of-two
 // scaling of the whole configuration).
 #include "accel/triangle_intersect.h"
+#include "support/random_unit.h"
 
 #include <gtest/gtest.h>
 
@@ -25,14 +26,7 @@ bool hits(const vec3& o, const vec3& d, const Tri& t, TriangleHit* out = nullptr
   return r;
 }
 
-vec3 random_unit(std::mt19937& rng) {
-  std::normal_distribution<float> n;
-  for (;;) {
-    const vec3 v(n(rng), n(rng), n(rng));
-    const float l = glm::length(v);
-    if (l > 1e-3f) return v / l;
-  }
-}
+using test::random_unit;
 
 /// Random vertex order of a triangle (rotation and reflection): the test is
 /// double-sided, so winding must not matter for watertightness.
