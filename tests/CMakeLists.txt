@@ -5,8 +5,9 @@ file(GLOB_RECURSE TESSERA_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_
 # Helpers shared by the tests, included as "support/...".
 add_library(tessera_test_support STATIC support/test_scenes.cpp)
 target_include_directories(tessera_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-# OpenImageIO too: the CLI test reads the EXR header attributes back.
-target_link_libraries(tessera_test_support PUBLIC tessera_scheduler GTest::gtest PkgConfig::OIIO)
+# OpenImageIO too: the CLI test reads the EXR header attributes back; the
+# server for its base64 encoder.
+target_link_libraries(tessera_test_support PUBLIC tessera_scheduler tessera_server GTest::gtest PkgConfig::OIIO)
 target_compile_definitions(tessera_test_support PUBLIC
   TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   TESSERA_BINARY="$<TARGET_FILE:tessera>")

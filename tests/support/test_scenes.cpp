@@ -1,5 +1,7 @@
 #include "support/test_scenes.h"
 
+#include "server/base64.h"
+
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
@@ -13,19 +15,7 @@ namespace tessera::test {
 std::string source_path(const std::string& rel) { return std::string(TESSERA_SOURCE_DIR) + "/" + rel; }
 
 std::string base64(const void* data, size_t size) {
-  static const char* k = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-  const auto* p = static_cast<const uint8_t*>(data);
-  std::string out;
-  out.reserve((size + 2) / 3 * 4);
-  for (size_t i = 0; i < size; i += 3) {
-    const uint32_t b0 = p[i], b1 = i + 1 < size ? p[i + 1] : 0, b2 = i + 2 < size ? p[i + 2] : 0;
-    const uint32_t v = (b0 << 16) | (b1 << 8) | b2;
-    out += k[(v >> 18) & 63];
-    out += k[(v >> 12) & 63];
-    out += i + 1 < size ? k[(v >> 6) & 63] : '=';
-    out += i + 2 < size ? k[v & 63] : '=';
-  }
-  return out;
+  return server::base64_encode(static_cast<const uint8_t*>(data), size);
 }
 
 int GltfBuilder::material(vec3 base_color, vec3 emission, const std::string& name) {

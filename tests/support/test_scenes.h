@@ -113,7 +113,7 @@ FilmMean film_mean(const Film& film);
 /// material, for furnace tests. Camera inside at the centre.
 GltfBuilder furnace_box(vec3 albedo, vec3 emission);
 
-/// Base64 of raw bytes (for data: URIs and GLB bodies).
+/// Base64 of raw bytes (for data: URIs and GLB bodies): server/base64.h's encoder.
 std::string base64(const void* data, size_t size);
 
 }  // namespace tessera::test
