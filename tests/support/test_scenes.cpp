@@ -245,42 +245,40 @@ void GltfBuilder::write(const std::string& path) const {
   if (!f) throw std::runtime_error("cannot write " + path);
 }
 
-std::vector<uint8_t> encode_png(int width, int height, int channels, const std::vector<uint8_t>& pixels) {
+namespace {
+
+/// `pixels` (in spec.format) encoded in memory by OpenImageIO's `format`
+/// writer ("png", "jpeg"); `what` names the format in errors, and `file`
+/// is the name the writer is opened with.
+std::vector<uint8_t> encode_image(const char* format, const char* what, const char* file, const OIIO::ImageSpec& spec,
+                                  const void* pixels) {
   std::vector<unsigned char> buf;
   OIIO::Filesystem::IOVecOutput vec(buf);
-  auto out = OIIO::ImageOutput::create("png");
-  if (!out) throw std::runtime_error("no PNG writer");
+  auto out = OIIO::ImageOutput::create(format);
+  if (!out) throw std::runtime_error(std::string("no ") + what + " writer");
   out->set_ioproxy(&vec);
+  if (!out->open(file, spec) || !out->write_image(spec.format, pixels) || !out->close())
+    throw std::runtime_error(std::string(what) + " encoding failed: " + out->geterror());
+  return std::vector<uint8_t>(buf.begin(), buf.end());
+}
+
+}  // namespace
+
+std::vector<uint8_t> encode_png(int width, int height, int channels, const std::vector<uint8_t>& pixels) {
   OIIO::ImageSpec spec(width, height, channels, OIIO::TypeDesc::UINT8);
   spec.attribute("oiio:UnassociatedAlpha", 1);  // the pixels are straight alpha: no un-premultiplying
-  if (!out->open("test.png", spec) || !out->write_image(OIIO::TypeDesc::UINT8, pixels.data()) || !out->close())
-    throw std::runtime_error("PNG encoding failed: " + out->geterror());
-  return std::vector<uint8_t>(buf.begin(), buf.end());
+  return encode_image("png", "PNG", "test.png", spec, pixels.data());
 }
 
 std::vector<uint8_t> encode_jpeg(int width, int height, const std::vector<uint8_t>& rgb) {
-  std::vector<unsigned char> buf;
-  OIIO::Filesystem::IOVecOutput vec(buf);
-  auto out = OIIO::ImageOutput::create("jpeg");
-  if (!out) throw std::runtime_error("no JPEG writer");
-  out->set_ioproxy(&vec);
   OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
   spec.attribute("CompressionQuality", 100);
-  if (!out->open("test.jpg", spec) || !out->write_image(OIIO::TypeDesc::UINT8, rgb.data()) || !out->close())
-    throw std::runtime_error("JPEG encoding failed: " + out->geterror());
-  return std::vector<uint8_t>(buf.begin(), buf.end());
+  return encode_image("jpeg", "JPEG", "test.jpg", spec, rgb.data());
 }
 
 std::vector<uint8_t> encode_png16(int width, int height, const std::vector<uint16_t>& grey) {
-  std::vector<unsigned char> buf;
-  OIIO::Filesystem::IOVecOutput vec(buf);
-  auto out = OIIO::ImageOutput::create("png");
-  if (!out) throw std::runtime_error("no PNG writer");
-  out->set_ioproxy(&vec);
-  OIIO::ImageSpec spec(width, height, 1, OIIO::TypeDesc::UINT16);
-  if (!out->open("test.png", spec) || !out->write_image(OIIO::TypeDesc::UINT16, grey.data()) || !out->close())
-    throw std::runtime_error("PNG encoding failed: " + out->geterror());
-  return std::vector<uint8_t>(buf.begin(), buf.end());
+  const OIIO::ImageSpec spec(width, height, 1, OIIO::TypeDesc::UINT16);
+  return encode_image("png", "PNG", "test.png", spec, grey.data());
 }
 
 FilmMean film_mean(const Film& film) {
