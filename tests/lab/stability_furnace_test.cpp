@@ -1,18 +1,15 @@
 // The furnace's geometric series at stiff albedos and deep paths, at fixed
 // depths without Russian roulette: within 0.5% of the closed form, and
 // within 4 standard errors of it (a bias hidden by the tolerance would show).
+#include "support/furnace_cases.h"
 #include "support/stability_report.h"
 
 namespace tessera::stability {
 namespace {
 
-struct Case {
-  float albedo;
-  int depth;
-};
-void PrintTo(const Case& c, std::ostream* os) { *os << "albedo " << c.albedo << ", depth " << c.depth; }
+using test::FurnaceCase;
 
-class StabilityFixedDepthFurnace : public ::testing::TestWithParam<Case> {};
+class StabilityFixedDepthFurnace : public ::testing::TestWithParam<FurnaceCase> {};
 
 TEST_P(StabilityFixedDepthFurnace, MatchesTheClosedForm) {
   const FurnaceResult r = furnace_fixed_depth(GetParam().albedo, GetParam().depth);
@@ -22,18 +19,9 @@ TEST_P(StabilityFixedDepthFurnace, MatchesTheClosedForm) {
   EXPECT_EQ(r.nonfinite, 0u);
 }
 
-std::vector<Case> cases() {
-  std::vector<Case> v;
-  for (float a : {0.5f, 0.9f, 0.99f, 0.999f})
-    for (int d : {0, 1, 10, 100, 1000}) v.push_back({a, d});
-  return v;
-}
-
-INSTANTIATE_TEST_SUITE_P(AlbedoAndDepth, StabilityFixedDepthFurnace, ::testing::ValuesIn(cases()), [](const auto& info) {
-  std::string a = std::to_string(info.param.albedo).substr(0, 5);
-  for (char& c : a) c = c == '.' ? '_' : c;
-  return "albedo_" + a + "_depth_" + std::to_string(info.param.depth);
-});
+INSTANTIATE_TEST_SUITE_P(AlbedoAndDepth, StabilityFixedDepthFurnace,
+                         ::testing::ValuesIn(test::furnace_cases({0.5f, 0.9f, 0.99f, 0.999f}, {0, 1, 10, 100, 1000})),
+                         test::furnace_case_name<3>);
 
 TEST(StabilityFurnace, ClosedForm) {
   EXPECT_DOUBLE_EQ(furnace_expected(0.5, 0, 1.0), 1.0);
