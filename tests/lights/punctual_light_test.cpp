@@ -3,6 +3,7 @@
 // adds the extension's cone falloff, a directional light gives ρ/π · E cos θ;
 // and light selection between area and punctual lights stays unbiased.
 #include "scheduler/render_scene.h"
+#include "support/small_render.h"
 #include "support/test_scenes.h"
 
 #include <gtest/gtest.h>
@@ -43,13 +44,7 @@ double pixel_average(int x, int y, Fn&& fn) {
 }
 
 RenderResult render(const Scene& scene, int depth = 1, int spp = 4) {
-  RenderConfig cfg;
-  cfg.width = cfg.height = kSize;
-  cfg.spp = {spp, spp};
-  cfg.max_depth = depth;
-  cfg.threads = 2;
-  ArenaPool pool;
-  return render_scene(pool, scene, cfg);
+  return test::render_square(scene, kSize, depth, spp);
 }
 
 json point_light(float intensity, vec3 color = vec3(1.0f)) {

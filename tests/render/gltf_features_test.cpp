@@ -5,6 +5,7 @@
 // malformed variants giving clear errors, and unsupported features named in
 // warnings.
 #include "scheduler/render_scene.h"
+#include "support/small_render.h"
 #include "support/test_scenes.h"
 
 #include <gtest/gtest.h>
@@ -38,18 +39,6 @@ void expect_input_error(Fn&& load, const std::string& part) {
   }
 }
 
-RenderResult render(const Scene& s, int size, int depth, int spp = 1, const std::string& path = "auto",
-                    AccelType accel = kDefaultAccel) {
-  RenderConfig cfg;
-  cfg.accel = accel;
-  cfg.width = cfg.height = size;
-  cfg.spp = {spp, spp};
-  cfg.max_depth = depth;
-  cfg.threads = 2;
-  cfg.render_path = path;
-  ArenaPool pool;
-  return render_scene(pool, s, cfg);
-}
 
 const std::vector<vec3> kQuad = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
 const std::vector<uint32_t> kQuadIdx = {0, 1, 2, 0, 2, 3};
@@ -86,7 +75,7 @@ TEST(Normals, ShadeWithTheInterpolatedNormal) {
     b.light({{"type", "directional"}, {"intensity", 2.0}});
     const Scene s = b.load();
     EXPECT_EQ(s.meshes[0].has_normals(), with_normals);
-    const RenderResult r = render(s, 8, 1);
+    const RenderResult r = test::render_square(s, 8, 1);
     const double expected = 0.5 / kPi * 2.0 * (with_normals ? 0.5 : 1.0);
     for (const FilmPixel& px : r.film.pixels()) ASSERT_NEAR(px.mean(0), expected, 1e-4 * expected);
     EXPECT_EQ(r.stats.render_path.find("smooth") != std::string::npos || r.stats.render_path.find("pbr") != std::string::npos,
@@ -102,7 +91,7 @@ TEST(Normals, ZeroLengthAndInwardNormalsNeverMisshade) {
     b.node(b.mesh({p}));
     top_camera(b);
     b.light({{"type", "directional"}, {"intensity", 2.0}});
-    const RenderResult r = render(b.load(), 8, 1);
+    const RenderResult r = test::render_square(b.load(), 8, 1);
     EXPECT_EQ(r.stats.counters.nonfinite_samples, 0u);
     // Zero and NaN fall back to the face normal; an inward normal is turned to the front face.
     for (const FilmPixel& px : r.film.pixels()) ASSERT_NEAR(px.mean(0), 0.5 / kPi * 2.0, 1e-4);
@@ -132,7 +121,7 @@ TEST(VertexColours, MultiplyTheBaseColour) {
   b.node(b.mesh({p}));
   top_camera(b);
   b.light({{"type", "directional"}, {"intensity", kPi}});
-  const RenderResult r = render(b.load(), 4, 1);
+  const RenderResult r = test::render_square(b.load(), 4, 1);
   EXPECT_NE(std::find(r.stats.features_used.begin(), r.stats.features_used.end(),
                       "vertex colours: COLOR_0 multiplies the base colour"),
             r.stats.features_used.end());
@@ -156,7 +145,7 @@ TEST(TexCoords, SecondSetIsUsedWhenTheMaterialSaysSo) {
   p.uv1.assign(4, vec2(0.25f, 0.5f));  // white everywhere
   b.node(b.mesh({p}));
   top_camera(b);
-  const RenderResult r = render(b.load(), 4, 0);
+  const RenderResult r = test::render_square(b.load(), 4, 0);
   for (const FilmPixel& f : r.film.pixels()) ASSERT_NEAR(f.mean(0), 1.0, 1e-6);
 }
 
@@ -280,7 +269,7 @@ TEST(Materials, LambertConventionAndFullMetallicRoughness) {
   EXPECT_FALSE(s.materials[3].thin_walled);
   EXPECT_EQ(s.materials[4].name, "default");
   EXPECT_FLOAT_EQ(s.materials[4].metallic, 1.0f);
-  const RenderResult r = render(s, 4, 1);
+  const RenderResult r = test::render_square(s, 4, 1);
   EXPECT_NE(r.stats.render_path.find("pbr"), std::string::npos);
 }
 
@@ -296,7 +285,7 @@ TEST(Materials, SmoothMetalMirrorsWithItsBaseColour) {
   std::swap(e.indices[4], e.indices[5]);
   b.node(b.mesh({quad(mirror), e}));
   b.orthographic_camera(glm::translate(mat4(1.0f), vec3(0, 0, 1)), 1, 1);
-  const RenderResult r = render(b.load(), 8, 1);
+  const RenderResult r = test::render_square(b.load(), 8, 1);
   for (const FilmPixel& px : r.film.pixels()) {
     ASSERT_NEAR(px.mean(0), 1.8, 1e-4);
     ASSERT_NEAR(px.mean(1), 1.0, 1e-4);
@@ -314,7 +303,7 @@ TEST(Materials, SmoothThinGlassTransmitsOneMinusFresnel) {
   b.node(b.mesh({quad(glass, 0.0f), quad(light, -1.0f, 4.0f)}));
   top_camera(b);
   b.use_extension("KHR_materials_transmission");
-  const RenderResult r = render(b.load(), 16, 2, 8);
+  const RenderResult r = test::render_square(b.load(), 16, 2, 8);
   const test::FilmMean m = test::film_mean(r.film);
   EXPECT_NEAR(m.mean[0], 0.96, 4.0 * m.stderr_[0] + 1e-4);
   EXPECT_GT(m.stderr_[0], 0.0);  // reflection or transmission is chosen per sample
@@ -334,11 +323,11 @@ TEST(Materials, WhiteRoughDielectricFurnaceConservesEnergy) {
     return load_json(doc);
   };
   const int depth = 3;
-  const test::FilmMean plastic = test::film_mean(render(
+  const test::FilmMean plastic = test::film_mean(test::render_square(
       furnace({{"pbrMetallicRoughness", {{"baseColorFactor", {1, 1, 1, 1}}, {"metallicFactor", 0.0}, {"roughnessFactor", 0.5}}}}),
       16, depth, 4).film);
   EXPECT_NEAR(plastic.mean[0] / (0.5 * (depth + 1)), 1.0, 0.02);
-  const test::FilmMean metal = test::film_mean(render(
+  const test::FilmMean metal = test::film_mean(test::render_square(
       furnace({{"pbrMetallicRoughness", {{"baseColorFactor", {1, 1, 1, 1}}, {"metallicFactor", 1.0}, {"roughnessFactor", 1.0}}}}),
       16, depth, 4).film);
   EXPECT_LT(metal.mean[0], 0.5 * (depth + 1) * 0.9);  // single scattering loses energy, never gains
@@ -446,7 +435,7 @@ TEST(NormalMaps, TangentSpaceFromUvsOrTangents) {
     b.light({{"type", "directional"}, {"intensity", 2.0}}, glm::rotate(mat4(1.0f), kPi / 3, vec3(0, 1, 0)));
     const Scene sc = b.load();
     ASSERT_NEAR(sc.punctual_lights[0].direction.x, -s60, 1e-5f);
-    const RenderResult r = render(sc, 4, 1);
+    const RenderResult r = test::render_square(sc, 4, 1);
     EXPECT_TRUE(std::any_of(r.stats.features_used.begin(), r.stats.features_used.end(),
                             [](const std::string& f) { return f.rfind("normal maps:", 0) == 0; }));
     const double expected = 0.5 / kPi * 2.0 * cos;
@@ -486,7 +475,7 @@ TEST(AlphaMask, HitsAndShadowsPassThroughMaskedTexels) {
   // Every accel layout applies the mask in closest- and any-hit queries
   // (the wide ones per accepted packet lane).
   for (AccelType accel : {AccelType::Bvh2, AccelType::Bvh4, AccelType::Bvh8}) {
-    const RenderResult r = render(s, 16, 1, 1, "auto", accel);
+    const RenderResult r = test::render_square(s, 16, 1, 1, "auto", accel);
     EXPECT_TRUE(std::any_of(r.stats.features_used.begin(), r.stats.features_used.end(),
                             [](const std::string& f) { return f.rfind("alpha masking:", 0) == 0; }));
     EXPECT_EQ(r.stats.render_path, "full");  // masked with a punctual light
@@ -536,7 +525,7 @@ TEST(Emission, DoubleSidedEmittersShineFromBothFaces) {
     std::swap(p.indices[4], p.indices[5]);
     b.node(b.mesh({p}));
     top_camera(b);
-    const RenderResult r = render(b.load(), 4, 0);
+    const RenderResult r = test::render_square(b.load(), 4, 0);
     for (const FilmPixel& px : r.film.pixels()) ASSERT_EQ(px.mean(0), two_sided ? 1.0 : 0.0);
   }
 }
@@ -562,8 +551,8 @@ TEST(Emission, TexturedEmittersLightLikeTheirMeanTexel) {
     b.orthographic_camera(glm::translate(mat4(1.0f), vec3(0, 0, 0.5f)), 1, 1);
     return b.load();
   };
-  const test::FilmMean a = test::film_mean(render(scene(true), 16, 2, 4).film);
-  const test::FilmMean u = test::film_mean(render(scene(false), 16, 2, 4).film);
+  const test::FilmMean a = test::film_mean(test::render_square(scene(true), 16, 2, 4).film);
+  const test::FilmMean u = test::film_mean(test::render_square(scene(false), 16, 2, 4).film);
   EXPECT_GT(u.mean[0], 0.0);
   EXPECT_NEAR(a.mean[0], u.mean[0], 4.0 * std::hypot(a.stderr_[0], u.stderr_[0]) + 1e-6);
 }
@@ -666,7 +655,7 @@ TEST(Lights, MalformedLightsAreErrorsNamingTheField) {
 
 TEST(Features, DefaultSceneRunsTheCheapestPathAndListsWhatItLeavesOut) {
   const Scene s = load_gltf_file(test::source_path("scenes/cornell-bunny.gltf"));
-  const RenderResult r = render(s, 8, 2);
+  const RenderResult r = test::render_square(s, 8, 2);
   EXPECT_EQ(r.stats.render_path, "lambert");
   const auto& out = r.stats.features_left_out;
   for (const char* f : {"textures:", "vertex normals:", "specular lobes:", "punctual lights:", "alpha masking:"})
@@ -684,8 +673,8 @@ TEST(Features, DefaultSceneRunsTheCheapestPathAndListsWhatItLeavesOut) {
 
 TEST(Features, FullPathRendersTheSameImage) {
   const Scene s = load_gltf_file(test::source_path("scenes/cornell-bunny.gltf"));
-  const RenderResult a = render(s, 24, 4, 2);
-  const RenderResult f = render(s, 24, 4, 2, "full");
+  const RenderResult a = test::render_square(s, 24, 4, 2);
+  const RenderResult f = test::render_square(s, 24, 4, 2, "full");
   EXPECT_EQ(f.stats.render_path, "full");
   const test::FilmMean ma = test::film_mean(a.film), mf = test::film_mean(f.film);
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(ma.mean[c], mf.mean[c], 3.0 * ma.stderr_[c] + 1e-6);
@@ -694,7 +683,8 @@ TEST(Features, FullPathRendersTheSameImage) {
 TEST(Features, APathThatLacksAFeatureIsRefused) {
   test::GltfBuilder b;
   b.node(b.mesh({quad(b.material_json({{"pbrMetallicRoughness", {{"metallicFactor", 1.0}}}}))}));
-  expect_input_error([&] { return render(b.load(), 4, 1, 1, "lambert"); }, "lacks what the scene needs: specular lobes");
+  expect_input_error([&] { return test::render_square(b.load(), 4, 1, 1, "lambert"); },
+                     "lacks what the scene needs: specular lobes");
   RenderConfig cfg;
   expect_input_error([&] { cfg.set("render_path", "fastest"); return 0; }, "config.render_path");
 }

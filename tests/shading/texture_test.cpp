@@ -2,6 +2,7 @@
 // transform, decoding through the loader (data URIs, buffer views, files
 // beside the scene; only what is used; limits), and renders of a checkerboard.
 #include "scheduler/render_scene.h"
+#include "support/small_render.h"
 #include "support/test_scenes.h"
 #include "scene/texture.h"
 
@@ -146,15 +147,6 @@ std::vector<uint8_t> checker_pixels() {
   return px;
 }
 
-RenderResult render(const Scene& s, int size, int depth = 0, int spp = 1) {
-  RenderConfig cfg;
-  cfg.width = cfg.height = size;
-  cfg.spp = {spp, spp};
-  cfg.max_depth = depth;
-  cfg.threads = 2;
-  ArenaPool pool;
-  return render_scene(pool, s, cfg);
-}
 
 TEST(TextureRender, CheckerboardOnAQuad) {
   test::GltfBuilder q = quad_scene(0);
@@ -163,7 +155,7 @@ TEST(TextureRender, CheckerboardOnAQuad) {
   q.material_json(emissive_textured(0));
   const Scene scene = q.load();
   ASSERT_EQ(scene.textures.size(), 1u);
-  const RenderResult r = render(scene, 32);
+  const RenderResult r = test::render_square(scene, 32);
   for (int y = 0; y < 32; ++y)
     for (int x = 0; x < 32; ++x) {
       const int cell = (x / 8 + y / 8) % 2;
@@ -180,7 +172,7 @@ TEST(TextureRender, BilinearMagnificationBlendsInLinearSpace) {
   q.image(test::encode_png(4, 4, 4, checker_pixels()));
   q.texture(0, q.sampler(33071, 33071, 9729));  // clamp, linear
   q.material_json(emissive_textured(0));
-  const RenderResult r = render(q.load(), 32, 0, 8);
+  const RenderResult r = test::render_square(q.load(), 32, 0, 8);
   // Texel centres sit at pixel edges 3|4, 11|12, ...; between two centres the
   // value is their linear-space mean (stratified samples average to the
   // pixel centre, where the bilinear ramp is linear).
@@ -197,7 +189,7 @@ TEST(TextureRender, TextureTransformShiftsThePattern) {
   q.texture(0, q.sampler(10497, 10497, 9728));
   q.use_extension("KHR_texture_transform");
   q.material_json(emissive_textured(0, {{"extensions", {{"KHR_texture_transform", {{"offset", {0.25, 0.0}}}}}}}));
-  const RenderResult r = render(q.load(), 32);
+  const RenderResult r = test::render_square(q.load(), 32);
   for (int y = 0; y < 32; y += 3)
     for (int x = 0; x < 32; x += 3) {
       const int cell = ((x / 8 + 1) + y / 8) % 2;  // one cell along u
