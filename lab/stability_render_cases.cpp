@@ -99,16 +99,16 @@ CornellBase cornell_base(const CornellSettings& s) {
   return b;
 }
 
-PlacementResult translated_cornell(const CornellBase& base, double f, bool rebase) {
+namespace {
+
+/// cornell-bunny with every root node under `placement`, loaded with `opt`
+/// and rendered as the base was: its mean against the base's.
+PlacementResult placed_cornell(const CornellBase& base, const dmat4& placement, const LoadOptions& opt) {
   GltfDocument doc = cornell_bunny_document(base.settings.scene_dir);
-  doc.wrap_roots(glm::translate(dmat4(1.0), dvec3(f)));
-  LoadOptions opt;
-  opt.rebase = rebase;
+  doc.wrap_roots(placement);
   const RenderOutcome o = render(doc.load(opt), base.settings.config());
   PlacementResult r;
-  r.what = "cornell-bunny translated by " + sci(f) + (rebase ? "" : " (rebase off)");
-  r.factor = f;
-  r.rebased = rebase;
+  r.rebased = opt.rebase;
   r.mean = o.luminance;
   r.base = base.outcome.luminance;
   r.diff = rel_diff(r.mean, r.base);
@@ -116,17 +116,21 @@ PlacementResult translated_cornell(const CornellBase& base, double f, bool rebas
   return r;
 }
 
+}  // namespace
+
+PlacementResult translated_cornell(const CornellBase& base, double f, bool rebase) {
+  LoadOptions opt;
+  opt.rebase = rebase;
+  PlacementResult r = placed_cornell(base, glm::translate(dmat4(1.0), dvec3(f)), opt);
+  r.what = "cornell-bunny translated by " + sci(f) + (rebase ? "" : " (rebase off)");
+  r.factor = f;
+  return r;
+}
+
 PlacementResult scaled_cornell(const CornellBase& base, double f) {
-  GltfDocument doc = cornell_bunny_document(base.settings.scene_dir);
-  doc.wrap_roots(glm::scale(dmat4(1.0), dvec3(f)));
-  const RenderOutcome o = render(doc.load(), base.settings.config());
-  PlacementResult r;
+  PlacementResult r = placed_cornell(base, glm::scale(dmat4(1.0), dvec3(f)), LoadOptions{});
   r.what = "cornell-bunny scaled by " + sci(f);
   r.factor = f;
-  r.mean = o.luminance;
-  r.base = base.outcome.luminance;
-  r.diff = rel_diff(r.mean, r.base);
-  r.nonfinite = o.nonfinite();
   return r;
 }
 

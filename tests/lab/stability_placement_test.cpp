@@ -27,31 +27,23 @@ class StabilityPlacement : public ::testing::Test {
   static inline CornellBase* base_ = nullptr;
 };
 
+/// Within 1% of the original's mean, with no non-finite sample.
+void expect_same_image(const PlacementResult& r) {
+  report(r.row());
+  EXPECT_LE(r.diff, 0.01) << r.what;
+  EXPECT_EQ(r.nonfinite, 0u) << r.what;
+}
+
 TEST_F(StabilityPlacement, TranslatedWithRebase) {
-  for (double f : {1e3, 1e4, 1e5}) {
-    const PlacementResult r = translated_cornell(base(), f, true);
-    report(r.row());
-    EXPECT_LE(r.diff, 0.01) << r.what;
-    EXPECT_EQ(r.nonfinite, 0u) << r.what;
-  }
+  for (double f : {1e3, 1e4, 1e5}) expect_same_image(translated_cornell(base(), f, true));
 }
 
 TEST_F(StabilityPlacement, TranslatedWithoutRebase) {
-  for (double f : {1e3, 1e4, 1e5}) {
-    const PlacementResult r = translated_cornell(base(), f, false);
-    report(r.row());
-    EXPECT_LE(r.diff, 0.01) << r.what;
-    EXPECT_EQ(r.nonfinite, 0u) << r.what;
-  }
+  for (double f : {1e3, 1e4, 1e5}) expect_same_image(translated_cornell(base(), f, false));
 }
 
 TEST_F(StabilityPlacement, Scaled) {
-  for (double f : {1e-4, 1e-3, 1e3, 1e4}) {
-    const PlacementResult r = scaled_cornell(base(), f);
-    report(r.row());
-    EXPECT_LE(r.diff, 0.01) << r.what;
-    EXPECT_EQ(r.nonfinite, 0u) << r.what;
-  }
+  for (double f : {1e-4, 1e-3, 1e3, 1e4}) expect_same_image(scaled_cornell(base(), f));
 }
 
 TEST_F(StabilityPlacement, RebaseMovesAFarSceneAroundItsCentreOnly) {
