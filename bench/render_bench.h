@@ -3,7 +3,7 @@
 /// rendered once per accel and sampler, runs interleaved, time ratios.
 #include "accel/accel_info.h"
 #include "render/render_config.h"
-#include "sampling/sampler_setup.h"
+#include "sampling/sampler_type.h"
 #include "scene/scene.h"
 
 #include <nlohmann/json.hpp>

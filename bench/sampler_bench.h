@@ -5,7 +5,7 @@
 /// by round (A B C A B C ...) and report medians, so a machine that other
 /// work loads unevenly over time biases no sampler against another.
 #include "render/render_config.h"
-#include "sampling/sampler_setup.h"
+#include "sampling/sampler_type.h"
 
 #include <cstdint>
 #include <string>

@@ -108,7 +108,7 @@ void RenderConfig::set(const std::string& key, const json& v) {
   } else if (key == "threads") threads = get_int(key, v, 0, 1024);
   else if (key == "sampler") {
     const auto t = v.is_string() ? parse_sampler_type(v.get<std::string>()) : std::nullopt;
-    if (!t) bad(key, v, "\"halton-owen\", \"halton-permute\", \"halton-none\", \"sobol-owen\" or \"independent\"");
+    if (!t) bad(key, v, quoted_choices(kSamplers));
     sampler = *t;
   } else if (key == "seed") {
     if (!v.is_number_integer() || (!v.is_number_unsigned() && v.get<int64_t>() < 0)) bad(key, v, "a non-negative integer");

@@ -8,7 +8,7 @@
 #include "sampling/radical_inverse.h"
 #include "core/math.h"
 #include "sampling/primes.h"
-#include "sampling/sampler_setup.h"
+#include "sampling/sampler_type.h"
 
 #include <algorithm>
 #include <array>

@@ -4,7 +4,7 @@
 #include "core/hash.h"
 #include "core/math.h"
 #include "core/pcg32.h"
-#include "sampling/sampler_setup.h"
+#include "sampling/sampler_type.h"
 
 #include <algorithm>
 #include <cstdint>

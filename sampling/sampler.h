@@ -16,7 +16,7 @@
 /// sample in any order and get identical results.
 #include "sampling/halton_sampler.h"
 #include "sampling/independent_sampler.h"
-#include "sampling/sampler_setup.h"
+#include "sampling/sampler_type.h"
 #include "sampling/sobol_owen_sampler.h"
 
 #include <concepts>
@@ -36,15 +36,12 @@ concept PixelSampler = std::copyable<S> && std::constructible_from<S, const Samp
                          { cs.get_pixel2d() } -> std::same_as<glm::vec2>;
                        };
 
-/// Every sampler class with_sampler() can hand out: code instantiated per
-/// sampler (the path loop of each render path) expands this list, so a new
-/// sampler cannot be dispatched without being compiled.
-#define TESSERA_FOR_EACH_SAMPLER(X) \
-  X(HaltonNoneSampler)              \
-  X(HaltonPermuteSampler)           \
-  X(HaltonOwenSampler)              \
-  X(IndependentSampler)             \
-  X(SobolOwenSampler)
+/// Every sampler class with_sampler() can hand out, from the table in
+/// sampler_type.h: code instantiated per sampler (the path loop of each
+/// variant) expands this list, so a new sampler cannot be dispatched without
+/// being compiled.
+#define TESSERA_SAMPLER_CLASS_(type, name, Class, X) X(Class)
+#define TESSERA_FOR_EACH_SAMPLER(X) TESSERA_SAMPLER_TABLE(TESSERA_SAMPLER_CLASS_, X)
 
 #define TESSERA_ASSERT_PIXEL_SAMPLER(S) static_assert(PixelSampler<S>);
 TESSERA_FOR_EACH_SAMPLER(TESSERA_ASSERT_PIXEL_SAMPLER)
@@ -56,26 +53,13 @@ TESSERA_FOR_EACH_SAMPLER(TESSERA_ASSERT_PIXEL_SAMPLER)
 template <typename Fn>
 decltype(auto) with_sampler(const SamplerSetup& setup, Fn&& fn) {
   switch (setup.type) {
-    case SamplerType::HaltonNone: {
-      HaltonNoneSampler sampler(setup);
-      return std::forward<Fn>(fn)(sampler);
-    }
-    case SamplerType::HaltonPermute: {
-      HaltonPermuteSampler sampler(setup);
-      return std::forward<Fn>(fn)(sampler);
-    }
-    case SamplerType::HaltonOwen: {
-      HaltonOwenSampler sampler(setup);
-      return std::forward<Fn>(fn)(sampler);
-    }
-    case SamplerType::Independent: {
-      IndependentSampler sampler(setup);
-      return std::forward<Fn>(fn)(sampler);
-    }
-    case SamplerType::SobolOwen: {
-      SobolOwenSampler sampler(setup);
-      return std::forward<Fn>(fn)(sampler);
-    }
+#define TESSERA_SAMPLER_CASE_(type, name, Class) \
+  case SamplerType::type: {                      \
+    Class sampler(setup);                        \
+    return std::forward<Fn>(fn)(sampler);        \
+  }
+    TESSERA_SAMPLER_TABLE(TESSERA_SAMPLER_CASE_)
+#undef TESSERA_SAMPLER_CASE_
   }
   throw std::invalid_argument("with_sampler: invalid SamplerType");
 }

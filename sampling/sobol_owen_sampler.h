@@ -25,7 +25,7 @@
 #include "sampling/base2_scramble.h"
 #include "core/hash.h"
 #include "core/math.h"
-#include "sampling/sampler_setup.h"
+#include "sampling/sampler_type.h"
 #include "sampling/sobol_matrices.h"
 
 #include <algorithm>

@@ -1,7 +1,7 @@
 // `tessera bench sampler` through the real binary: JSON shape, every sampler
 // timed, usage errors exit 2. (Timings themselves are benchmarks, not tests.)
 #include "support/cli_run.h"
-#include "sampling/sampler_setup.h"
+#include "sampling/sampler_type.h"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>

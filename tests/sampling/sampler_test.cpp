@@ -18,6 +18,7 @@
 #include <numeric>
 #include <set>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <type_traits>
 #include <vector>
@@ -849,6 +850,31 @@ TEST(SamplerType, ParseAndName) {
                           "Sobol-Owen"})
     EXPECT_EQ(parse_sampler_type(bad), std::nullopt) << bad;
   static_assert(parse_sampler_type("halton-permute") == SamplerType::HaltonPermute);
+}
+
+TEST(SamplerType, EveryListComesFromTheOneTable) {
+  // Every name in the table round-trips, and names are distinct.
+  std::set<std::string_view> names;
+  for (const NamedValue<SamplerType>& s : kSamplers) {
+    EXPECT_EQ(parse_sampler_type(s.name), s.value) << s.name;
+    EXPECT_EQ(sampler_type_name(s.value), s.name);
+    EXPECT_TRUE(names.insert(s.name).second) << s.name << " twice";
+  }
+  // kAllSamplerTypes is the table's order, and covers this test's own list.
+  ASSERT_EQ(std::size(kAllSamplerTypes), std::size(kSamplers));
+  for (size_t i = 0; i < std::size(kSamplers); ++i) EXPECT_EQ(kAllSamplerTypes[i], kSamplers[i].value) << i;
+  for (SamplerType type : kAllTypes)
+    EXPECT_NE(std::find(std::begin(kAllSamplerTypes), std::end(kAllSamplerTypes), type), std::end(kAllSamplerTypes));
+  // The instantiation list has one class per entry, each dispatched to by its type.
+  std::vector<std::string> classes;
+#define TESSERA_TEST_COLLECT(S) classes.push_back(#S);
+  TESSERA_FOR_EACH_SAMPLER(TESSERA_TEST_COLLECT)
+#undef TESSERA_TEST_COLLECT
+  EXPECT_EQ(classes.size(), std::size(kSamplers));
+  EXPECT_EQ(std::set<std::string>(classes.begin(), classes.end()).size(), classes.size());
+  // The message's list of choices names each, in the table's order.
+  EXPECT_EQ(quoted_choices(kSamplers),
+            "\"halton-none\", \"halton-permute\", \"halton-owen\", \"sobol-owen\" or \"independent\"");
 }
 
 TEST(WithSampler, DispatchesToTheNamedType) {
