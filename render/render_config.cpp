@@ -72,15 +72,6 @@ std::string_view tlas_mode_name(TlasMode m) {
   return "?";
 }
 
-std::string_view tile_order_name(TileOrder o) {
-  switch (o) {
-    case TileOrder::RowMajor: return "row-major";
-    case TileOrder::Morton: return "morton";
-    case TileOrder::Spiral: return "spiral";
-  }
-  return "?";
-}
-
 int RenderConfig::resolved_threads() const {
   if (threads > 0) return threads;
   return std::max(1, int(std::thread::hardware_concurrency()));
@@ -115,10 +106,9 @@ void RenderConfig::set(const std::string& key, const json& v) {
     seed = v.get<uint64_t>();
   } else if (key == "tile_size") tile_size = get_int(key, v, 1, 4096);
   else if (key == "tile_order") {
-    if (v == "row-major") tile_order = TileOrder::RowMajor;
-    else if (v == "morton") tile_order = TileOrder::Morton;
-    else if (v == "spiral") tile_order = TileOrder::Spiral;
-    else bad(key, v, "\"row-major\", \"morton\" or \"spiral\"");
+    const auto o = v.is_string() ? parse_tile_order(v.get<std::string>()) : std::nullopt;
+    if (!o) bad(key, v, quoted_choices(kTileOrders));
+    tile_order = *o;
   } else if (key == "rr_depth") rr_depth = get_int(key, v, 0, 100000);
   else if (key == "clamp") {
     // Stored as float: a double above FLT_MAX would become inf (and null in the stats JSON).

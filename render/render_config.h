@@ -4,6 +4,7 @@
 /// the key, the value and what is allowed.
 #include "accel/accel_info.h"
 #include "core/input_error.h"
+#include "core/named_values.h"
 #include "render/render_variants.h"
 #include "sampling/sampler.h"
 
@@ -12,10 +13,31 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <string_view>
 
 namespace tessera {
 
-enum class TileOrder { RowMajor, Morton, Spiral };
+/// The tile orders, the one list of them: X(enumerator, "name"), in the
+/// order messages list them. TileOrder, kTileOrders, tile_order_name() and
+/// parse_tile_order() come from it; scheduler/tile_order.cpp cuts the tiles
+/// for each.
+#define TESSERA_TILE_ORDER_TABLE(X) \
+  X(RowMajor, "row-major")          \
+  X(Morton, "morton")               \
+  X(Spiral, "spiral")
+
+#define TESSERA_TILE_ORDER_ENUMERATOR_(order, name) order,
+enum class TileOrder { TESSERA_TILE_ORDER_TABLE(TESSERA_TILE_ORDER_ENUMERATOR_) };
+#undef TESSERA_TILE_ORDER_ENUMERATOR_
+
+#define TESSERA_TILE_ORDER_NAMED_(order, name) {TileOrder::order, name},
+inline constexpr NamedValue<TileOrder> kTileOrders[] = {TESSERA_TILE_ORDER_TABLE(TESSERA_TILE_ORDER_NAMED_)};
+#undef TESSERA_TILE_ORDER_NAMED_
+
+[[nodiscard]] constexpr std::string_view tile_order_name(TileOrder o) { return name_of(kTileOrders, o); }
+[[nodiscard]] constexpr std::optional<TileOrder> parse_tile_order(std::string_view name) {
+  return value_named(kTileOrders, name);
+}
 
 struct RenderConfig {
   int width = 500;
@@ -60,6 +82,5 @@ struct RenderConfig {
 };
 
 [[nodiscard]] std::string_view tlas_mode_name(TlasMode m);
-[[nodiscard]] std::string_view tile_order_name(TileOrder o);
 
 }  // namespace tessera

@@ -11,6 +11,7 @@
 
 #include <mutex>
 #include <set>
+#include <string_view>
 #include <thread>
 
 namespace tessera {
@@ -153,6 +154,19 @@ TEST(TileOrder, TilesCoverTheImageExactlyOnceInEveryOrder) {
       }
     }
   }
+}
+
+TEST(TileOrder, EveryNameRoundTripsThroughTheTable) {
+  std::set<std::string_view> names;
+  for (const NamedValue<TileOrder>& o : kTileOrders) {
+    EXPECT_EQ(parse_tile_order(o.name), o.value) << o.name;
+    EXPECT_EQ(tile_order_name(o.value), o.name);
+    EXPECT_TRUE(names.insert(o.name).second) << o.name << " twice";
+    EXPECT_EQ(make_tiles(50, 30, 16, o.value).size(), 8u) << o.name;
+  }
+  EXPECT_EQ(names, (std::set<std::string_view>{"row-major", "morton", "spiral"}));
+  for (const char* bad : {"", "Row-Major", "row_major", "random", "spiral "}) EXPECT_EQ(parse_tile_order(bad), std::nullopt) << bad;
+  static_assert(parse_tile_order("morton") == TileOrder::Morton);
 }
 
 TEST(TileOrder, RowMajorAndSpiralOrders) {
