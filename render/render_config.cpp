@@ -1,5 +1,8 @@
 #include "render/render_config.h"
 
+#include <algorithm>
+#include <cmath>
+#include <functional>
 #include <limits>
 #include <thread>
 
@@ -7,17 +10,6 @@ namespace tessera {
 namespace {
 
 using nlohmann::json;
-
-const char* const kKeys[] = {"width",  "height",     "spp",       "light_samples", "max_depth", "nee_at_max_depth",
-                             "tlas",   "accel",   "threads",    "sampler",   "seed",          "tile_size", "tile_order",
-                             "rr_depth", "clamp", "scene_index", "half_float", "time_limit_s", "target_relmse",
-                             "max_spp", "reference", "render_path"};
-
-std::string allowed_keys() {
-  std::string s;
-  for (const char* k : kKeys) s += (s.empty() ? "" : ", ") + std::string(k);
-  return s;
-}
 
 [[noreturn]] void bad(const std::string& key, const json& v, const std::string& expected) {
   throw InputError(InputError::Kind::Invalid, "config." + key, "expected " + expected + ", got " + v.dump());
@@ -61,16 +53,156 @@ bool get_bool(const std::string& key, const json& v) {
   return v.get<bool>();
 }
 
+constexpr NamedValue<TlasMode> kTlasModes[] = {{TlasMode::Off, "off"}, {TlasMode::On, "on"}, {TlasMode::Auto, "auto"}};
+
+/// How one key's JSON value becomes a member of type T (validated; throws
+/// through bad() naming the key as given) and how the member is written back.
+template <typename T>
+struct Format {
+  std::function<T(const std::string& key, const json& v)> parse;
+  std::function<json(const T&)> write = [](const T& x) { return json(x); };
+};
+
+Format<int> integer(int lo, int hi) {
+  return {[lo, hi](const std::string& k, const json& v) { return get_int(k, v, lo, hi); }};
+}
+
+Format<std::array<int, 2>> int_pair(int lo, int hi) {
+  return {[lo, hi](const std::string& k, const json& v) { return get_pair(k, v, lo, hi); }};
+}
+
+Format<bool> boolean() { return {get_bool}; }
+
+Format<double> nonneg(const std::string& meaning) {
+  return {[meaning](const std::string& k, const json& v) { return get_nonneg(k, v, meaning); }};
+}
+
+/// One of a table's names.
+template <typename E, size_t N>
+Format<E> one_of(const NamedValue<E> (&table)[N]) {
+  return {[&table](const std::string& k, const json& v) {
+            const auto e = v.is_string() ? value_named(table, v.get<std::string>()) : std::nullopt;
+            if (!e) bad(k, v, quoted_choices(table));
+            return *e;
+          },
+          [&table](const E& e) { return json(name_of(table, e)); }};
+}
+
+Format<std::array<int, 2>> samples_per_pixel() {
+  return {[](const std::string& k, const json& v) {
+    const std::array<int, 2> spp = get_pair(k, v, 1, 1 << 20);
+    if (int64_t(spp[0]) * spp[1] > (1 << 24)) bad(k, v, "at most 2^24 samples per pixel in all");
+    return spp;
+  }};
+}
+
+Format<AccelType> accel_type() {
+  return {[](const std::string& k, const json& v) {
+            const auto a = v.is_string() ? parse_accel_type(v.get<std::string>()) : std::nullopt;
+            if (!a) bad(k, v, "\"bvh2\", \"bvh4\" or \"bvh8\"");
+            return *a;
+          },
+          [](const AccelType& a) { return json(accel_type_name(a)); }};
+}
+
+Format<uint64_t> seed() {
+  return {[](const std::string& k, const json& v) {
+    if (!v.is_number_integer() || (!v.is_number_unsigned() && v.get<int64_t>() < 0)) bad(k, v, "a non-negative integer");
+    return v.get<uint64_t>();
+  }};
+}
+
+Format<float> clamp_value() {
+  return {[](const std::string& k, const json& v) {
+    // Stored as float: a double above FLT_MAX would become inf (and null in the stats JSON).
+    if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0.0 ||
+        v.get<double>() > double(std::numeric_limits<float>::max()))
+      bad(k, v, "a finite number >= 0 (0 = off)");
+    return v.get<float>();
+  }};
+}
+
+Format<uint64_t> max_spp() {
+  return {[](const std::string& k, const json& v) { return uint64_t(get_int(k, v, 0, 1 << 24)); }};
+}
+
+Format<std::string> file_name() {
+  return {[](const std::string& k, const json& v) {
+    if (!v.is_string()) bad(k, v, "a file name inside the scene's folder, or \"\" for none");
+    return v.get<std::string>();
+  }};
+}
+
+/// "auto" or a name from kRenderVariants.
+Format<std::string> variant_name() {
+  return {[](const std::string& k, const json& v) {
+    std::vector<std::string_view> names{"auto"};
+    for (const RenderVariant& p : kRenderVariants) names.push_back(p.name);
+    const std::string s = v.is_string() ? v.get<std::string>() : std::string();
+    if (!v.is_string() || std::find(names.begin(), names.end(), s) == names.end()) bad(k, v, quoted_choices(names));
+    return s;
+  }};
+}
+
+/// One config key: how set() parses it into the config and how to_json()
+/// writes it.
+struct Key {
+  std::string_view name;
+  std::function<void(RenderConfig&, const std::string& key, const json& v)> parse;
+  std::function<json(const RenderConfig&)> write;
+};
+
+template <typename T>
+Key key(std::string_view name, T RenderConfig::*member, Format<T> f) {
+  return {name, [member, parse = f.parse](RenderConfig& c, const std::string& k, const json& v) { c.*member = parse(k, v); },
+          [member, write = f.write](const RenderConfig& c) { return write(c.*member); }};
+}
+
+/// The keys, in the order the allowed-keys message lists them.
+const std::vector<Key>& config_keys() {
+  using C = RenderConfig;
+  static const std::vector<Key> keys = {
+      key("width", &C::width, integer(1, 65536)),
+      key("height", &C::height, integer(1, 65536)),
+      key("spp", &C::spp, samples_per_pixel()),
+      key("light_samples", &C::light_samples, int_pair(1, 64)),
+      key("max_depth", &C::max_depth, integer(0, 100000)),
+      key("nee_at_max_depth", &C::nee_at_max_depth, boolean()),
+      key("tlas", &C::tlas, one_of(kTlasModes)),
+      key("accel", &C::accel, accel_type()),
+      key("threads", &C::threads, integer(0, 1024)),
+      key("sampler", &C::sampler, one_of(kSamplers)),
+      key("seed", &C::seed, seed()),
+      key("tile_size", &C::tile_size, integer(1, 4096)),
+      key("tile_order", &C::tile_order, one_of(kTileOrders)),
+      key("rr_depth", &C::rr_depth, integer(0, 100000)),
+      key("clamp", &C::clamp, clamp_value()),
+      key("scene_index", &C::scene_index, integer(-1, 1 << 20)),
+      key("half_float", &C::half_float, boolean()),
+      key("time_limit_s", &C::time_limit_s, nonneg("seconds, 0 = off")),
+      key("target_relmse", &C::target_relmse, nonneg("0 = off")),
+      key("max_spp", &C::max_spp, max_spp()),
+      key("reference", &C::reference, file_name()),
+      key("render_path", &C::render_path, variant_name()),
+  };
+  return keys;
+}
+
+const Key* find_key(std::string_view name) {
+  const std::vector<Key>& keys = config_keys();
+  const auto it = std::find_if(keys.begin(), keys.end(), [&](const Key& k) { return k.name == name; });
+  return it == keys.end() ? nullptr : &*it;
+}
+
+std::string allowed_keys() {
+  std::string s;
+  for (const Key& k : config_keys()) s += (s.empty() ? "" : ", ") + std::string(k.name);
+  return s;
+}
+
 }  // namespace
 
-std::string_view tlas_mode_name(TlasMode m) {
-  switch (m) {
-    case TlasMode::Off: return "off";
-    case TlasMode::On: return "on";
-    case TlasMode::Auto: return "auto";
-  }
-  return "?";
-}
+std::string_view tlas_mode_name(TlasMode m) { return name_of(kTlasModes, m); }
 
 int RenderConfig::resolved_threads() const {
   if (threads > 0) return threads;
@@ -78,63 +210,9 @@ int RenderConfig::resolved_threads() const {
 }
 
 void RenderConfig::set(const std::string& key, const json& v) {
-  if (key == "width") width = get_int(key, v, 1, 65536);
-  else if (key == "height") height = get_int(key, v, 1, 65536);
-  else if (key == "spp") {
-    spp = get_pair(key, v, 1, 1 << 20);
-    if (int64_t(spp[0]) * spp[1] > (1 << 24)) bad(key, v, "at most 2^24 samples per pixel in all");
-  } else if (key == "light_samples") {
-    light_samples = get_pair(key, v, 1, 64);
-  } else if (key == "max_depth") max_depth = get_int(key, v, 0, 100000);
-  else if (key == "nee_at_max_depth") nee_at_max_depth = get_bool(key, v);
-  else if (key == "accel") {
-    const auto a = v.is_string() ? parse_accel_type(v.get<std::string>()) : std::nullopt;
-    if (!a) bad(key, v, "\"bvh2\", \"bvh4\" or \"bvh8\"");
-    accel = *a;
-  } else if (key == "tlas") {
-    if (v == "off") tlas = TlasMode::Off;
-    else if (v == "on") tlas = TlasMode::On;
-    else if (v == "auto") tlas = TlasMode::Auto;
-    else bad(key, v, "\"off\", \"on\" or \"auto\"");
-  } else if (key == "threads") threads = get_int(key, v, 0, 1024);
-  else if (key == "sampler") {
-    const auto t = v.is_string() ? parse_sampler_type(v.get<std::string>()) : std::nullopt;
-    if (!t) bad(key, v, quoted_choices(kSamplers));
-    sampler = *t;
-  } else if (key == "seed") {
-    if (!v.is_number_integer() || (!v.is_number_unsigned() && v.get<int64_t>() < 0)) bad(key, v, "a non-negative integer");
-    seed = v.get<uint64_t>();
-  } else if (key == "tile_size") tile_size = get_int(key, v, 1, 4096);
-  else if (key == "tile_order") {
-    const auto o = v.is_string() ? parse_tile_order(v.get<std::string>()) : std::nullopt;
-    if (!o) bad(key, v, quoted_choices(kTileOrders));
-    tile_order = *o;
-  } else if (key == "rr_depth") rr_depth = get_int(key, v, 0, 100000);
-  else if (key == "clamp") {
-    // Stored as float: a double above FLT_MAX would become inf (and null in the stats JSON).
-    if (!v.is_number() || !std::isfinite(v.get<double>()) || v.get<double>() < 0.0 ||
-        v.get<double>() > double(std::numeric_limits<float>::max()))
-      bad(key, v, "a finite number >= 0 (0 = off)");
-    clamp = v.get<float>();
-  } else if (key == "scene_index") scene_index = get_int(key, v, -1, 1 << 20);
-  else if (key == "half_float") half_float = get_bool(key, v);
-  else if (key == "time_limit_s") time_limit_s = get_nonneg(key, v, "seconds, 0 = off");
-  else if (key == "target_relmse") target_relmse = get_nonneg(key, v, "0 = off");
-  else if (key == "max_spp") max_spp = uint64_t(get_int(key, v, 0, 1 << 24));
-  else if (key == "reference") {
-    if (!v.is_string()) bad(key, v, "a file name inside the scene's folder, or \"\" for none");
-    reference = v.get<std::string>();
-  } else if (key == "render_path") {
-    std::string names = "\"auto\"";
-    for (const RenderVariant& p : kRenderVariants) names += std::string(", \"") + p.name + "\"";
-    if (!v.is_string()) bad(key, v, names);
-    const std::string s = v.get<std::string>();
-    bool known = s == "auto";
-    for (const RenderVariant& p : kRenderVariants) known = known || s == p.name;
-    if (!known) bad(key, v, names);
-    render_path = s;
-  } else
-    throw InputError(InputError::Kind::Invalid, "config." + key, "unknown key (allowed: " + allowed_keys() + ")");
+  const Key* k = find_key(key);
+  if (!k) throw InputError(InputError::Kind::Invalid, "config." + key, "unknown key (allowed: " + allowed_keys() + ")");
+  k->parse(*this, key, v);
 }
 
 RenderConfig RenderConfig::from_json(const json& j, const RenderConfig& base) {
@@ -145,28 +223,15 @@ RenderConfig RenderConfig::from_json(const json& j, const RenderConfig& base) {
 }
 
 json RenderConfig::to_json() const {
-  return json{{"width", width},
-              {"height", height},
-              {"spp", {spp[0], spp[1]}},
-              {"light_samples", {light_samples[0], light_samples[1]}},
-              {"max_depth", max_depth},
-              {"nee_at_max_depth", nee_at_max_depth},
-              {"tlas", tlas_mode_name(tlas)},
-              {"accel", accel_type_name(accel)},
-              {"threads", threads},
-              {"sampler", sampler_type_name(sampler)},
-              {"seed", seed},
-              {"tile_size", tile_size},
-              {"tile_order", tile_order_name(tile_order)},
-              {"rr_depth", rr_depth},
-              {"clamp", clamp},
-              {"scene_index", scene_index},
-              {"half_float", half_float},
-              {"time_limit_s", time_limit_s},
-              {"target_relmse", target_relmse},
-              {"max_spp", max_spp},
-              {"reference", reference},
-              {"render_path", render_path}};
+  json j = json::object();
+  for (const Key& k : config_keys()) j[std::string(k.name)] = k.write(*this);
+  return j;
+}
+
+std::vector<std::string_view> RenderConfig::keys() {
+  std::vector<std::string_view> names;
+  for (const Key& k : config_keys()) names.push_back(k.name);
+  return names;
 }
 
 }  // namespace tessera

@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace tessera {
 
@@ -39,6 +40,9 @@ inline constexpr NamedValue<TileOrder> kTileOrders[] = {TESSERA_TILE_ORDER_TABLE
   return value_named(kTileOrders, name);
 }
 
+/// The render configuration's keys are one table (render_config.cpp): how
+/// each parses and validates into the struct, and how it is written back.
+/// set(), from_json(), to_json() and the allowed-keys message all come from it.
 struct RenderConfig {
   int width = 500;
   int height = 500;
@@ -76,9 +80,12 @@ struct RenderConfig {
   /// Parses and validates a JSON object; keys absent keep their defaults.
   static RenderConfig from_json(const nlohmann::json& j, const RenderConfig& base);
   static RenderConfig from_json(const nlohmann::json& j) { return from_json(j, RenderConfig()); }
-  /// Applies one `key=JSON` override, as the CLI's --set does.
+  /// Applies one `key=JSON` override, as the CLI's --set does. A failed
+  /// set leaves the config as it was; the error names `key` as given.
   void set(const std::string& key, const nlohmann::json& value);
   [[nodiscard]] nlohmann::json to_json() const;
+  /// Every key set() accepts, in the table's order.
+  [[nodiscard]] static std::vector<std::string_view> keys();
 };
 
 [[nodiscard]] std::string_view tlas_mode_name(TlasMode m);

@@ -8,6 +8,10 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+#include <string_view>
+#include <vector>
+
 namespace tessera {
 namespace {
 
@@ -184,6 +188,55 @@ TEST(RenderConfig, UnknownKeysAreRejectedWithTheAllowedList) {
       EXPECT_NE(msg.find("width"), std::string::npos) << msg;  // the allowed keys are listed
       EXPECT_NE(msg.find("tile_order"), std::string::npos) << msg;
     }
+  }
+}
+
+TEST(RenderConfig, TheAllowedKeysAreTheKeyTable) {
+  const std::vector<std::string_view> keys = RenderConfig::keys();
+  EXPECT_EQ(std::set<std::string_view>(keys.begin(), keys.end()).size(), keys.size()) << "a key twice";
+  // The unknown-key message lists exactly the table, in its order.
+  std::string listed;
+  try {
+    RenderConfig().set("no_such_key", 1);
+    ADD_FAILURE() << "unknown key accepted";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    const std::string open = "(allowed: ";
+    const size_t a = msg.find(open), b = msg.rfind(')');
+    ASSERT_TRUE(a != std::string::npos && b != std::string::npos && b > a) << msg;
+    listed = msg.substr(a + open.size(), b - a - open.size());
+  }
+  std::string expected;
+  for (std::string_view k : keys) expected += (expected.empty() ? "" : ", ") + std::string(k);
+  EXPECT_EQ(listed, expected);
+  // to_json writes every key, and set() takes back what it wrote.
+  const RenderConfig c;
+  const json j = c.to_json();
+  std::set<std::string> written;
+  for (const auto& [k, v] : j.items()) written.insert(k);
+  EXPECT_EQ(written, std::set<std::string>(keys.begin(), keys.end()));
+  for (std::string_view k : keys) {
+    RenderConfig d;
+    const std::string name(k);
+    EXPECT_NO_THROW(d.set(name, j.at(name))) << name;
+    EXPECT_EQ(d.to_json(), j) << name;
+  }
+}
+
+TEST(RenderConfig, ChoiceKeysListTheirTables) {
+  expect_rejected("sampler", "\"sobol\"", quoted_choices(kSamplers));
+  expect_rejected("tile_order", "\"random\"", quoted_choices(kTileOrders));
+  for (const NamedValue<SamplerType>& s : kSamplers) {
+    RenderConfig c;
+    c.set("sampler", std::string(s.name));
+    EXPECT_EQ(c.sampler, s.value);
+    EXPECT_EQ(c.to_json()["sampler"], std::string(s.name));
+  }
+  for (const NamedValue<TileOrder>& o : kTileOrders) {
+    RenderConfig c;
+    c.set("tile_order", std::string(o.name));
+    EXPECT_EQ(c.tile_order, o.value);
+    EXPECT_EQ(c.to_json()["tile_order"], std::string(o.name));
   }
 }
 
