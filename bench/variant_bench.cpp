@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
       const double cpu = cpu_seconds() - c0;
       best[m].cpu = std::min(best[m].cpu, cpu);
       best[m].wall = std::min(best[m].wall, res.stats.render_seconds);
-      best[m].path = res.stats.render_path;
+      best[m].path = res.stats.variant;
       best[m].mean = res.film.mean_rgb();
     }
   }

@@ -145,18 +145,22 @@ Format<std::string> variant_name() {
 }
 
 /// One config key: how set() parses it into the config and how to_json()
-/// writes it.
+/// writes it. An old name (alias_of set) parses as the key it stands for,
+/// with errors naming the old name, and is not written.
 struct Key {
   std::string_view name;
   std::function<void(RenderConfig&, const std::string& key, const json& v)> parse;
   std::function<json(const RenderConfig&)> write;
+  std::string_view alias_of;
 };
 
 template <typename T>
 Key key(std::string_view name, T RenderConfig::*member, Format<T> f) {
   return {name, [member, parse = f.parse](RenderConfig& c, const std::string& k, const json& v) { c.*member = parse(k, v); },
-          [member, write = f.write](const RenderConfig& c) { return write(c.*member); }};
+          [member, write = f.write](const RenderConfig& c) { return write(c.*member); }, {}};
 }
+
+Key old_name(std::string_view name, std::string_view of) { return {name, {}, {}, of}; }
 
 /// The keys, in the order the allowed-keys message lists them.
 const std::vector<Key>& config_keys() {
@@ -183,7 +187,8 @@ const std::vector<Key>& config_keys() {
       key("target_relmse", &C::target_relmse, nonneg("0 = off")),
       key("max_spp", &C::max_spp, max_spp()),
       key("reference", &C::reference, file_name()),
-      key("render_path", &C::render_path, variant_name()),
+      key("variant", &C::render_path, variant_name()),
+      old_name("render_path", "variant"),  // accepted for one release
   };
   return keys;
 }
@@ -212,6 +217,7 @@ int RenderConfig::resolved_threads() const {
 void RenderConfig::set(const std::string& key, const json& v) {
   const Key* k = find_key(key);
   if (!k) throw InputError(InputError::Kind::Invalid, "config." + key, "unknown key (allowed: " + allowed_keys() + ")");
+  if (!k->alias_of.empty()) k = find_key(k->alias_of);
   k->parse(*this, key, v);
 }
 
@@ -224,7 +230,8 @@ RenderConfig RenderConfig::from_json(const json& j, const RenderConfig& base) {
 
 json RenderConfig::to_json() const {
   json j = json::object();
-  for (const Key& k : config_keys()) j[std::string(k.name)] = k.write(*this);
+  for (const Key& k : config_keys())
+    if (k.alias_of.empty()) j[std::string(k.name)] = k.write(*this);
   return j;
 }
 

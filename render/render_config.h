@@ -67,8 +67,10 @@ struct RenderConfig {
   double target_relmse = 0.0;  ///< stop once the estimated relMSE is at most this; 0 = off
   uint64_t max_spp = 0;        ///< cap on samples per pixel in progressive mode (whole rounds); 0 = 2^24
   std::string reference;       ///< reference image, a file name inside the scene's folder; "" = none
-  /// "auto": the cheapest compiled render path covering the scene's features;
-  /// or a path's name from render_features.h ("full" = every feature).
+  /// Key "variant" (and its old name "render_path", still accepted): "auto",
+  /// the cheapest compiled variant covering the scene's features; or a
+  /// variant's name from render_variants.h ("full" = every feature). The
+  /// member keeps the old name while render/path_integrator.cpp reads it.
   std::string render_path = "auto";
 
   [[nodiscard]] int samples_per_pixel() const { return spp[0] * spp[1]; }
@@ -83,8 +85,9 @@ struct RenderConfig {
   /// Applies one `key=JSON` override, as the CLI's --set does. A failed
   /// set leaves the config as it was; the error names `key` as given.
   void set(const std::string& key, const nlohmann::json& value);
+  /// Every key but the old names of keys, each once.
   [[nodiscard]] nlohmann::json to_json() const;
-  /// Every key set() accepts, in the table's order.
+  /// Every key set() accepts, in the table's order, old names included.
   [[nodiscard]] static std::vector<std::string_view> keys();
 };
 

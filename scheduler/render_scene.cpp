@@ -31,7 +31,7 @@ RenderResult render_scene(ArenaPool& pool, const Scene& scene, const RenderConfi
   (st.accel.tlas_used ? st.features_used : st.features_left_out).push_back("tlas: " + st.accel.tlas_reason);
   if (session.lights().empty() && scene.punctual_lights.empty())
     st.features_left_out.push_back("next-event estimation: the scene has no emissive triangles");
-  st.render_path = kRenderVariants[session.integrator().render_path()].name;
+  st.variant = kRenderVariants[session.integrator().render_path()].name;
   st.punctual_lights = scene.punctual_lights.size();
   st.textures = scene.textures.size();
   st.texture_bytes = scene.texture_bytes();

@@ -63,7 +63,8 @@ nlohmann::json RenderStats::to_json() const {
               {"progressive", progressive},
               {"stop_reason", stop_reason_name(stop_reason)},
               {"passes", passes_json},
-              {"render_path", render_path},
+              {"variant", variant},
+              {"render_path", variant},  // the old name of "variant", kept for one release
               {"punctual_lights", punctual_lights},
               {"textures", textures},
               {"texture_bytes", texture_bytes},

@@ -32,7 +32,7 @@ struct RenderStats {
   std::vector<std::string> warnings;
   std::vector<std::string> features_used;      ///< what this scene needs, and why
   std::vector<std::string> features_left_out;  ///< what this scene did not need, and why
-  std::string render_path;                     ///< the compiled path that ran (render_features.h)
+  std::string variant;                         ///< the compiled variant that ran (render_variants.h)
   size_t punctual_lights = 0;
   size_t textures = 0;        ///< decoded images in the scene's texture cache
   size_t texture_bytes = 0;   ///< their memory

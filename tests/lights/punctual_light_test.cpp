@@ -64,7 +64,7 @@ TEST(PointLight, IrradianceOnADiffusePlaneIsInverseSquareTimesCosine) {
   ASSERT_EQ(scene.punctual_lights.size(), 1u);
   const RenderResult r = render(scene);
   EXPECT_EQ(r.stats.punctual_lights, 1u);
-  EXPECT_NE(r.stats.render_path.find("punctual"), std::string::npos);
+  EXPECT_NE(r.stats.variant.find("punctual"), std::string::npos);
   for (int y = 0; y < kSize; ++y)
     for (int x = 0; x < kSize; ++x) {
       const double expected = pixel_average(x, y, [&](vec3 p) {

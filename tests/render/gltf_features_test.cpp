@@ -88,7 +88,7 @@ TEST(Normals, ShadeWithTheInterpolatedNormal) {
     const RenderResult r = render(s, 8, 1);
     const double expected = 0.5 / kPi * 2.0 * (with_normals ? 0.5 : 1.0);
     for (const FilmPixel& px : r.film.pixels()) ASSERT_NEAR(px.mean(0), expected, 1e-4 * expected);
-    EXPECT_EQ(r.stats.render_path.find("smooth") != std::string::npos || r.stats.render_path.find("pbr") != std::string::npos,
+    EXPECT_EQ(r.stats.variant.find("smooth") != std::string::npos || r.stats.variant.find("pbr") != std::string::npos,
               with_normals);
   }
 }
@@ -280,7 +280,7 @@ TEST(Materials, LambertConventionAndFullMetallicRoughness) {
   EXPECT_EQ(s.materials[4].name, "default");
   EXPECT_FLOAT_EQ(s.materials[4].metallic, 1.0f);
   const RenderResult r = render(s, 4, 1);
-  EXPECT_NE(r.stats.render_path.find("pbr"), std::string::npos);
+  EXPECT_NE(r.stats.variant.find("pbr"), std::string::npos);
 }
 
 TEST(Materials, SmoothMetalMirrorsWithItsBaseColour) {
@@ -488,7 +488,7 @@ TEST(AlphaMask, HitsAndShadowsPassThroughMaskedTexels) {
     const RenderResult r = render(s, 16, 1, 1, "auto", accel);
     EXPECT_TRUE(std::any_of(r.stats.features_used.begin(), r.stats.features_used.end(),
                             [](const std::string& f) { return f.rfind("alpha masking:", 0) == 0; }));
-    EXPECT_EQ(r.stats.render_path, "full");  // masked with a punctual light
+    EXPECT_EQ(r.stats.variant, "full");  // masked with a punctual light
     for (int y = 0; y < 16; ++y)
       for (int x = 0; x < 16; ++x) {
         const bool hole = (x / 4 + y / 4) % 2 == 1;
@@ -666,7 +666,7 @@ TEST(Lights, MalformedLightsAreErrorsNamingTheField) {
 TEST(Features, DefaultSceneRunsTheCheapestPathAndListsWhatItLeavesOut) {
   const Scene s = load_gltf_file(test::source_path("scenes/cornell-bunny.gltf"));
   const RenderResult r = render(s, 8, 2);
-  EXPECT_EQ(r.stats.render_path, "lambert");
+  EXPECT_EQ(r.stats.variant, "lambert");
   const auto& out = r.stats.features_left_out;
   for (const char* f : {"textures:", "vertex normals:", "specular lobes:", "punctual lights:", "alpha masking:"})
     EXPECT_TRUE(std::any_of(out.begin(), out.end(), [&](const std::string& x) { return x.rfind(f, 0) == 0; })) << f;
@@ -685,9 +685,28 @@ TEST(Features, FullPathRendersTheSameImage) {
   const Scene s = load_gltf_file(test::source_path("scenes/cornell-bunny.gltf"));
   const RenderResult a = render(s, 24, 4, 2);
   const RenderResult f = render(s, 24, 4, 2, "full");
-  EXPECT_EQ(f.stats.render_path, "full");
+  EXPECT_EQ(f.stats.variant, "full");
   const test::FilmMean ma = test::film_mean(a.film), mf = test::film_mean(f.film);
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(ma.mean[c], mf.mean[c], 3.0 * ma.stderr_[c] + 1e-6);
+}
+
+TEST(Features, TheVariantKeyAndItsOldNameRunTheSameVariantAndStatsNameItTwice) {
+  const Scene s = load_gltf_file(test::source_path("scenes/cornell-bunny.gltf"));
+  for (const char* key : {"variant", "render_path"}) {
+    RenderConfig cfg;
+    cfg.width = cfg.height = 8;
+    cfg.max_depth = 2;
+    cfg.set(key, "full");
+    ArenaPool pool;
+    const RenderResult r = render_scene(pool, s, cfg);
+    EXPECT_EQ(r.stats.variant, "full") << key;
+    const json j = r.stats.to_json();
+    EXPECT_EQ(j.value("variant", ""), "full") << key;
+    EXPECT_EQ(j.value("render_path", ""), "full") << key << ": the old name, for one release";
+  }
+  const RenderResult a = render(s, 8, 2);  // "auto": the cheapest covering variant
+  EXPECT_EQ(a.stats.to_json().value("variant", ""), a.stats.variant);
+  EXPECT_EQ(a.stats.to_json().value("render_path", ""), a.stats.variant);
 }
 
 TEST(Features, APathThatLacksAFeatureIsRefused) {

@@ -209,16 +209,19 @@ TEST(RenderConfig, TheAllowedKeysAreTheKeyTable) {
   std::string expected;
   for (std::string_view k : keys) expected += (expected.empty() ? "" : ", ") + std::string(k);
   EXPECT_EQ(listed, expected);
-  // to_json writes every key, and set() takes back what it wrote.
+  // to_json writes every key but the old name render_path, and set()
+  // takes back what it wrote, under each name.
   const RenderConfig c;
   const json j = c.to_json();
   std::set<std::string> written;
   for (const auto& [k, v] : j.items()) written.insert(k);
-  EXPECT_EQ(written, std::set<std::string>(keys.begin(), keys.end()));
+  std::set<std::string> table(keys.begin(), keys.end());
+  table.erase("render_path");
+  EXPECT_EQ(written, table);
   for (std::string_view k : keys) {
     RenderConfig d;
     const std::string name(k);
-    EXPECT_NO_THROW(d.set(name, j.at(name))) << name;
+    EXPECT_NO_THROW(d.set(name, j.at(name == "render_path" ? "variant" : name))) << name;
     EXPECT_EQ(d.to_json(), j) << name;
   }
 }
@@ -237,6 +240,36 @@ TEST(RenderConfig, ChoiceKeysListTheirTables) {
     c.set("tile_order", std::string(o.name));
     EXPECT_EQ(c.tile_order, o.value);
     EXPECT_EQ(c.to_json()["tile_order"], std::string(o.name));
+  }
+}
+
+TEST(RenderConfig, VariantAndItsOldNameRenderPathAreOneKey) {
+  EXPECT_EQ(RenderConfig().to_json()["variant"], "auto");
+  std::vector<std::string> names{"auto"};
+  for (const RenderVariant& v : kRenderVariants) names.push_back(v.name);
+  for (const std::string& name : names) {
+    RenderConfig a, b;
+    a.set("variant", name);
+    b.set("render_path", name);
+    EXPECT_EQ(a.render_path, name);
+    EXPECT_EQ(b.render_path, name);
+    EXPECT_EQ(a.to_json(), b.to_json()) << name;
+    EXPECT_EQ(a.to_json()["variant"], name);
+    EXPECT_FALSE(a.to_json().contains("render_path")) << "only the new name is written";
+  }
+  EXPECT_EQ(RenderConfig::from_json(json{{"render_path", "full"}}).to_json(),
+            RenderConfig::from_json(json{{"variant", "full"}}).to_json());
+  // Later keys win, whichever name they use.
+  EXPECT_EQ(RenderConfig::from_json(json::parse(R"({"variant": "pbr"})")).render_path, "pbr");
+  RenderConfig c;
+  c.set("variant", "pbr");
+  c.set("render_path", "lambert");
+  EXPECT_EQ(c.render_path, "lambert");
+  // An error names the key as given, and lists "auto" and every variant.
+  for (const char* key : {"variant", "render_path"}) {
+    expect_rejected(key, "\"fastest\"", "\"auto\", \"lambert\"");
+    expect_rejected(key, "3", "\"full\"");
+    expect_rejected(key, "null", "\"pbr\"");
   }
 }
 

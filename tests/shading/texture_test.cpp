@@ -172,7 +172,7 @@ TEST(TextureRender, CheckerboardOnAQuad) {
     }
   EXPECT_EQ(r.stats.textures, 1u);
   EXPECT_EQ(r.stats.texture_bytes, 4u * 4u * 4u);
-  EXPECT_NE(r.stats.render_path.find("textured"), std::string::npos);
+  EXPECT_NE(r.stats.variant.find("textured"), std::string::npos);
 }
 
 TEST(TextureRender, BilinearMagnificationBlendsInLinearSpace) {
