@@ -159,46 +159,69 @@ nlohmann::json job_links(const Job& j) {
           {"preview_url", job_url(j.id()) + "/preview.png"}};
 }
 
-const std::string kId = "([0-9a-z]{1,40})";
+/// A route's path as the regex cpp-httplib matches: "{id}" becomes the id
+/// (captured: req.matches[1]), everything else stands for itself.
+std::string route_pattern(std::string_view path) {
+  static const std::string kId = "([0-9a-z]{1,40})";
+  std::string re;
+  for (size_t i = 0; i < path.size(); ++i) {
+    if (path.substr(i, 4) == "{id}") {
+      re += kId;
+      i += 3;
+    } else {
+      if (std::string_view(".[]{}()\\*+?^$|").find(path[i]) != std::string_view::npos) re += '\\';
+      re += path[i];
+    }
+  }
+  return re;
+}
 
-struct RoutePattern {
-  const char* method;
-  std::regex re;
-  const char* label;
-};
-
-const std::vector<RoutePattern>& route_patterns() {
-  static const std::vector<RoutePattern> p = {
-      {"GET", std::regex("/healthz"), "/healthz"},
-      {"GET", std::regex("/metrics"), "/metrics"},
-      {"GET", std::regex("/v1/scenes"), "/v1/scenes"},
-      {"POST", std::regex("/v1/render"), "/v1/render"},
-      {"POST", std::regex("/v1/jobs"), "/v1/jobs"},
-      {"GET", std::regex("/v1/jobs/" + kId), "/v1/jobs/{id}"},
-      {"DELETE", std::regex("/v1/jobs/" + kId), "/v1/jobs/{id}"},
-      {"GET", std::regex("/v1/jobs/" + kId + "/image\\.exr"), "/v1/jobs/{id}/image.exr"},
-      {"GET", std::regex("/v1/jobs/" + kId + "/preview\\.png"), "/v1/jobs/{id}/preview.png"},
-      {"POST", std::regex("/v1/batches"), "/v1/batches"},
-      {"GET", std::regex("/v1/batches/" + kId), "/v1/batches/{id}"},
-  };
-  return p;
+/// routes(), each with its pattern compiled.
+const std::vector<std::regex>& route_regexes() {
+  static const std::vector<std::regex> res = [] {
+    std::vector<std::regex> v;
+    for (const RenderServer::Route& r : RenderServer::routes()) v.emplace_back(route_pattern(r.path));
+    return v;
+  }();
+  return res;
 }
 
 }  // namespace
 
-static std::string allowed_methods(const std::string& path) {
+std::span<const RenderServer::Route> RenderServer::routes() {
+  using S = RenderServer;
+  static constexpr Route kRoutes[] = {
+      {"GET", "/healthz", &S::get_healthz},
+      {"GET", "/metrics", &S::get_metrics},
+      {"GET", "/v1/scenes", &S::get_scenes},
+      {"POST", "/v1/render", nullptr, &S::post_render},
+      {"POST", "/v1/jobs", nullptr, &S::post_job},
+      {"GET", "/v1/jobs/{id}", &S::get_job},
+      {"DELETE", "/v1/jobs/{id}", &S::delete_job},
+      {"GET", "/v1/jobs/{id}/image.exr", &S::get_job_exr},
+      {"GET", "/v1/jobs/{id}/preview.png", &S::get_job_png},
+      {"POST", "/v1/batches", nullptr, &S::post_batch},
+      {"GET", "/v1/batches/{id}", &S::get_batch},
+  };
+  return kRoutes;
+}
+
+std::string RenderServer::allowed_methods(const std::string& path) {
   std::string allow;
   if (path.size() > 256) return allow;
-  for (const RoutePattern& r : route_patterns())
-    if (std::regex_match(path, r.re) && allow.find(r.method) == std::string::npos)
-      allow += (allow.empty() ? "" : ", ") + std::string(r.method);
+  const std::span<const Route> r = routes();
+  for (size_t i = 0; i < r.size(); ++i)
+    if (std::regex_match(path, route_regexes()[i]) && allow.find(r[i].method) == std::string::npos)
+      allow += (allow.empty() ? "" : ", ") + std::string(r[i].method);
   return allow;
 }
 
-std::string route_label(const std::string& method, const std::string& path) {
+std::string RenderServer::route_label(const std::string& method, const std::string& path) {
   if (path.size() > 256) return "other";
-  for (const RoutePattern& r : route_patterns())
-    if (method == r.method && std::regex_match(path, r.re)) return std::string(r.method) + " " + r.label;
+  const std::span<const Route> r = routes();
+  for (size_t i = 0; i < r.size(); ++i)
+    if (method == r[i].method && std::regex_match(path, route_regexes()[i]))
+      return std::string(r[i].method) + " " + std::string(r[i].path);
   return "other";
 }
 
@@ -276,23 +299,31 @@ void RenderServer::install_routes() {
                    req.path.substr(0, 200).c_str(), res.status, res.body.size());
   });
 
-  s.Get("/healthz", guarded([this](const Request&, Response& res) {
-    if (draining_) throw ApiError(503, "shutting_down", "the server is shutting down");
-    send_json(res, 200, {{"status", "ok"}, {"queue_length", dispatcher_.queue_length()}});
-  }));
-  s.Get("/metrics", guarded([this](const Request&, Response& res) {
-    res.set_content(metrics_.prometheus_text(dispatcher_.queue_length()), "text/plain; version=0.0.4");
-  }));
-  s.Get("/v1/scenes", guarded([this](const Request& q, Response& r) { get_scenes(q, r); }));
   const size_t max_body = opt_.max_body_bytes;
-  s.Post("/v1/render", guarded_body(max_body, [this](const Request& q, const std::string& b, Response& r) { post_render(q, b, r); }));
-  s.Post("/v1/jobs", guarded_body(max_body, [this](const Request& q, const std::string& b, Response& r) { post_job(q, b, r); }));
-  s.Get("/v1/jobs/" + kId, guarded([this](const Request& q, Response& r) { get_job(q, r); }));
-  s.Delete("/v1/jobs/" + kId, guarded([this](const Request& q, Response& r) { delete_job(q, r); }));
-  s.Get("/v1/jobs/" + kId + "/image\\.exr", guarded([this](const Request& q, Response& r) { get_job_image(q, r, false); }));
-  s.Get("/v1/jobs/" + kId + "/preview\\.png", guarded([this](const Request& q, Response& r) { get_job_image(q, r, true); }));
-  s.Post("/v1/batches", guarded_body(max_body, [this](const Request& q, const std::string& b, Response& r) { post_batch(q, b, r); }));
-  s.Get("/v1/batches/" + kId, guarded([this](const Request& q, Response& r) { get_batch(q, r); }));
+  for (const Route& r : routes()) {
+    const std::string pattern = route_pattern(r.path);
+    if (r.body_handler) {
+      if (r.method != "POST") throw std::logic_error("route " + std::string(r.path) + ": a body only for a POST");
+      s.Post(pattern, guarded_body(max_body, [this, f = r.body_handler](const Request& q, const std::string& b, Response& res) {
+               (this->*f)(q, b, res);
+             }));
+      continue;
+    }
+    const httplib::Server::Handler h = guarded([this, f = r.handler](const Request& q, Response& res) { (this->*f)(q, res); });
+    if (r.method == "GET") s.Get(pattern, h);
+    else if (r.method == "POST") s.Post(pattern, h);
+    else if (r.method == "DELETE") s.Delete(pattern, h);
+    else throw std::logic_error("route " + std::string(r.path) + ": method " + std::string(r.method) + " not served");
+  }
+}
+
+void RenderServer::get_healthz(const Request&, Response& res) {
+  if (draining_) throw ApiError(503, "shutting_down", "the server is shutting down");
+  send_json(res, 200, {{"status", "ok"}, {"queue_length", dispatcher_.queue_length()}});
+}
+
+void RenderServer::get_metrics(const Request&, Response& res) {
+  res.set_content(metrics_.prometheus_text(dispatcher_.queue_length()), "text/plain; version=0.0.4");
 }
 
 int RenderServer::bind() {

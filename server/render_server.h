@@ -12,6 +12,9 @@
 #include <atomic>
 #include <memory>
 #include <mutex>
+#include <span>
+#include <string>
+#include <string_view>
 
 namespace httplib {
 struct Request;
@@ -42,13 +45,36 @@ class RenderServer {
   [[nodiscard]] const ServerOptions& options() const { return opt_; }
   [[nodiscard]] Metrics& metrics() { return metrics_; }
 
+  /// One route of the API. The table of them (routes(), render_server.cpp)
+  /// is the one list: the handlers are registered from it, a 405's Allow
+  /// header and the metrics' route labels are looked up in it.
+  struct Route {
+    std::string_view method;  ///< "GET", "POST" or "DELETE"
+    /// The path, "{id}" standing for a job or batch id: the route's metrics
+    /// label, and (with {id} as its pattern) what a request path must match.
+    std::string_view path;
+    void (RenderServer::*handler)(const httplib::Request&, httplib::Response&) = nullptr;
+    /// Instead of `handler`, for a POST: gets the body, read under --max-body-bytes.
+    void (RenderServer::*body_handler)(const httplib::Request&, const std::string& body, httplib::Response&) = nullptr;
+  };
+  [[nodiscard]] static std::span<const Route> routes();
+  /// "GET, DELETE": the methods of the routes `path` matches, "" for none.
+  [[nodiscard]] static std::string allowed_methods(const std::string& path);
+  /// "GET /v1/jobs/{id}": the route a request belongs to, for metrics
+  /// labels; "other" for none, so hostile paths cannot grow the label set.
+  [[nodiscard]] static std::string route_label(const std::string& method, const std::string& path);
+
  private:
   void install_routes();
+  void get_healthz(const httplib::Request& req, httplib::Response& res);
+  void get_metrics(const httplib::Request& req, httplib::Response& res);
   void post_render(const httplib::Request& req, const std::string& body, httplib::Response& res);
   void post_job(const httplib::Request& req, const std::string& body, httplib::Response& res);
   void get_job(const httplib::Request& req, httplib::Response& res);
   void delete_job(const httplib::Request& req, httplib::Response& res);
   void get_job_image(const httplib::Request& req, httplib::Response& res, bool png);
+  void get_job_exr(const httplib::Request& req, httplib::Response& res) { get_job_image(req, res, false); }
+  void get_job_png(const httplib::Request& req, httplib::Response& res) { get_job_image(req, res, true); }
   void post_batch(const httplib::Request& req, const std::string& body, httplib::Response& res);
   void get_batch(const httplib::Request& req, httplib::Response& res);
   void get_scenes(const httplib::Request& req, httplib::Response& res);
@@ -69,8 +95,5 @@ class RenderServer {
   std::mutex shutdown_mu_;
   bool shut_down_ = false;
 };
-
-/// The route pattern a request path belongs to, for metrics labels.
-[[nodiscard]] std::string route_label(const std::string& method, const std::string& path);
 
 }  // namespace tessera::server

@@ -9,6 +9,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <string_view>
 #include <utility>
 
 namespace tessera::test {
@@ -173,6 +175,47 @@ TEST(ServerHostile, AKnownPathWithTheWrongMethodIs405WithAllow) {
   ASSERT_TRUE(n);
   EXPECT_EQ(n->status, 404) << "an unknown path stays a 404";
   expect_still_serves(s);
+}
+
+TEST(ServerHostile, EveryRouteOfTheTableIsServedAndAllowsExactlyItsMethods) {
+  using server::RenderServer;
+  const auto concrete = [](std::string_view path) {
+    std::string p(path);
+    if (const size_t i = p.find("{id}"); i != std::string::npos) p.replace(i, 4, "abc");
+    return p;
+  };
+  // Each path's Allow: the methods of its routes, in the table's order.
+  std::map<std::string, std::string> allow;
+  for (const RenderServer::Route& r : RenderServer::routes()) {
+    std::string& a = allow[concrete(r.path)];
+    a += (a.empty() ? "" : ", ") + std::string(r.method);
+  }
+  EXPECT_EQ(allow["/v1/jobs/abc"], "GET, DELETE");
+  TestServer s;
+  auto c = s.client();
+  for (const RenderServer::Route& r : RenderServer::routes()) {
+    const std::string method(r.method), path = concrete(r.path), label = method + " " + std::string(r.path);
+    SCOPED_TRACE(label);
+    EXPECT_EQ(RenderServer::allowed_methods(path), allow[path]);
+    EXPECT_EQ(RenderServer::route_label(method, path), label);
+    // Served: its handler answers (a 404 of a handler names the id), not routing's 404 or 405.
+    httplib::Result res = method == "GET"      ? c.Get(path.c_str())
+                          : method == "DELETE" ? c.Delete(path.c_str())
+                                               : c.Post(path.c_str(), "{}", "application/json");
+    ASSERT_TRUE(res);
+    EXPECT_NE(res->status, 405);
+    EXPECT_FALSE(res->status == 404 && error_field(res) != "id") << res->body;
+    // Counted under the route's label.
+    EXPECT_GE(wait_metric(s, "tessera_http_requests_total{route=\"" + label + "\",code=\"" + std::to_string(res->status) + "\"}", 1.0), 1.0);
+    // A method no route of the path has: 405 naming exactly the table's.
+    auto put = c.Put(path.c_str(), "{}", "application/json");
+    ASSERT_TRUE(put);
+    EXPECT_EQ(put->status, 405);
+    EXPECT_EQ(put->get_header_value("Allow"), allow[path]);
+  }
+  EXPECT_EQ(RenderServer::allowed_methods("/v1/nothing"), "");
+  EXPECT_EQ(RenderServer::route_label("GET", "/v1/jobs/UPPER"), "other");
+  EXPECT_EQ(RenderServer::route_label("PUT", "/v1/render"), "other");
 }
 
 TEST(ServerHostile, SlowClientsAreCutOffByTheReadTimeout) {
