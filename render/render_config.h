@@ -4,6 +4,7 @@
 /// the key, the value and what is allowed.
 #include "accel/accel_info.h"
 #include "core/input_error.h"
+#include "core/named_values.h"
 #include "render/render_variants.h"
 #include "sampling/sampler.h"
 
@@ -12,11 +13,36 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <string_view>
+#include <vector>
 
 namespace tessera {
 
-enum class TileOrder { RowMajor, Morton, Spiral };
+/// The tile orders, the one list of them: X(enumerator, "name"), in the
+/// order messages list them. TileOrder, kTileOrders, tile_order_name() and
+/// parse_tile_order() come from it; scheduler/tile_order.cpp cuts the tiles
+/// for each.
+#define TESSERA_TILE_ORDER_TABLE(X) \
+  X(RowMajor, "row-major")          \
+  X(Morton, "morton")               \
+  X(Spiral, "spiral")
 
+#define TESSERA_TILE_ORDER_ENUMERATOR_(order, name) order,
+enum class TileOrder { TESSERA_TILE_ORDER_TABLE(TESSERA_TILE_ORDER_ENUMERATOR_) };
+#undef TESSERA_TILE_ORDER_ENUMERATOR_
+
+#define TESSERA_TILE_ORDER_NAMED_(order, name) {TileOrder::order, name},
+inline constexpr NamedValue<TileOrder> kTileOrders[] = {TESSERA_TILE_ORDER_TABLE(TESSERA_TILE_ORDER_NAMED_)};
+#undef TESSERA_TILE_ORDER_NAMED_
+
+[[nodiscard]] constexpr std::string_view tile_order_name(TileOrder o) { return name_of(kTileOrders, o); }
+[[nodiscard]] constexpr std::optional<TileOrder> parse_tile_order(std::string_view name) {
+  return value_named(kTileOrders, name);
+}
+
+/// The render configuration's keys are one table (render_config.cpp): how
+/// each parses and validates into the struct, and how it is written back.
+/// set(), from_json(), to_json() and the allowed-keys message all come from it.
 struct RenderConfig {
   int width = 500;
   int height = 500;
@@ -41,8 +67,10 @@ struct RenderConfig {
   double target_relmse = 0.0;  ///< stop once the estimated relMSE is at most this; 0 = off
   uint64_t max_spp = 0;        ///< cap on samples per pixel in progressive mode (whole rounds); 0 = 2^24
   std::string reference;       ///< reference image, a file name inside the scene's folder; "" = none
-  /// "auto": the cheapest compiled render path covering the scene's features;
-  /// or a path's name from render_features.h ("full" = every feature).
+  /// Key "variant" (and its old name "render_path", still accepted): "auto",
+  /// the cheapest compiled variant covering the scene's features; or a
+  /// variant's name from render_variants.h ("full" = every feature). The
+  /// member keeps the old name while render/path_integrator.cpp reads it.
   std::string render_path = "auto";
 
   [[nodiscard]] int samples_per_pixel() const { return spp[0] * spp[1]; }
@@ -54,12 +82,15 @@ struct RenderConfig {
   /// Parses and validates a JSON object; keys absent keep their defaults.
   static RenderConfig from_json(const nlohmann::json& j, const RenderConfig& base);
   static RenderConfig from_json(const nlohmann::json& j) { return from_json(j, RenderConfig()); }
-  /// Applies one `key=JSON` override, as the CLI's --set does.
+  /// Applies one `key=JSON` override, as the CLI's --set does. A failed
+  /// set leaves the config as it was; the error names `key` as given.
   void set(const std::string& key, const nlohmann::json& value);
+  /// Every key but the old names of keys, each once.
   [[nodiscard]] nlohmann::json to_json() const;
+  /// Every key set() accepts, in the table's order, old names included.
+  [[nodiscard]] static std::vector<std::string_view> keys();
 };
 
 [[nodiscard]] std::string_view tlas_mode_name(TlasMode m);
-[[nodiscard]] std::string_view tile_order_name(TileOrder o);
 
 }  // namespace tessera
