@@ -52,12 +52,6 @@ PathIntegrator::PathIntegrator(const Scene& scene, const Accel& accel, const Are
   });
 }
 
-template <typename Sampler>
-vec3 PathIntegrator::radiance(Ray ray, Sampler& sampler, TraceCounters& c) const {
-  NoRayRecorder none;
-  return with_variant(path_, [&](auto fs) { return radiance_path<decltype(fs)::value>(ray, sampler, c, none); });
-}
-
 void PathIntegrator::render_tile(const Tile& tile, Film& film, TraceCounters& counters, uint64_t first_sample,
                                  uint64_t count) const {
   DenormalsOff denormals_off;
@@ -69,10 +63,5 @@ void PathIntegrator::render_tile(const Tile& tile, Film& film, TraceCounters& co
 // exhausts the compiler's inlining budget and leaves the traversal's slab
 // test and triangle test as calls in the cheap paths.
 static_assert(kRenderVariants.size() == TESSERA_VARIANT_COUNT, "core/CMakeLists.txt compiles one unit per render path");
-
-// radiance() is a public template defined here: instantiate it for every sampler.
-#define TESSERA_INSTANTIATE_RADIANCE(S) template vec3 PathIntegrator::radiance(Ray, S&, TraceCounters&) const;
-TESSERA_FOR_EACH_SAMPLER(TESSERA_INSTANTIATE_RADIANCE)
-#undef TESSERA_INSTANTIATE_RADIANCE
 
 }  // namespace tessera

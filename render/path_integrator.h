@@ -43,10 +43,6 @@ class PathIntegrator {
   void record_tile(const Tile& tile, RayRecorder& rec, TraceCounters& counters, uint64_t first_sample,
                    uint64_t count) const;
 
-  /// One camera path's radiance through the chosen render path.
-  template <typename Sampler>
-  [[nodiscard]] vec3 radiance(Ray ray, Sampler& sampler, TraceCounters& c) const;
-
   [[nodiscard]] const SceneFeatures& features() const { return features_; }
   /// Index into kRenderVariants of the path render_tile() runs.
   [[nodiscard]] size_t render_path() const { return path_; }

@@ -12,11 +12,9 @@ namespace tessera {
 static_assert(TESSERA_VARIANT < kRenderVariants.size());
 inline constexpr FeatureSet kPathFeatures = kRenderVariants[TESSERA_VARIANT].features;
 
-#define TESSERA_INSTANTIATE(S)                                                                          \
-  template void PathIntegrator::render_tile_with<kPathFeatures, S, NoRayRecorder>(                       \
-      S, const Tile&, Film*, TraceCounters&, uint64_t, uint64_t, NoRayRecorder&) const;                  \
-  template vec3 PathIntegrator::radiance_path<kPathFeatures, S, NoRayRecorder>(Ray, S&, TraceCounters&,  \
-                                                                             NoRayRecorder&) const;
+#define TESSERA_INSTANTIATE(S)                                                    \
+  template void PathIntegrator::render_tile_with<kPathFeatures, S, NoRayRecorder>( \
+      S, const Tile&, Film*, TraceCounters&, uint64_t, uint64_t, NoRayRecorder&) const;
 TESSERA_FOR_EACH_SAMPLER(TESSERA_INSTANTIATE)
 #undef TESSERA_INSTANTIATE
 
