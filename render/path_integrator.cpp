@@ -59,9 +59,9 @@ void PathIntegrator::render_tile(const Tile& tile, Film& film, TraceCounters& co
 }
 
 // The path loop of each render path is compiled in its own translation unit
-// (path_integrator_paths.cpp, once per path): one unit holding all of them
+// (path_integrator_variant.cpp, once per path): one unit holding all of them
 // exhausts the compiler's inlining budget and leaves the traversal's slab
 // test and triangle test as calls in the cheap paths.
-static_assert(kRenderVariants.size() == TESSERA_VARIANT_COUNT, "core/CMakeLists.txt compiles one unit per render path");
+static_assert(kRenderVariants.size() == TESSERA_VARIANT_COUNT, "render/CMakeLists.txt compiles one unit per render path");
 
 }  // namespace tessera

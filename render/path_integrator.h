@@ -4,7 +4,7 @@
 /// area-light sampling. Knows nothing of threads: it fills the film pixels of
 /// one tile and counts.
 ///
-/// The path loop is a template on the scene's feature set (render_features.h):
+/// The path loop is a template on the scene's feature set (render_variants.h):
 /// the constructor compiles the scene into its features and picks the
 /// cheapest compiled render path covering them; render_tile() runs it.
 #include "accel/accel.h"

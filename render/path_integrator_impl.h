@@ -1,7 +1,7 @@
 #pragma once
 /// The path loop itself (PathIntegrator::radiance_path and render_tile_with),
-/// included only by path_integrator_paths.cpp, which instantiates it for one
-/// render path per translation unit.
+/// included by path_integrator_variant.cpp, which instantiates it for one
+/// render path per translation unit, and by path_integrator_record.cpp.
 #include "shading/material_eval.h"
 #include "render/path_integrator.h"
 #include "sampling/sampler.h"

@@ -1,6 +1,6 @@
 /// PathIntegrator::record_tile(): the path loop instantiated with a
 /// RayRecorder, for every render path and sampler, in a unit of its own so
-/// the render paths (path_integrator_paths.cpp) never see a recorder.
+/// the render paths (path_integrator_variant.cpp) never see a recorder.
 #include "core/denormals.h"
 #include "render/path_integrator_impl.h"
 
