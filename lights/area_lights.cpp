@@ -74,7 +74,7 @@ AreaLights::AreaLights(const Scene& scene) {
   for (size_t i = 0; i < n; ++i) pmf_[i] = cdf_[i + 1] - cdf_[i];
 }
 
-LightSample AreaLights::sample(float u_select, vec2 u) const {
+AreaSample AreaLights::sample(float u_select, vec2 u) const {
   // First i with cdf_[i+1] > u_select; zero-power triangles have empty intervals and are never chosen.
   const auto it = std::upper_bound(cdf_.begin() + 1, cdf_.end(), u_select);
   const size_t i = std::min(size_t(it - cdf_.begin()) - 1, tris_.size() - 1);
@@ -83,7 +83,7 @@ LightSample AreaLights::sample(float u_select, vec2 u) const {
   const float su = std::sqrt(u.x);
   const float b1 = su * (1.0f - u.y);
   const float b2 = su * u.y;
-  LightSample s;
+  AreaSample s;
   s.p = t.p0 + b1 * t.e1 + b2 * t.e2;
   // Interpolation error plus that of the world vertices (transformed once in
   // float, while rays meet the instance in object space): a few ulps of the

@@ -17,7 +17,8 @@ struct EmissiveTriangle {
   bool two_sided = false;           ///< doubleSided material: emits from both faces
 };
 
-struct LightSample {
+/// A point sampled on the emissive triangles.
+struct AreaSample {
   vec3 p;
   vec3 p_error;  ///< bound on |p − the point on the traced (instanced) triangle|
   vec3 normal;
@@ -37,7 +38,7 @@ class AreaLights {
   [[nodiscard]] size_t size() const { return tris_.size(); }
 
   /// Samples a point: `u_select` picks the triangle, `u` a uniform point on it.
-  [[nodiscard]] LightSample sample(float u_select, vec2 u) const;
+  [[nodiscard]] AreaSample sample(float u_select, vec2 u) const;
 
   /// Area-measure pdf of having sampled a point on triangle `prim` of `instance`
   /// (0 when that triangle is not a light).

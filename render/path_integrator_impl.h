@@ -95,7 +95,7 @@ vec3 PathIntegrator::radiance_path(Ray ray, Sampler& sampler, TraceCounters& c, 
             if constexpr (!kArea) {
               continue;
             } else {
-              const LightSample ls = lights_.area().sample(ch.u, glm::min(u, vec2(kOneMinusEpsilon)));
+              const AreaSample ls = lights_.area().sample(ch.u, glm::min(u, vec2(kOneMinusEpsilon)));
               const vec3 to_light = ls.p - si.p;
               const float dist2 = glm::dot(to_light, to_light);
               if (!(dist2 > 0.0f)) continue;
