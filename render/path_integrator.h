@@ -23,6 +23,10 @@
 
 namespace tessera {
 
+struct Bsdf;
+struct PathVertex;
+struct PathBounce;
+
 class PathIntegrator {
  public:
   /// Lights: `lights` (the emissive triangles) plus the scene's punctual lights.
@@ -53,6 +57,26 @@ class PathIntegrator {
   /// recorder whose kRecords is true also leaves the film alone (null).
   template <FeatureSet F, typename Sampler, typename Recorder>
   [[nodiscard]] vec3 radiance_path(Ray ray, Sampler& sampler, TraceCounters& c, Recorder& rec) const;
+
+  // The steps of the path loop (path_integrator_impl.h), forced inline so
+  // that each render path's loop compiles as one function.
+  template <FeatureSet F>
+  [[nodiscard, gnu::always_inline]] inline bool intersect(Ray& ray, SurfaceHit& hit, TraceCounters& c) const;
+  template <FeatureSet F>
+  [[nodiscard, gnu::always_inline]] inline bool occluded(const Ray& ray, TraceCounters& c) const;
+  template <FeatureSet F>
+  [[nodiscard, gnu::always_inline]] inline PathVertex make_vertex(const Ray& ray, const SurfaceHit& hit) const;
+  template <FeatureSet F>
+  [[nodiscard, gnu::always_inline]] inline float emission_mis_weight(const PathVertex& v, const Ray& ray,
+                                                                     const SurfaceHit& hit,
+                                                                     const PathBounce& prev) const;
+  template <FeatureSet F, typename Sampler, typename Recorder>
+  [[nodiscard, gnu::always_inline]] inline vec3 direct_lighting(Sampler& sampler, const PathVertex& v,
+                                                                const Bsdf& bsdf, TraceCounters& c,
+                                                                Recorder& rec) const;
+  template <typename Sampler>
+  [[nodiscard, gnu::always_inline]] inline bool russian_roulette(Sampler& sampler, int depth, vec3& beta) const;
+
   template <FeatureSet F, typename Sampler, typename Recorder>
   void render_tile_with(Sampler sampler, const Tile& tile, Film* film, TraceCounters& c, uint64_t first,
                         uint64_t count, Recorder& rec) const;

@@ -1,219 +1,292 @@
 #pragma once
-/// The path loop itself (PathIntegrator::radiance_path and render_tile_with),
-/// included by path_integrator_variant.cpp, which instantiates it for one
-/// render path per translation unit, and by path_integrator_record.cpp.
-#include "shading/material_eval.h"
+/// The path loop (PathIntegrator::radiance_path), its steps and
+/// render_tile_with, included by path_integrator_variant.cpp, which compiles
+/// them for one render path per translation unit, and by
+/// path_integrator_record.cpp. The steps are plain functions on plain data,
+/// forced inline: each render path's loop compiles as one function with its
+/// state in registers, and a step the render path leaves out compiles away.
+#include "lights/light_sample.h"
 #include "render/path_integrator.h"
 #include "sampling/sampler.h"
 #include "sampling/warp.h"
+#include "shading/material_eval.h"
 #include "shading/shading_point.h"
 #include "shading/surface_interaction.h"
 
 namespace tessera {
 
+/// Whether render path F shades each hit from its own data (interpolated
+/// normals, vertex colours, textures, specular lobes). Otherwise a hit
+/// shades with its geometric normal turned to the viewer, reads no vertex
+/// attribute and no texture, and its BSDF is Lambertian.
+template <FeatureSet F>
+inline constexpr bool kShadesPerHit = (F & (feat::kShadingNormals | feat::kVertexColors | feat::kTextures |
+                                            feat::kNormalMaps | feat::kSpecular | feat::kTransmission)) != 0;
+
+/// A surface vertex of a path: where it lies, its shading frame and
+/// material, and the direction back along the path.
+struct PathVertex {
+  SurfaceInteraction si;
+  ShadingPoint sp;
+  const Material* mat = nullptr;
+  vec3 wo{0.0f};      ///< unit, towards the previous vertex
+  float cos_o = 0.0f;  ///< of wo and the front-face normal: negative on the back face
+  vec3 wo_l{0.0f};    ///< wo in the shading frame (render paths that shade per hit)
+
+  /// Emitters are one-sided unless their material is doubleSided.
+  [[nodiscard]] bool emits_towards_wo() const {
+    return mat->emissive() && (cos_o > 0.0f || (mat->double_sided && cos_o < 0.0f));
+  }
+};
+
+/// The direction a vertex continues the path in, sampled from its BSDF.
+struct PathBounce {
+  vec3 wi{0.0f};       ///< unit, world space
+  vec3 weight{1.0f};   ///< f·|cos θ| / pdf: what the throughput is multiplied by
+  float pdf = 0.0f;    ///< solid-angle pdf; a delta lobe: its selection probability
+  bool delta = false;  ///< from a delta lobe, which light sampling cannot reach: no MIS
+  bool nee = false;    ///< the vertex also sampled the lights, so an emitter found along wi is weighted by MIS
+};
+
+/// A BSDF's response to light arriving along one direction.
+struct BsdfValue {
+  vec3 f{0.0f};
+  float cos = 0.0f;  ///< |cos θ| at the shading normal
+  float pdf = 0.0f;  ///< the BSDF's own pdf of that direction, for MIS
+};
+
+/// The hit the path ray finds, alpha-tested where render path F has masks.
+template <FeatureSet F>
+bool PathIntegrator::intersect(Ray& ray, SurfaceHit& hit, TraceCounters& c) const {
+  if constexpr ((F & feat::kAlphaMask) != 0) return accel_.intersect(ray, hit, c, alpha_);
+  else return accel_.intersect(ray, hit, c);
+}
+
+template <FeatureSet F>
+bool PathIntegrator::occluded(const Ray& ray, TraceCounters& c) const {
+  if constexpr ((F & feat::kAlphaMask) != 0) return accel_.occluded(ray, c, alpha_);
+  else return accel_.occluded(ray, c);
+}
+
+template <FeatureSet F>
+PathVertex PathIntegrator::make_vertex(const Ray& ray, const SurfaceHit& hit) const {
+  const Instance& inst = scene_.instances[hit.instance];
+  const Mesh& mesh = scene_.meshes[inst.mesh];
+  PathVertex v;
+  v.si = make_interaction(mesh, inst, hit);
+  v.mat = &scene_.materials[v.si.material];
+  v.wo = -ray.direction();
+  v.cos_o = glm::dot(v.si.ng, v.wo);
+  if constexpr (kShadesPerHit<F>) {
+    v.sp = make_shading_point<F>(scene_, mesh, inst, hit, v.si, v.wo, *v.mat);
+    v.wo_l = v.sp.to_local(v.wo);
+  } else {
+    v.sp.front = v.cos_o >= 0.0f;
+    v.sp.ng = v.sp.n = v.sp.front ? v.si.ng : -v.si.ng;  // two-sided Lambertian: the normal facing the viewer
+  }
+  return v;
+}
+
+/// MIS weight of the emission at v, which the BSDF sample `prev` found:
+/// the previous vertex's light samples could have found the same point, so
+/// the power heuristic weighs the two (counting that vertex's light
+/// samples). 1 when no light sample could have: a camera ray, a delta
+/// lobe, or a vertex that sampled no light.
+template <FeatureSet F>
+float PathIntegrator::emission_mis_weight(const PathVertex& v, const Ray& ray, const SurfaceHit& hit,
+                                          const PathBounce& prev) const {
+  if constexpr ((F & feat::kAreaLights) != 0) {
+    if (prev.nee && !prev.delta) {
+      const float dist2 = hit.t * hit.t * glm::dot(ray.direction(), ray.direction());
+      const float light_pdf = lights_.pdf_area(hit.instance, hit.prim) * dist2 / std::abs(v.cos_o);
+      return power_heuristic(1.0f, prev.pdf, float(cfg_.light_samples_per_point()), light_pdf);
+    }
+  }
+  return 1.0f;
+}
+
+/// sample_light's emitter hook for render path F: an emitter's alpha mask
+/// drops the points it cuts away (they neither shade nor light), and an
+/// emissive texture gives the radiance at the point.
+template <FeatureSet F>
+struct EmitterMaterial {
+  const Scene& scene;
+  const AlphaTest& alpha;
+
+  [[gnu::always_inline]] bool operator()(const AreaSample& a, vec3& li) const {
+    if constexpr ((F & (feat::kTextures | feat::kAlphaMask)) != 0) {
+      const Instance& inst = scene.instances[a.instance];
+      const Mesh& mesh = scene.meshes[inst.mesh];
+      if constexpr ((F & feat::kAlphaMask) != 0) {
+        if (mesh.alpha_masked && !alpha.accept(inst.mesh, a.prim, a.b1, a.b2)) return false;
+      }
+      if constexpr ((F & feat::kTextures) != 0) {
+        const Material& mat = scene.materials[mesh.triangle_material[a.prim]];
+        if (mat.emissive_tex.used()) {
+          const uvec3 vi = mesh.triangles[a.prim];
+          const std::vector<vec2>& uv = mesh.uv[mat.emissive_tex.texcoord];
+          ShadingPoint sp;
+          if (!uv.empty())
+            sp.uv[mat.emissive_tex.texcoord] = (1.0f - a.b1 - a.b2) * uv[vi.x] + a.b1 * uv[vi.y] + a.b2 * uv[vi.z];
+          li = eval_emission<F>(scene, mat, sp);
+        }
+      }
+    }
+    return true;
+  }
+};
+
+/// The BSDF at v for light arriving along wi, the direction of a light
+/// sample (`delta`: a delta light, whose contribution MIS leaves alone, so
+/// the pdf is not needed). False when no light from wi is reflected: wi lies
+/// below the surface, the shading and geometric normals disagree on its
+/// side, or f is black.
+template <FeatureSet F>
+[[nodiscard, gnu::always_inline]] inline bool eval_bsdf(const Bsdf& bsdf, const PathVertex& v, const vec3& wi,
+                                                        bool delta, BsdfValue& e) {
+  if constexpr (!kShadesPerHit<F>) {
+    e.cos = glm::dot(v.sp.n, wi);
+    if (e.cos <= 0.0f) return false;
+    e.f = bsdf.albedo * kInvPi;
+    e.pdf = e.cos * kInvPi;
+  } else {
+    const vec3 wl = v.sp.to_local(wi);
+    if (wl.z * glm::dot(v.sp.ng, wi) <= 0.0f) return false;
+    e.f = bsdf.eval(v.wo_l, wl);
+    if (!(max_component(e.f) > 0.0f)) return false;
+    e.cos = std::abs(wl.z);
+    e.pdf = delta ? 0.0f : bsdf.pdf(v.wo_l, wl);
+  }
+  return true;
+}
+
+/// The shadow ray from v to the light sample. Both ends leave their
+/// surfaces by their error bounds, so the ray stops short of the light
+/// without a fixed epsilon; a delta light's point lies on no surface, and a
+/// ray to a light at infinity has no end.
+[[nodiscard, gnu::always_inline]] inline Ray shadow_ray(const PathVertex& v, const LightSample& ls) {
+  const vec3 o = offset_ray_origin(v.si.p, v.si.p_error, v.sp.ng, ls.wi);
+  if (ls.infinite()) return Ray(o, ls.wi);
+  const vec3 end = ls.is_delta ? ls.p : offset_ray_origin(ls.p, ls.p_error, ls.n, -ls.wi);
+  return Ray(o, end - o, 1.0f);
+}
+
+/// Next-event estimation at v: light_samples[0] × light_samples[1] light
+/// samples, stratified over the point on an area light, each weighted
+/// against BSDF sampling by the power heuristic (a delta light, which BSDF
+/// sampling never finds, by 1). Returns their sum; the caller averages.
 template <FeatureSet F, typename Sampler, typename Recorder>
-vec3 PathIntegrator::radiance_path(Ray ray, Sampler& sampler, TraceCounters& c, Recorder& rec) const {
-  // A path without per-hit shading data shades exactly as the foundation's
-  // Lambertian loop did: geometric normal, no vertex attribute, no texture.
-  constexpr bool kShaded = (F & (feat::kShadingNormals | feat::kVertexColors | feat::kTextures | feat::kNormalMaps |
-                                 feat::kSpecular | feat::kTransmission)) != 0;
+vec3 PathIntegrator::direct_lighting(Sampler& sampler, const PathVertex& v, const Bsdf& bsdf, TraceCounters& c,
+                                     Recorder& rec) const {
   constexpr bool kArea = (F & feat::kAreaLights) != 0;
   constexpr bool kDelta = (F & feat::kDeltaLights) != 0;
-  constexpr bool kMasked = (F & feat::kAlphaMask) != 0;
-  const auto intersect = [&](Ray& r, SurfaceHit& h) {
-    if constexpr (kMasked) return accel_.intersect(r, h, c, alpha_);
-    else return accel_.intersect(r, h, c);
-  };
-  const auto occluded = [&](const Ray& r) {
-    if constexpr (kMasked) return accel_.occluded(r, c, alpha_);
-    else return accel_.occluded(r, c);
-  };
+  const int nx = cfg_.light_samples[0];
+  const int ny = cfg_.light_samples[1];
+  const float n_light = float(cfg_.light_samples_per_point());
+  const EmitterMaterial<F> emitter{scene_, alpha_};
+  vec3 Ld(0.0f);
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      const vec2 u2 = sampler.get2d();
+      const float u_choose = sampler.get1d();
+      const vec2 u((float(i) + u2.x) / float(nx), (float(j) + u2.y) / float(ny));
+      LightSample ls;
+      if (!sample_light<kArea, kDelta>(lights_, u_choose, u, v.si.p, ls, emitter)) continue;
+      if (!(ls.pdf > 0.0f)) continue;
+      BsdfValue fb;
+      if (!eval_bsdf<F>(bsdf, v, ls.wi, ls.is_delta, fb)) continue;
+      const Ray shadow = shadow_ray(v, ls);
+      ++c.shadow_rays;
+      rec.on_shadow(shadow);
+      if (occluded<F>(shadow, c)) continue;
+      const float w = ls.is_delta ? 1.0f : power_heuristic(n_light, ls.pdf, 1.0f, fb.pdf);
+      Ld += fb.f * ls.li * (fb.cos * w / ls.pdf);
+    }
+  }
+  return Ld;
+}
 
+/// The direction the path continues in from v, sampled from its BSDF.
+/// False ends the path: the BSDF gave no direction, or one on the wrong
+/// geometric side (reflection must stay on wo's side, transmission cross it).
+template <FeatureSet F, typename Sampler>
+[[nodiscard, gnu::always_inline]] inline bool sample_bsdf(Sampler& sampler, const PathVertex& v, const Bsdf& bsdf,
+                                                          PathBounce& b) {
+  if constexpr (!kShadesPerHit<F>) {
+    // Cosine-weighted, so f·cos/pdf is the albedo.
+    const vec2 u = sampler.get2d();
+    vec3 t, bt;
+    make_onb(v.sp.n, t, bt);
+    const vec3 local = sample_cosine_hemisphere(u);
+    b.wi = glm::normalize(local.x * t + local.y * bt + local.z * v.sp.n);
+    const float cos_i = glm::dot(b.wi, v.sp.n);
+    if (!(cos_i > 0.0f)) return false;
+    b.weight = bsdf.albedo;
+    b.pdf = cos_i * kInvPi;
+    b.delta = false;
+  } else {
+    const float u_lobe = bsdf.needs_lobe_choice() ? sampler.get1d() : 0.0f;
+    const vec2 u = sampler.get2d();
+    BsdfSample bs;
+    if (!bsdf.sample(v.wo_l, u_lobe, u, bs)) return false;
+    b.wi = glm::normalize(v.sp.to_world(bs.wi));
+    const float side = glm::dot(v.sp.ng, b.wi);
+    if (bs.transmit ? !(side < 0.0f) : !(side > 0.0f)) return false;
+    b.weight = bs.weight;
+    b.pdf = bs.pdf;
+    b.delta = bs.delta;
+  }
+  return true;
+}
+
+/// Russian roulette from depth rr_depth on (0: never): false ends the path,
+/// else beta is scaled by the survival probability. That probability is the
+/// throughput (pbrt-v4), so a surviving path carries weight ~1; a floor on
+/// the termination probability (pbrt-v3's 0.05) instead lets beta grow by
+/// ρ/0.95 per bounce: infinite variance once ρ² > 0.95.
+template <typename Sampler>
+bool PathIntegrator::russian_roulette(Sampler& sampler, int depth, vec3& beta) const {
+  if (cfg_.rr_depth <= 0 || depth + 1 < cfg_.rr_depth) return true;
+  const float u = sampler.get1d();
+  const float q = std::max(0.0f, 1.0f - max_component(beta));
+  if (u < q) return false;
+  beta /= 1.0f - q;
+  return true;
+}
+
+/// One camera path's radiance. At each vertex: the emission the path found
+/// there, weighted by MIS against the light sampling of the vertex before;
+/// direct lighting; then a direction from the BSDF, and Russian roulette.
+template <FeatureSet F, typename Sampler, typename Recorder>
+vec3 PathIntegrator::radiance_path(Ray ray, Sampler& sampler, TraceCounters& c, Recorder& rec) const {
+  const bool has_lights = ((F & feat::kAreaLights) != 0 && lights_.has_area()) ||
+                          ((F & feat::kDeltaLights) != 0 && lights_.has_punctual());
+  const float inv_n_light = 1.0f / float(cfg_.light_samples_per_point());
   vec3 L(0.0f);
-  vec3 beta(1.0f);
-  const bool has_lights = (kArea && lights_.has_area()) || (kDelta && lights_.has_punctual());
-  const int n_light = cfg_.light_samples_per_point();
-  const float inv_n_light = 1.0f / float(n_light);
-  float prev_bsdf_pdf = 0.0f;  // solid-angle pdf of the direction that led here
-  bool prev_nee = false;       // whether the previous vertex sampled the lights
-  bool prev_delta = false;     // whether that direction came from a delta lobe (no MIS)
+  vec3 beta(1.0f);  // throughput
+  PathBounce prev;  // how the path reached the current vertex: a camera ray carries no MIS weight
 
   for (int depth = 0;; ++depth) {  // depth = scattering events so far
     SurfaceHit hit;
-    if (!intersect(ray, hit)) break;  // no environment light
-    const Instance& inst = scene_.instances[hit.instance];
-    const Mesh& mesh = scene_.meshes[inst.mesh];
-    const SurfaceInteraction si = make_interaction(mesh, inst, hit);
-    const Material& mat = scene_.materials[si.material];
-    const vec3 wo = -ray.direction();
-    const float cos_o = glm::dot(si.ng, wo);
-
-    ShadingPoint sp;
-    if constexpr (kShaded) {
-      sp = make_shading_point<F>(scene_, mesh, inst, hit, si, wo, mat);
-    } else {
-      sp.front = cos_o >= 0.0f;
-      sp.ng = sp.n = sp.front ? si.ng : -si.ng;  // two-sided Lambertian: the normal facing the viewer
-    }
-
-    // Emitters are one-sided unless their material is doubleSided.
-    if (mat.emissive() && (cos_o > 0.0f || (mat.double_sided && cos_o < 0.0f))) {
-      float w = 1.0f;
-      if constexpr (kArea) {
-        if (prev_nee && !prev_delta) {
-          const float dist2 = hit.t * hit.t * glm::dot(ray.direction(), ray.direction());
-          const float light_pdf = lights_.pdf_area(hit.instance, hit.prim) * dist2 / std::abs(cos_o);
-          w = power_heuristic(1.0f, prev_bsdf_pdf, float(n_light), light_pdf);
-        }
-      }
-      L += beta * eval_emission<F>(scene_, mat, sp) * w;
-    }
+    if (!intersect<F>(ray, hit, c)) break;  // no environment light
+    const PathVertex v = make_vertex<F>(ray, hit);
+    if (v.emits_towards_wo())
+      L += beta * eval_emission<F>(scene_, *v.mat, v.sp) * emission_mis_weight<F>(v, ray, hit, prev);
     if (depth >= cfg_.max_depth) break;
 
-    const Bsdf bsdf = make_bsdf<F>(scene_, mat, sp);
-    [[maybe_unused]] const vec3 wo_l = kShaded ? sp.to_local(wo) : vec3(0.0f);
-    const bool do_nee = has_lights && (depth + 1 < cfg_.max_depth || cfg_.nee_at_max_depth);
+    const Bsdf bsdf = make_bsdf<F>(scene_, *v.mat, v.sp);
+    const bool nee = has_lights && (depth + 1 < cfg_.max_depth || cfg_.nee_at_max_depth);
+    if (nee) L += beta * direct_lighting<F>(sampler, v, bsdf, c, rec) * inv_n_light;
 
-    if (do_nee) {
-      const int nx = cfg_.light_samples[0];
-      const int ny = cfg_.light_samples[1];
-      vec3 Ld(0.0f);
-      for (int j = 0; j < ny; ++j) {
-        for (int i = 0; i < nx; ++i) {
-          const vec2 u2 = sampler.get2d();
-          const float u_sel = sampler.get1d();
-          const vec2 u((float(i) + u2.x) / float(nx), (float(j) + u2.y) / float(ny));
-          LightChoice ch;
-          if constexpr (kDelta) ch = lights_.choose(u_sel);
-          else ch.u = u_sel;
+    PathBounce next;
+    if (!sample_bsdf<F>(sampler, v, bsdf, next)) break;
+    next.nee = nee;
+    beta *= next.weight;
+    prev = next;
+    if (!russian_roulette(sampler, depth, beta)) break;
+    if (!(max_component(beta) > 0.0f)) break;  // nothing left to carry
 
-          vec3 wi, li;
-          float light_pdf;
-          bool delta;
-          Ray shadow;
-          if (ch.area) {
-            if constexpr (!kArea) {
-              continue;
-            } else {
-              const AreaSample ls = lights_.area().sample(ch.u, glm::min(u, vec2(kOneMinusEpsilon)));
-              const vec3 to_light = ls.p - si.p;
-              const float dist2 = glm::dot(to_light, to_light);
-              if (!(dist2 > 0.0f)) continue;
-              wi = to_light / std::sqrt(dist2);
-              float cos_l = -glm::dot(ls.normal, wi);
-              if (ls.two_sided) cos_l = std::abs(cos_l);
-              if (cos_l <= 0.0f) continue;
-              li = ls.radiance;
-              if constexpr ((F & (feat::kTextures | feat::kAlphaMask)) != 0) {
-                const Instance& l_inst = scene_.instances[ls.instance];
-                const Mesh& l_mesh = scene_.meshes[l_inst.mesh];
-                if constexpr (kMasked) {
-                  if (l_mesh.alpha_masked && !alpha_.accept(l_inst.mesh, ls.prim, ls.b1, ls.b2)) continue;
-                }
-                if constexpr ((F & feat::kTextures) != 0) {
-                  const Material& l_mat = scene_.materials[l_mesh.triangle_material[ls.prim]];
-                  if (l_mat.emissive_tex.used()) {
-                    const uvec3 v = l_mesh.triangles[ls.prim];
-                    const std::vector<vec2>& uv = l_mesh.uv[l_mat.emissive_tex.texcoord];
-                    ShadingPoint lsp;
-                    if (!uv.empty())
-                      lsp.uv[l_mat.emissive_tex.texcoord] =
-                          (1.0f - ls.b1 - ls.b2) * uv[v.x] + ls.b1 * uv[v.y] + ls.b2 * uv[v.z];
-                    li = eval_emission<F>(scene_, l_mat, lsp);
-                  }
-                }
-              }
-              light_pdf = ch.prob * ls.pdf_area * dist2 / cos_l;  // solid angle
-              delta = false;
-              // Both ends leave their surface by their error bounds, so the shadow
-              // ray stops short of the light without a fixed epsilon.
-              const vec3 o = offset_ray_origin(si.p, si.p_error, sp.ng, wi);
-              const vec3 target = offset_ray_origin(ls.p, ls.p_error, ls.normal, -wi);
-              shadow = Ray(o, target - o, 1.0f);
-            }
-          } else {
-            if constexpr (!kDelta) {
-              continue;
-            } else {
-              const PunctualLight& pl = lights_.punctual()[ch.punctual];
-              PunctualSample ps;
-              if (!sample_punctual(pl, si.p, ps)) continue;
-              wi = ps.wi;
-              li = ps.li;
-              light_pdf = ch.prob;  // discrete: a delta light has no solid-angle density
-              delta = true;
-              const vec3 o = offset_ray_origin(si.p, si.p_error, sp.ng, wi);
-              shadow = std::isinf(ps.dist) ? Ray(o, wi) : Ray(o, pl.position - o, 1.0f);
-            }
-          }
-          if (!(light_pdf > 0.0f)) continue;
-
-          vec3 f;
-          float cos_s, bsdf_pdf;
-          if constexpr (!kShaded) {
-            cos_s = glm::dot(sp.n, wi);
-            if (cos_s <= 0.0f) continue;
-            f = bsdf.albedo * kInvPi;
-            bsdf_pdf = cos_s * kInvPi;
-          } else {
-            const vec3 wl = sp.to_local(wi);
-            // The shading and geometric normals must agree on wi's side.
-            if (wl.z * glm::dot(sp.ng, wi) <= 0.0f) continue;
-            f = bsdf.eval(wo_l, wl);
-            if (!(max_component(f) > 0.0f)) continue;
-            cos_s = std::abs(wl.z);
-            bsdf_pdf = delta ? 0.0f : bsdf.pdf(wo_l, wl);
-          }
-          ++c.shadow_rays;
-          rec.on_shadow(shadow);
-          if (occluded(shadow)) continue;
-          const float w = delta ? 1.0f : power_heuristic(float(n_light), light_pdf, 1.0f, bsdf_pdf);
-          Ld += f * li * (cos_s * w / light_pdf);
-        }
-      }
-      L += beta * Ld * inv_n_light;
-    }
-
-    vec3 wi;
-    if constexpr (!kShaded) {
-      // BSDF sampling: cosine-weighted, so f·cos/pdf is the albedo.
-      const vec2 ub = sampler.get2d();
-      vec3 t, b;
-      make_onb(sp.n, t, b);
-      const vec3 local = sample_cosine_hemisphere(ub);
-      wi = glm::normalize(local.x * t + local.y * b + local.z * sp.n);
-      const float cos_i = glm::dot(wi, sp.n);
-      if (!(cos_i > 0.0f)) break;
-      beta *= bsdf.albedo;
-      prev_bsdf_pdf = cos_i * kInvPi;
-      prev_delta = false;
-    } else {
-      const float u_lobe = bsdf.needs_lobe_choice() ? sampler.get1d() : 0.0f;
-      const vec2 ub = sampler.get2d();
-      BsdfSample bs;
-      if (!bsdf.sample(wo_l, u_lobe, ub, bs)) break;
-      wi = glm::normalize(sp.to_world(bs.wi));
-      // Reflection stays on wo's geometric side, transmission crosses it.
-      const float side = glm::dot(sp.ng, wi);
-      if (bs.transmit ? !(side < 0.0f) : !(side > 0.0f)) break;
-      beta *= bs.weight;
-      prev_bsdf_pdf = bs.pdf;
-      prev_delta = bs.delta;
-    }
-    prev_nee = do_nee;
-
-    if (cfg_.rr_depth > 0 && depth + 1 >= cfg_.rr_depth) {
-      const float u_rr = sampler.get1d();
-      // Survival probability = the throughput (pbrt-v4), so a surviving path
-      // carries weight ~1. A floor on q (pbrt-v3's 0.05) instead lets beta
-      // grow by ρ/0.95 per bounce: infinite variance once ρ² > 0.95.
-      const float q = std::max(0.0f, 1.0f - max_component(beta));
-      if (u_rr < q) break;
-      beta /= 1.0f - q;
-    }
-    if (!(max_component(beta) > 0.0f)) break;
-
-    ray = Ray(offset_ray_origin(si.p, si.p_error, sp.ng, wi), wi);
+    ray = Ray(offset_ray_origin(v.si.p, v.si.p_error, v.sp.ng, next.wi), next.wi);
     ++c.bounce_rays;
     rec.on_bounce(ray);
   }
