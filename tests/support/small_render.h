@@ -7,16 +7,16 @@
 namespace tessera::test {
 
 /// `scene` at size × size pixels, spp × spp strata, max_depth `depth`, on the
-/// render path and accel layout named (the config defaults unless given).
+/// variant and accel layout named (the config defaults unless given).
 inline RenderResult render_square(const Scene& scene, int size, int depth = 0, int spp = 1,
-                                  const std::string& render_path = "auto", AccelType accel = kDefaultAccel) {
+                                  const std::string& variant = "auto", AccelType accel = kDefaultAccel) {
   RenderConfig cfg;
   cfg.accel = accel;
   cfg.width = cfg.height = size;
   cfg.spp = {spp, spp};
   cfg.max_depth = depth;
   cfg.threads = 2;
-  cfg.render_path = render_path;
+  cfg.variant = variant;
   ArenaPool pool;
   return render_scene(pool, scene, cfg);
 }
