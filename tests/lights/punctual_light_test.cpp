@@ -3,6 +3,7 @@
 // adds the extension's cone falloff, a directional light gives ρ/π · E cos θ;
 // and light selection between area and punctual lights stays unbiased.
 #include "scheduler/render_scene.h"
+#include "support/small_render.h"
 #include "support/test_scenes.h"
 
 #include <gtest/gtest.h>
@@ -43,13 +44,7 @@ double pixel_average(int x, int y, Fn&& fn) {
 }
 
 RenderResult render(const Scene& scene, int depth = 1, int spp = 4) {
-  RenderConfig cfg;
-  cfg.width = cfg.height = kSize;
-  cfg.spp = {spp, spp};
-  cfg.max_depth = depth;
-  cfg.threads = 2;
-  ArenaPool pool;
-  return render_scene(pool, scene, cfg);
+  return test::render_square(scene, kSize, depth, spp);
 }
 
 json point_light(float intensity, vec3 color = vec3(1.0f)) {
@@ -64,7 +59,7 @@ TEST(PointLight, IrradianceOnADiffusePlaneIsInverseSquareTimesCosine) {
   ASSERT_EQ(scene.punctual_lights.size(), 1u);
   const RenderResult r = render(scene);
   EXPECT_EQ(r.stats.punctual_lights, 1u);
-  EXPECT_NE(r.stats.render_path.find("punctual"), std::string::npos);
+  EXPECT_NE(r.stats.variant.find("punctual"), std::string::npos);
   for (int y = 0; y < kSize; ++y)
     for (int x = 0; x < kSize; ++x) {
       const double expected = pixel_average(x, y, [&](vec3 p) {

@@ -1,9 +1,11 @@
-// The glTF features beyond the foundation, each in a small file written by
-// the test: vertex attributes, sparse accessors, byte strides, materials and
-// their extensions, alpha masking, emission, scenes, cameras, GLB, the
-// feature set and render paths; and malformed variants giving clear errors,
-// and unsupported features named in warnings.
+// The glTF features past plain triangle meshes (gltf_loader_test's ground),
+// each in a small file written by the test: vertex attributes, sparse
+// accessors, byte strides, materials and their extensions, alpha masking,
+// emission, scenes, cameras, GLB, the feature set and render paths; and
+// malformed variants giving clear errors, and unsupported features named in
+// warnings.
 #include "scheduler/render_scene.h"
+#include "support/small_render.h"
 #include "support/test_scenes.h"
 
 #include <gtest/gtest.h>
@@ -37,18 +39,6 @@ void expect_input_error(Fn&& load, const std::string& part) {
   }
 }
 
-RenderResult render(const Scene& s, int size, int depth, int spp = 1, const std::string& path = "auto",
-                    AccelType accel = kDefaultAccel) {
-  RenderConfig cfg;
-  cfg.accel = accel;
-  cfg.width = cfg.height = size;
-  cfg.spp = {spp, spp};
-  cfg.max_depth = depth;
-  cfg.threads = 2;
-  cfg.render_path = path;
-  ArenaPool pool;
-  return render_scene(pool, s, cfg);
-}
 
 const std::vector<vec3> kQuad = {{-1, -1, 0}, {1, -1, 0}, {1, 1, 0}, {-1, 1, 0}};
 const std::vector<uint32_t> kQuadIdx = {0, 1, 2, 0, 2, 3};
@@ -85,10 +75,10 @@ TEST(Normals, ShadeWithTheInterpolatedNormal) {
     b.light({{"type", "directional"}, {"intensity", 2.0}});
     const Scene s = b.load();
     EXPECT_EQ(s.meshes[0].has_normals(), with_normals);
-    const RenderResult r = render(s, 8, 1);
+    const RenderResult r = test::render_square(s, 8, 1);
     const double expected = 0.5 / kPi * 2.0 * (with_normals ? 0.5 : 1.0);
     for (const FilmPixel& px : r.film.pixels()) ASSERT_NEAR(px.mean(0), expected, 1e-4 * expected);
-    EXPECT_EQ(r.stats.render_path.find("smooth") != std::string::npos || r.stats.render_path.find("pbr") != std::string::npos,
+    EXPECT_EQ(r.stats.variant.find("smooth") != std::string::npos || r.stats.variant.find("pbr") != std::string::npos,
               with_normals);
   }
 }
@@ -101,7 +91,7 @@ TEST(Normals, ZeroLengthAndInwardNormalsNeverMisshade) {
     b.node(b.mesh({p}));
     top_camera(b);
     b.light({{"type", "directional"}, {"intensity", 2.0}});
-    const RenderResult r = render(b.load(), 8, 1);
+    const RenderResult r = test::render_square(b.load(), 8, 1);
     EXPECT_EQ(r.stats.counters.nonfinite_samples, 0u);
     // Zero and NaN fall back to the face normal; an inward normal is turned to the front face.
     for (const FilmPixel& px : r.film.pixels()) ASSERT_NEAR(px.mean(0), 0.5 / kPi * 2.0, 1e-4);
@@ -131,7 +121,7 @@ TEST(VertexColours, MultiplyTheBaseColour) {
   b.node(b.mesh({p}));
   top_camera(b);
   b.light({{"type", "directional"}, {"intensity", kPi}});
-  const RenderResult r = render(b.load(), 4, 1);
+  const RenderResult r = test::render_square(b.load(), 4, 1);
   EXPECT_NE(std::find(r.stats.features_used.begin(), r.stats.features_used.end(),
                       "vertex colours: COLOR_0 multiplies the base colour"),
             r.stats.features_used.end());
@@ -155,7 +145,7 @@ TEST(TexCoords, SecondSetIsUsedWhenTheMaterialSaysSo) {
   p.uv1.assign(4, vec2(0.25f, 0.5f));  // white everywhere
   b.node(b.mesh({p}));
   top_camera(b);
-  const RenderResult r = render(b.load(), 4, 0);
+  const RenderResult r = test::render_square(b.load(), 4, 0);
   for (const FilmPixel& f : r.film.pixels()) ASSERT_NEAR(f.mean(0), 1.0, 1e-6);
 }
 
@@ -279,8 +269,8 @@ TEST(Materials, LambertConventionAndFullMetallicRoughness) {
   EXPECT_FALSE(s.materials[3].thin_walled);
   EXPECT_EQ(s.materials[4].name, "default");
   EXPECT_FLOAT_EQ(s.materials[4].metallic, 1.0f);
-  const RenderResult r = render(s, 4, 1);
-  EXPECT_NE(r.stats.render_path.find("pbr"), std::string::npos);
+  const RenderResult r = test::render_square(s, 4, 1);
+  EXPECT_NE(r.stats.variant.find("pbr"), std::string::npos);
 }
 
 TEST(Materials, SmoothMetalMirrorsWithItsBaseColour) {
@@ -295,7 +285,7 @@ TEST(Materials, SmoothMetalMirrorsWithItsBaseColour) {
   std::swap(e.indices[4], e.indices[5]);
   b.node(b.mesh({quad(mirror), e}));
   b.orthographic_camera(glm::translate(mat4(1.0f), vec3(0, 0, 1)), 1, 1);
-  const RenderResult r = render(b.load(), 8, 1);
+  const RenderResult r = test::render_square(b.load(), 8, 1);
   for (const FilmPixel& px : r.film.pixels()) {
     ASSERT_NEAR(px.mean(0), 1.8, 1e-4);
     ASSERT_NEAR(px.mean(1), 1.0, 1e-4);
@@ -313,7 +303,7 @@ TEST(Materials, SmoothThinGlassTransmitsOneMinusFresnel) {
   b.node(b.mesh({quad(glass, 0.0f), quad(light, -1.0f, 4.0f)}));
   top_camera(b);
   b.use_extension("KHR_materials_transmission");
-  const RenderResult r = render(b.load(), 16, 2, 8);
+  const RenderResult r = test::render_square(b.load(), 16, 2, 8);
   const test::FilmMean m = test::film_mean(r.film);
   EXPECT_NEAR(m.mean[0], 0.96, 4.0 * m.stderr_[0] + 1e-4);
   EXPECT_GT(m.stderr_[0], 0.0);  // reflection or transmission is chosen per sample
@@ -333,11 +323,11 @@ TEST(Materials, WhiteRoughDielectricFurnaceConservesEnergy) {
     return load_json(doc);
   };
   const int depth = 3;
-  const test::FilmMean plastic = test::film_mean(render(
+  const test::FilmMean plastic = test::film_mean(test::render_square(
       furnace({{"pbrMetallicRoughness", {{"baseColorFactor", {1, 1, 1, 1}}, {"metallicFactor", 0.0}, {"roughnessFactor", 0.5}}}}),
       16, depth, 4).film);
   EXPECT_NEAR(plastic.mean[0] / (0.5 * (depth + 1)), 1.0, 0.02);
-  const test::FilmMean metal = test::film_mean(render(
+  const test::FilmMean metal = test::film_mean(test::render_square(
       furnace({{"pbrMetallicRoughness", {{"baseColorFactor", {1, 1, 1, 1}}, {"metallicFactor", 1.0}, {"roughnessFactor", 1.0}}}}),
       16, depth, 4).film);
   EXPECT_LT(metal.mean[0], 0.5 * (depth + 1) * 0.9);  // single scattering loses energy, never gains
@@ -445,7 +435,7 @@ TEST(NormalMaps, TangentSpaceFromUvsOrTangents) {
     b.light({{"type", "directional"}, {"intensity", 2.0}}, glm::rotate(mat4(1.0f), kPi / 3, vec3(0, 1, 0)));
     const Scene sc = b.load();
     ASSERT_NEAR(sc.punctual_lights[0].direction.x, -s60, 1e-5f);
-    const RenderResult r = render(sc, 4, 1);
+    const RenderResult r = test::render_square(sc, 4, 1);
     EXPECT_TRUE(std::any_of(r.stats.features_used.begin(), r.stats.features_used.end(),
                             [](const std::string& f) { return f.rfind("normal maps:", 0) == 0; }));
     const double expected = 0.5 / kPi * 2.0 * cos;
@@ -485,10 +475,10 @@ TEST(AlphaMask, HitsAndShadowsPassThroughMaskedTexels) {
   // Every accel layout applies the mask in closest- and any-hit queries
   // (the wide ones per accepted packet lane).
   for (AccelType accel : {AccelType::Bvh2, AccelType::Bvh4, AccelType::Bvh8}) {
-    const RenderResult r = render(s, 16, 1, 1, "auto", accel);
+    const RenderResult r = test::render_square(s, 16, 1, 1, "auto", accel);
     EXPECT_TRUE(std::any_of(r.stats.features_used.begin(), r.stats.features_used.end(),
                             [](const std::string& f) { return f.rfind("alpha masking:", 0) == 0; }));
-    EXPECT_EQ(r.stats.render_path, "full");  // masked with a punctual light
+    EXPECT_EQ(r.stats.variant, "full");  // masked with a punctual light
     for (int y = 0; y < 16; ++y)
       for (int x = 0; x < 16; ++x) {
         const bool hole = (x / 4 + y / 4) % 2 == 1;
@@ -535,7 +525,7 @@ TEST(Emission, DoubleSidedEmittersShineFromBothFaces) {
     std::swap(p.indices[4], p.indices[5]);
     b.node(b.mesh({p}));
     top_camera(b);
-    const RenderResult r = render(b.load(), 4, 0);
+    const RenderResult r = test::render_square(b.load(), 4, 0);
     for (const FilmPixel& px : r.film.pixels()) ASSERT_EQ(px.mean(0), two_sided ? 1.0 : 0.0);
   }
 }
@@ -561,8 +551,8 @@ TEST(Emission, TexturedEmittersLightLikeTheirMeanTexel) {
     b.orthographic_camera(glm::translate(mat4(1.0f), vec3(0, 0, 0.5f)), 1, 1);
     return b.load();
   };
-  const test::FilmMean a = test::film_mean(render(scene(true), 16, 2, 4).film);
-  const test::FilmMean u = test::film_mean(render(scene(false), 16, 2, 4).film);
+  const test::FilmMean a = test::film_mean(test::render_square(scene(true), 16, 2, 4).film);
+  const test::FilmMean u = test::film_mean(test::render_square(scene(false), 16, 2, 4).film);
   EXPECT_GT(u.mean[0], 0.0);
   EXPECT_NEAR(a.mean[0], u.mean[0], 4.0 * std::hypot(a.stderr_[0], u.stderr_[0]) + 1e-6);
 }
@@ -665,8 +655,8 @@ TEST(Lights, MalformedLightsAreErrorsNamingTheField) {
 
 TEST(Features, DefaultSceneRunsTheCheapestPathAndListsWhatItLeavesOut) {
   const Scene s = load_gltf_file(test::source_path("scenes/cornell-bunny.gltf"));
-  const RenderResult r = render(s, 8, 2);
-  EXPECT_EQ(r.stats.render_path, "lambert");
+  const RenderResult r = test::render_square(s, 8, 2);
+  EXPECT_EQ(r.stats.variant, "lambert");
   const auto& out = r.stats.features_left_out;
   for (const char* f : {"textures:", "vertex normals:", "specular lobes:", "punctual lights:", "alpha masking:"})
     EXPECT_TRUE(std::any_of(out.begin(), out.end(), [&](const std::string& x) { return x.rfind(f, 0) == 0; })) << f;
@@ -683,17 +673,37 @@ TEST(Features, DefaultSceneRunsTheCheapestPathAndListsWhatItLeavesOut) {
 
 TEST(Features, FullPathRendersTheSameImage) {
   const Scene s = load_gltf_file(test::source_path("scenes/cornell-bunny.gltf"));
-  const RenderResult a = render(s, 24, 4, 2);
-  const RenderResult f = render(s, 24, 4, 2, "full");
-  EXPECT_EQ(f.stats.render_path, "full");
+  const RenderResult a = test::render_square(s, 24, 4, 2);
+  const RenderResult f = test::render_square(s, 24, 4, 2, "full");
+  EXPECT_EQ(f.stats.variant, "full");
   const test::FilmMean ma = test::film_mean(a.film), mf = test::film_mean(f.film);
   for (int c = 0; c < 3; ++c) EXPECT_NEAR(ma.mean[c], mf.mean[c], 3.0 * ma.stderr_[c] + 1e-6);
+}
+
+TEST(Features, TheVariantKeyAndItsOldNameRunTheSameVariantAndStatsNameItTwice) {
+  const Scene s = load_gltf_file(test::source_path("scenes/cornell-bunny.gltf"));
+  for (const char* key : {"variant", "render_path"}) {
+    RenderConfig cfg;
+    cfg.width = cfg.height = 8;
+    cfg.max_depth = 2;
+    cfg.set(key, "full");
+    ArenaPool pool;
+    const RenderResult r = render_scene(pool, s, cfg);
+    EXPECT_EQ(r.stats.variant, "full") << key;
+    const json j = r.stats.to_json();
+    EXPECT_EQ(j.value("variant", ""), "full") << key;
+    EXPECT_EQ(j.value("render_path", ""), "full") << key << ": the old name, for one release";
+  }
+  const RenderResult a = render(s, 8, 2);  // "auto": the cheapest covering variant
+  EXPECT_EQ(a.stats.to_json().value("variant", ""), a.stats.variant);
+  EXPECT_EQ(a.stats.to_json().value("render_path", ""), a.stats.variant);
 }
 
 TEST(Features, APathThatLacksAFeatureIsRefused) {
   test::GltfBuilder b;
   b.node(b.mesh({quad(b.material_json({{"pbrMetallicRoughness", {{"metallicFactor", 1.0}}}}))}));
-  expect_input_error([&] { return render(b.load(), 4, 1, 1, "lambert"); }, "lacks what the scene needs: specular lobes");
+  expect_input_error([&] { return test::render_square(b.load(), 4, 1, 1, "lambert"); },
+                     "lacks what the scene needs: specular lobes");
   RenderConfig cfg;
   expect_input_error([&] { cfg.set("render_path", "fastest"); return 0; }, "config.render_path");
 }

@@ -1,12 +1,17 @@
-// RenderConfig: the defaults are the seed's profiling setup; every key
-// rejects a wrong type and an out-of-range value, and unknown keys are
-// rejected, each with an InputError whose field names the key and whose
-// message names the value and what is allowed. Values are parsed from JSON
-// text, as the CLI and the server get them (nlohmann parses non-negative
-// numbers as unsigned, a case a hand-built json(0) would not exercise).
+// RenderConfig: the defaults are the profiling setup (cornell-bunny 500²,
+// 3×3 spp, depth 10); every key rejects a wrong type and an out-of-range
+// value, and unknown keys are rejected, each with an InputError whose field
+// names the key and whose message names the value and what is allowed.
+// Values are parsed from JSON text, as the CLI and the server get them
+// (nlohmann parses non-negative numbers as unsigned, a case a hand-built
+// json(0) would not exercise).
 #include "render/render_config.h"
 
 #include <gtest/gtest.h>
+
+#include <set>
+#include <string_view>
+#include <vector>
 
 namespace tessera {
 namespace {
@@ -184,6 +189,88 @@ TEST(RenderConfig, UnknownKeysAreRejectedWithTheAllowedList) {
       EXPECT_NE(msg.find("width"), std::string::npos) << msg;  // the allowed keys are listed
       EXPECT_NE(msg.find("tile_order"), std::string::npos) << msg;
     }
+  }
+}
+
+TEST(RenderConfig, TheAllowedKeysAreTheKeyTable) {
+  const std::vector<std::string_view> keys = RenderConfig::keys();
+  EXPECT_EQ(std::set<std::string_view>(keys.begin(), keys.end()).size(), keys.size()) << "a key twice";
+  // The unknown-key message lists exactly the table, in its order.
+  std::string listed;
+  try {
+    RenderConfig().set("no_such_key", 1);
+    ADD_FAILURE() << "unknown key accepted";
+  } catch (const InputError& e) {
+    const std::string msg = e.what();
+    const std::string open = "(allowed: ";
+    const size_t a = msg.find(open), b = msg.rfind(')');
+    ASSERT_TRUE(a != std::string::npos && b != std::string::npos && b > a) << msg;
+    listed = msg.substr(a + open.size(), b - a - open.size());
+  }
+  std::string expected;
+  for (std::string_view k : keys) expected += (expected.empty() ? "" : ", ") + std::string(k);
+  EXPECT_EQ(listed, expected);
+  // to_json writes every key but the old name render_path, and set()
+  // takes back what it wrote, under each name.
+  const RenderConfig c;
+  const json j = c.to_json();
+  std::set<std::string> written;
+  for (const auto& [k, v] : j.items()) written.insert(k);
+  std::set<std::string> table(keys.begin(), keys.end());
+  table.erase("render_path");
+  EXPECT_EQ(written, table);
+  for (std::string_view k : keys) {
+    RenderConfig d;
+    const std::string name(k);
+    EXPECT_NO_THROW(d.set(name, j.at(name == "render_path" ? "variant" : name))) << name;
+    EXPECT_EQ(d.to_json(), j) << name;
+  }
+}
+
+TEST(RenderConfig, ChoiceKeysListTheirTables) {
+  expect_rejected("sampler", "\"sobol\"", quoted_choices(kSamplers));
+  expect_rejected("tile_order", "\"random\"", quoted_choices(kTileOrders));
+  for (const NamedValue<SamplerType>& s : kSamplers) {
+    RenderConfig c;
+    c.set("sampler", std::string(s.name));
+    EXPECT_EQ(c.sampler, s.value);
+    EXPECT_EQ(c.to_json()["sampler"], std::string(s.name));
+  }
+  for (const NamedValue<TileOrder>& o : kTileOrders) {
+    RenderConfig c;
+    c.set("tile_order", std::string(o.name));
+    EXPECT_EQ(c.tile_order, o.value);
+    EXPECT_EQ(c.to_json()["tile_order"], std::string(o.name));
+  }
+}
+
+TEST(RenderConfig, VariantAndItsOldNameRenderPathAreOneKey) {
+  EXPECT_EQ(RenderConfig().to_json()["variant"], "auto");
+  std::vector<std::string> names{"auto"};
+  for (const RenderVariant& v : kRenderVariants) names.push_back(v.name);
+  for (const std::string& name : names) {
+    RenderConfig a, b;
+    a.set("variant", name);
+    b.set("render_path", name);
+    EXPECT_EQ(a.render_path, name);
+    EXPECT_EQ(b.render_path, name);
+    EXPECT_EQ(a.to_json(), b.to_json()) << name;
+    EXPECT_EQ(a.to_json()["variant"], name);
+    EXPECT_FALSE(a.to_json().contains("render_path")) << "only the new name is written";
+  }
+  EXPECT_EQ(RenderConfig::from_json(json{{"render_path", "full"}}).to_json(),
+            RenderConfig::from_json(json{{"variant", "full"}}).to_json());
+  // Later keys win, whichever name they use.
+  EXPECT_EQ(RenderConfig::from_json(json::parse(R"({"variant": "pbr"})")).render_path, "pbr");
+  RenderConfig c;
+  c.set("variant", "pbr");
+  c.set("render_path", "lambert");
+  EXPECT_EQ(c.render_path, "lambert");
+  // An error names the key as given, and lists "auto" and every variant.
+  for (const char* key : {"variant", "render_path"}) {
+    expect_rejected(key, "\"fastest\"", "\"auto\", \"lambert\"");
+    expect_rejected(key, "3", "\"full\"");
+    expect_rejected(key, "null", "\"pbr\"");
   }
 }
 

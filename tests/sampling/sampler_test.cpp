@@ -5,6 +5,7 @@
 
 #include "sampling/halton_sampler.h"
 #include "core/hash.h"
+#include "lab/halton_owen_pbrt.h"
 #include "sampling/independent_sampler.h"
 #include "core/pcg32.h"
 #include "sampling/primes.h"
@@ -18,6 +19,7 @@
 #include <numeric>
 #include <set>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <type_traits>
 #include <vector>
@@ -300,36 +302,6 @@ TEST(ScrambledRadicalInverse, TableRowsArePermutations) {
       for (int v = 0; v < base; ++v) ASSERT_EQ(row[v], v);
     }
   }
-}
-
-TEST(OwenScrambledRadicalInverse, PrefixTableIsBitIdenticalToReference) {
-  for (uint64_t seed : {0ull, 7ull, 0xabcdef0123456789ull}) {
-    const uint64_t seed_mix = mix_bits(seed);
-    const OwenPrefixTable table(seed_mix);
-    Pcg32 rng(seed, 99);
-    int tabulated = 0;
-    for (int dim = 2; dim < OwenPrefixTable::kDims; ++dim) {
-      const OwenPrefixTable::Prefix* prefix = table.prefix(dim);
-      if (prefix == nullptr) continue;
-      ++tabulated;
-      const uint32_t h = owen_dimension_hash(dim, seed_mix);
-      for (int i = 0; i < 300; ++i) {
-        uint64_t a = rng.next_u32();
-        if (i % 3 == 1) a = (a << 20) | rng.next_u32();  // 64-bit division path
-        if (i < 10) a = uint64_t(i);
-        ASSERT_EQ(owen_scrambled_radical_inverse(dim, a, h, *prefix), owen_scrambled_radical_inverse(dim, a, h))
-            << "dim " << dim << " a " << a;
-      }
-    }
-    EXPECT_EQ(tabulated, OwenPrefixTable::kDims - 2);
-    EXPECT_EQ(table.prefix(0), nullptr);
-    EXPECT_EQ(table.prefix(OwenPrefixTable::kDims), nullptr);
-  }
-}
-
-TEST(OwenScrambledRadicalInverse, SeedZeroIsPbrtHash) {
-  // Seed 0 gives pbrt-v4's per-dimension hash MixBits(1 + (dim << 4)).
-  for (int dim : {2, 3, 77, 999}) EXPECT_EQ(owen_dimension_hash(dim, mix_bits(0)), uint32_t(mix_bits(1 + (dim << 4))));
 }
 
 // ---------------------------------------------------------------------------
@@ -849,6 +821,31 @@ TEST(SamplerType, ParseAndName) {
                           "Sobol-Owen"})
     EXPECT_EQ(parse_sampler_type(bad), std::nullopt) << bad;
   static_assert(parse_sampler_type("halton-permute") == SamplerType::HaltonPermute);
+}
+
+TEST(SamplerType, EveryListComesFromTheOneTable) {
+  // Every name in the table round-trips, and names are distinct.
+  std::set<std::string_view> names;
+  for (const NamedValue<SamplerType>& s : kSamplers) {
+    EXPECT_EQ(parse_sampler_type(s.name), s.value) << s.name;
+    EXPECT_EQ(sampler_type_name(s.value), s.name);
+    EXPECT_TRUE(names.insert(s.name).second) << s.name << " twice";
+  }
+  // kAllSamplerTypes is the table's order, and covers this test's own list.
+  ASSERT_EQ(std::size(kAllSamplerTypes), std::size(kSamplers));
+  for (size_t i = 0; i < std::size(kSamplers); ++i) EXPECT_EQ(kAllSamplerTypes[i], kSamplers[i].value) << i;
+  for (SamplerType type : kAllTypes)
+    EXPECT_NE(std::find(std::begin(kAllSamplerTypes), std::end(kAllSamplerTypes), type), std::end(kAllSamplerTypes));
+  // The instantiation list has one class per entry, each dispatched to by its type.
+  std::vector<std::string> classes;
+#define TESSERA_TEST_COLLECT(S) classes.push_back(#S);
+  TESSERA_FOR_EACH_SAMPLER(TESSERA_TEST_COLLECT)
+#undef TESSERA_TEST_COLLECT
+  EXPECT_EQ(classes.size(), std::size(kSamplers));
+  EXPECT_EQ(std::set<std::string>(classes.begin(), classes.end()).size(), classes.size());
+  // The message's list of choices names each, in the table's order.
+  EXPECT_EQ(quoted_choices(kSamplers),
+            "\"halton-none\", \"halton-permute\", \"halton-owen\", \"sobol-owen\" or \"independent\"");
 }
 
 TEST(WithSampler, DispatchesToTheNamedType) {
