@@ -3,14 +3,36 @@
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace tessera {
 namespace {
 
-OIIO::ImageSpec make_spec(const RgbImage& img, const ExrOptions& opt) {
-  OIIO::ImageSpec spec(img.width, img.height, 3, opt.half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
+void check_planes(const RgbImage& img, std::span<const ChannelPlane> extra) {
+  std::vector<std::string> names = {"R", "G", "B"};
+  for (const ChannelPlane& p : extra) {
+    if (p.name.empty()) throw std::invalid_argument("an extra EXR channel has no name");
+    if (std::find(names.begin(), names.end(), p.name) != names.end())
+      throw std::invalid_argument("EXR channel '" + p.name + "' is given twice");
+    if (p.values.size() != size_t(img.width) * size_t(img.height))
+      throw std::invalid_argument("EXR channel '" + p.name + "' has " + std::to_string(p.values.size()) +
+                                  " values for a " + std::to_string(img.width) + "x" + std::to_string(img.height) +
+                                  " image");
+    names.push_back(p.name);
+  }
+}
+
+OIIO::ImageSpec make_spec(const RgbImage& img, const ExrOptions& opt, std::span<const ChannelPlane> extra) {
+  check_planes(img, extra);
+  OIIO::ImageSpec spec(img.width, img.height, 3 + int(extra.size()),
+                       opt.half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
   spec.channelnames = {"R", "G", "B"};
+  for (const ChannelPlane& p : extra) {
+    if (p.name == "A") spec.alpha_channel = int(spec.channelnames.size());
+    if (p.name == "Z") spec.z_channel = int(spec.channelnames.size());
+    spec.channelnames.push_back(p.name);
+  }
   spec.attribute("compression", "zip");
   spec.attribute("oiio:ColorSpace", "Linear");
   if (opt.attributes.is_object()) {
@@ -27,12 +49,33 @@ OIIO::ImageSpec make_spec(const RgbImage& img, const ExrOptions& opt) {
   return spec;
 }
 
+// Without extra channels the RGB buffer is written as it is; with them, rows
+// are interleaved a strip at a time so a big image is not copied whole.
+bool write_pixels(OIIO::ImageOutput& out, const RgbImage& img, std::span<const ChannelPlane> extra) {
+  if (extra.empty()) return out.write_image(OIIO::TypeDesc::FLOAT, img.rgb.data());
+  const size_t w = size_t(img.width), nch = 3 + extra.size();
+  constexpr int kStrip = 64;
+  std::vector<float> strip(nch * w * kStrip);
+  for (int y0 = 0; y0 < img.height; y0 += kStrip) {
+    const int y1 = std::min(img.height, y0 + kStrip);
+    for (int y = y0; y < y1; ++y) {
+      for (size_t x = 0; x < w; ++x) {
+        const size_t src = size_t(y) * w + x;
+        float* dst = &strip[(size_t(y - y0) * w + x) * nch];
+        for (int c = 0; c < 3; ++c) dst[c] = img.rgb[src * 3 + c];
+        for (size_t e = 0; e < extra.size(); ++e) dst[3 + e] = extra[e].values[src];
+      }
+    }
+    if (!out.write_scanlines(y0, y1, 0, OIIO::TypeDesc::FLOAT, strip.data())) return false;
+  }
+  return true;
+}
+
 void write(OIIO::ImageOutput& out, const std::string& name, const RgbImage& img, const OIIO::ImageSpec& spec,
-           OIIO::Filesystem::IOProxy* proxy) {
+           std::span<const ChannelPlane> extra, OIIO::Filesystem::IOProxy* proxy) {
   if (proxy) out.set_ioproxy(proxy);
   if (!out.open(name, spec)) throw std::runtime_error(name + ": cannot open for writing: " + out.geterror());
-  if (!out.write_image(OIIO::TypeDesc::FLOAT, img.rgb.data()))
-    throw std::runtime_error(name + ": cannot write: " + out.geterror());
+  if (!write_pixels(out, img, extra)) throw std::runtime_error(name + ": cannot write: " + out.geterror());
   if (!out.close()) throw std::runtime_error(name + ": cannot close: " + out.geterror());
 }
 
@@ -55,19 +98,22 @@ RgbImage read(const std::string& name, OIIO::Filesystem::IOProxy* proxy) {
 
 }  // namespace
 
-void write_exr(const std::string& path, const RgbImage& img, const ExrOptions& opt) {
+void write_exr(const std::string& path, const RgbImage& img, const ExrOptions& opt,
+               std::span<const ChannelPlane> extra) {
+  const OIIO::ImageSpec spec = make_spec(img, opt, extra);
   auto out = OIIO::ImageOutput::create("openexr");
   if (!out) throw std::runtime_error("OpenImageIO has no OpenEXR writer: " + OIIO::geterror());
-  write(*out, path, img, make_spec(img, opt), nullptr);
+  write(*out, path, img, spec, extra, nullptr);
 }
 
-std::vector<uint8_t> encode_exr(const RgbImage& img, const ExrOptions& opt) {
+std::vector<uint8_t> encode_exr(const RgbImage& img, const ExrOptions& opt, std::span<const ChannelPlane> extra) {
+  const OIIO::ImageSpec spec = make_spec(img, opt, extra);
   std::vector<unsigned char> buf;
   OIIO::Filesystem::IOVecOutput vec(buf);
   auto out = OIIO::ImageOutput::create("openexr");
   if (!out) throw std::runtime_error("OpenImageIO has no OpenEXR writer: " + OIIO::geterror());
   if (!out->supports("ioproxy")) throw std::runtime_error("this OpenImageIO's EXR writer cannot write to memory");
-  write(*out, "memory.exr", img, make_spec(img, opt), &vec);
+  write(*out, "memory.exr", img, spec, extra, &vec);
   return std::vector<uint8_t>(buf.begin(), buf.end());
 }
 
