@@ -19,4 +19,4 @@ add_library(tessera_server
   render_server.cpp
   scene_source.cpp
 )
-target_link_libraries(tessera_server PUBLIC tessera_scheduler PkgConfig::HTTPLIB PRIVATE PkgConfig::OIIO)
+target_link_libraries(tessera_server PUBLIC tessera_scheduler PkgConfig::HTTPLIB)

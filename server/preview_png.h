@@ -1,17 +1,16 @@
 #pragma once
-/// A PNG for people and browsers: the linear render clamped to [0, 1],
-/// through the sRGB transfer function, 8 bits per channel, encoded in
-/// memory by OpenImageIO.
+/// A PNG for people and browsers: the linear render through io's display
+/// transform (exposure, tone curve, sRGB), 8 bits per channel, encoded in
+/// memory — the same encoder as `tessera render -o OUT.png`.
 #include "core/image.h"
+#include "io/tonemap.h"
 
 #include <cstdint>
 #include <vector>
 
 namespace tessera::server {
 
-[[nodiscard]] std::vector<uint8_t> encode_preview_png(const RgbImage& linear);
-
-/// The sRGB OETF of a linear value clamped to [0, 1], as an 8-bit code.
-[[nodiscard]] uint8_t srgb8(float linear);
+/// The default transform (exposure 0, clamp) is the plain preview.
+[[nodiscard]] std::vector<uint8_t> encode_preview_png(const RgbImage& linear, const DisplayTransform& display = {});
 
 }  // namespace tessera::server
