@@ -1,7 +1,6 @@
 #include "tools/cli_common.h"
 
-#include "io/exr_io.h"
-#include "scheduler/stats_document.h"
+#include "core/input_error.h"
 #include "scheduler/script_runner.h"
 
 #include <unistd.h>
@@ -10,6 +9,7 @@
 #include <cstdio>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <sstream>
 
 namespace tessera::cli {
@@ -45,10 +45,6 @@ RenderConfig load_config(const std::string& config_path, const std::vector<std::
   return cfg;
 }
 
-
-void write_film_exr(const std::string& path, const Film& film, const RenderStats& st, const RenderConfig& cfg) {
-  write_exr(path, film.image(), film_exr_options(st, cfg));
-}
 
 std::vector<std::string> split_list(const std::string& text, const std::string& option) {
   std::vector<std::string> out;
@@ -87,17 +83,32 @@ int parse_int(const std::string& text, const std::string& option, int lo, int hi
   return v[0];
 }
 
-double parse_positive(const std::string& text, const std::string& option) {
+namespace {
+
+std::optional<double> to_finite(const std::string& text) {
   size_t used = 0;
   double v = 0.0;
   try {
     v = std::stod(text, &used);
   } catch (const std::exception&) {
-    used = 0;
+    return std::nullopt;
   }
-  if (used != text.size() || !(v > 0.0) || !std::isfinite(v))
-    throw UsageError(option + " expects a number > 0, got '" + text + "'");
+  if (used != text.size() || !std::isfinite(v)) return std::nullopt;
   return v;
+}
+
+}  // namespace
+
+double parse_number(const std::string& text, const std::string& option) {
+  const auto v = to_finite(text);
+  if (!v) throw UsageError(option + " expects a number, got '" + text + "'");
+  return *v;
+}
+
+double parse_positive(const std::string& text, const std::string& option) {
+  const auto v = to_finite(text);
+  if (!v || !(*v > 0.0)) throw UsageError(option + " expects a number > 0, got '" + text + "'");
+  return *v;
 }
 
 void write_text_file(const std::string& path, const std::string& text) {

@@ -1,7 +1,6 @@
 #pragma once
 /// Pieces shared by the `tessera` subcommands: argument errors, loading a
-/// config from --config/--set, and writing a render's outputs.
-#include "render/film.h"
+/// config from --config/--set, number and list options, a progress bar.
 #include "render/render_config.h"
 #include "scheduler/render_stats.h"
 
@@ -22,9 +21,6 @@ struct UsageError : std::runtime_error {
 /// Reads --config FILE (a JSON object) and applies each --set key=JSON in order.
 [[nodiscard]] RenderConfig load_config(const std::string& config_path, const std::vector<std::string>& sets);
 
-/// Writes the film to an EXR with the stats and config as header attributes.
-void write_film_exr(const std::string& path, const Film& film, const RenderStats& st, const RenderConfig& cfg);
-
 /// A progress bar on stderr, drawn only when stderr is a terminal.
 class ProgressBar {
  public:
@@ -44,6 +40,8 @@ class ProgressBar {
 [[nodiscard]] std::vector<int> parse_int_list(const std::string& text, const std::string& option, int lo, int hi);
 /// One integer in [lo, hi].
 [[nodiscard]] int parse_int(const std::string& text, const std::string& option, int lo, int hi);
+/// A finite number for `option`.
+[[nodiscard]] double parse_number(const std::string& text, const std::string& option);
 /// A number > 0 for `option`.
 [[nodiscard]] double parse_positive(const std::string& text, const std::string& option);
 /// Writes `text` to `path` or throws naming it.

@@ -1,32 +1,42 @@
-/// `tessera render`: one scene, one config, one EXR.
+/// `tessera render`: one scene, one config, one image (EXR, PNG or JPEG).
 #include "scheduler/arena_pool.h"
 #include "tools/cli_args.h"
 #include "tools/cli_common.h"
 #include "render/error_metrics.h"
 #include "scheduler/flip_metric.h"
 #include "io/gltf_loader.h"
+#include "io/image_output.h"
 #include "io/reference_image.h"
 #include "render/config_reference.h"
+#include "scheduler/render_outputs.h"
 #include "scheduler/render_scene.h"
-#include "scheduler/stats_document.h"
 
 #include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <optional>
 
 namespace tessera::cli {
 namespace {
 
-constexpr const char* kRenderHelp = R"(usage: tessera render SCENE.gltf|SCENE.glb -o OUT.exr [options]
+constexpr const char* kRenderHelp = R"(usage: tessera render SCENE.gltf|SCENE.glb -o OUT.exr|OUT.png|OUT.jpg [options]
 
-Renders a glTF 2.0 scene with the path tracer and writes a linear-RGB OpenEXR
-image whose header carries the stats and the effective config.
+Renders a glTF 2.0 scene with the path tracer and writes the image in the
+format its extension names: a linear-RGB OpenEXR whose header carries the
+stats and the effective config, or an 8-bit sRGB PNG or JPEG for viewing
+(with a one-line summary of the stats as its description). The outputs are
+checked before the scene is loaded and put in place together once all are
+written: a failed write leaves the old files as they were.
 
 options:
-  -o, --output FILE     the EXR to write (required)
+  -o, --output FILE     the image to write (required): .exr, .png, .jpg or
+                        .jpeg; any other extension is refused
+  --exposure STOPS      PNG/JPEG: scale the linear values by 2^STOPS first
+                        (default 0, within [-64, 64])
+  --tonemap NAME        PNG/JPEG: the tone curve before sRGB:
+                          clamp  clip to [0, 1] (default)
+                          aces   filmic ACES curve (Hill's RRT+ODT fit)
   --config FILE         a JSON object of config keys (see README)
   --set KEY=JSON        override one config key, e.g. --set spp=[4,4]
                         --set sampler=independent (repeatable, applied in order)
@@ -83,25 +93,38 @@ void print_summary(const RenderStats& st, const std::string& out) {
 }  // namespace
 
 int run_render(int argc, char** argv) {
-  std::string scene_path, out_path, config_path, stats_path, reference_path;
+  std::string scene_path, config_path, reference_path;
+  RenderOutputs outputs;
   std::vector<std::string> sets;
   bool quiet = false, flip = true;
+  std::string display_option;  // the first of --exposure / --tonemap given
   for (ArgCursor args(argc, argv, "render"); args.next();) {
     const std::string& a = args.arg();
     if (args.help()) {
       std::fputs(kRenderHelp, stdout);
       return 0;
-    } else if (a == "-o" || a == "--output") out_path = args.value();
+    } else if (a == "-o" || a == "--output") outputs.image = args.value();
+    else if (a == "--exposure") {
+      outputs.display.exposure = parse_number(args.value(), a);
+      check_exposure(outputs.display.exposure, a);
+      if (display_option.empty()) display_option = a;
+    } else if (a == "--tonemap") {
+      outputs.display.tonemap = tonemap_from_name(args.value(), a);
+      if (display_option.empty()) display_option = a;
+    }
     else if (a == "--config") config_path = args.value();
     else if (a == "--set") sets.push_back(args.value());
-    else if (a == "--stats") stats_path = args.value();
+    else if (a == "--stats") outputs.stats = args.value();
     else if (a == "--reference") reference_path = args.value();
     else if (a == "--no-flip") flip = false;
     else if (a == "--quiet") quiet = true;
     else args.positional(scene_path, " (one scene per render)");
   }
   if (scene_path.empty()) throw UsageError("missing the scene file (see tessera render --help)");
-  if (out_path.empty()) throw UsageError("missing -o OUT.exr (see tessera render --help)");
+  if (outputs.image.empty()) throw UsageError("missing -o OUT.exr|OUT.png|OUT.jpg (see tessera render --help)");
+  check_render_outputs(outputs);
+  if (!display_option.empty() && image_format_of(outputs.image) == ImageFormat::Exr)
+    throw UsageError(display_option + " applies to .png, .jpg and .jpeg outputs only (an EXR keeps the linear values)");
 
   const RenderConfig cfg = load_config(config_path, sets);
   const auto t0 = std::chrono::steady_clock::now();
@@ -135,13 +158,8 @@ int run_render(int argc, char** argv) {
   r.stats.load_seconds = load_seconds;
   if (reference && !flip) r.stats.flip_note = "flip skipped (--no-flip)";
 
-  write_film_exr(out_path, r.film, r.stats, cfg);
-  if (!stats_path.empty()) {
-    std::ofstream f(stats_path);
-    f << stats_document(r.stats, cfg).dump(2) << "\n";
-    if (!f) throw std::runtime_error(stats_path + ": cannot write the stats file");
-  }
-  if (!quiet) print_summary(r.stats, out_path);
+  write_render_outputs(outputs, r.film.image(), r.stats, cfg);
+  if (!quiet) print_summary(r.stats, outputs.image);
   return 0;
 }
 
