@@ -88,7 +88,12 @@ void check_output_path(const std::string& path, const std::string& field) {
 
 std::string staging_path(const std::string& target) {
   const fs::path p(target);
-  return (p.parent_path() / ("." + p.filename().string() + ".tmp-" + std::to_string(::getpid()))).string();
+  // Appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "." + string&&.
+  std::string name = ".";
+  name += p.filename().string();
+  name += ".tmp-";
+  name += std::to_string(::getpid());
+  return (p.parent_path() / name).string();
 }
 
 StagedOutputs::~StagedOutputs() { discard(); }

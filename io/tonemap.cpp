@@ -14,7 +14,9 @@ std::string tonemap_choices() {
   const size_t n = std::size(kTonemaps);
   for (size_t i = 0; i < n; ++i) {
     if (i) s += i + 1 == n ? " or " : ", ";
-    s += "\"" + std::string(kTonemaps[i].name) + "\"";
+    s += '"';  // appended piece by piece: GCC 12 warns falsely (-Wrestrict) on "\"" + string&&
+    s += kTonemaps[i].name;
+    s += '"';
   }
   return s;
 }

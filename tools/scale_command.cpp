@@ -4,6 +4,7 @@
 #include "tools/cli_args.h"
 #include "tools/cli_common.h"
 #include "io/gltf_loader.h"
+#include "core/named_values.h"
 #include "lab/scaling_report.h"
 
 #include <cstdio>
@@ -29,7 +30,7 @@ options:
   --project A,B,...     projected thread counts (default 1, 2, 4 ... 256)
   --repeat N            render each count N times, keep the fastest (default 1)
   --tile-sizes A,B,...  also compare tile sizes (at the largest --threads)
-  --tile-orders A,...   and tile orders: row-major, morton, spiral
+  --tile-orders A,...   and tile orders (those of the tile_order config key)
   --csv FILE            the scaling table and projection as CSV
   --layout-csv FILE     the tile layout comparison as CSV
   --plot FILE.png       speed-up and efficiency plot (matplotlib)
@@ -38,10 +39,8 @@ options:
 )";
 
 TileOrder parse_order(const std::string& s) {
-  if (s == "row-major") return TileOrder::RowMajor;
-  if (s == "morton") return TileOrder::Morton;
-  if (s == "spiral") return TileOrder::Spiral;
-  throw UsageError("--tile-orders: unknown order '" + s + "' (row-major, morton, spiral)");
+  if (const std::optional<TileOrder> o = parse_tile_order(s)) return *o;
+  throw UsageError("--tile-orders: unknown order '" + s + "' (" + quoted_choices(kTileOrders) + ")");
 }
 
 }  // namespace

@@ -694,7 +694,7 @@ TEST(Features, TheVariantKeyAndItsOldNameRunTheSameVariantAndStatsNameItTwice) {
     EXPECT_EQ(j.value("variant", ""), "full") << key;
     EXPECT_EQ(j.value("render_path", ""), "full") << key << ": the old name, for one release";
   }
-  const RenderResult a = render(s, 8, 2);  // "auto": the cheapest covering variant
+  const RenderResult a = test::render_square(s, 8, 2);  // "auto": the cheapest covering variant
   EXPECT_EQ(a.stats.to_json().value("variant", ""), a.stats.variant);
   EXPECT_EQ(a.stats.to_json().value("render_path", ""), a.stats.variant);
 }
