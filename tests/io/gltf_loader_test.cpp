@@ -394,13 +394,16 @@ TEST(GltfLoader, PunctualLightsWithoutExtensionsUsedAreLoaded) {
   EXPECT_EQ(s.punctual_lights.size(), 1u) << warnings_of(s);
 }
 
-TEST(GltfLoader, PrimitiveWithoutMaterialUsesTheDefaultAndWarns) {
+// glTF defines the default material, so it is used without a warning.
+TEST(GltfLoader, PrimitiveWithoutMaterialUsesTheDefault) {
   Doc d;
   d.node({{"mesh", d.mesh({Doc::primitive(d.positions({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}))})}});
   const Scene s = d.load();
   ASSERT_EQ(s.materials.size(), 1u);
+  EXPECT_EQ(s.materials[0].name, "default");
   EXPECT_EQ(s.materials[0].base_color, vec3(1.0f));
-  EXPECT_TRUE(has_warning(s, "default")) << warnings_of(s);
+  EXPECT_EQ(s.materials[0].metallic, 1.0f);
+  EXPECT_EQ(s.materials[0].roughness, 1.0f);
 }
 
 TEST(GltfLoader, DegenerateTrianglesAreDroppedAndCounted) {
