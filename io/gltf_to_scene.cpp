@@ -59,7 +59,6 @@ class Converter {
     const tinygltf::Scene& scene = m_.scenes[si];
     for (int root : scene.nodes) visit(root, dmat4(1.0), 0);
     place_instances();
-    if (!out_.has_camera) default_camera();
     if (out_.instances.empty()) warn("the scene has no triangles: the image is black");
     if (out_.dropped_triangles > 0)
       warn(std::to_string(out_.dropped_triangles) + " degenerate or non-finite triangles dropped at load");
@@ -124,7 +123,7 @@ class Converter {
           pending_.push_back({uint32_t(mi), world, n.name});
       }
     }
-    if (n.camera >= 0 && !out_.has_camera) camera(n.camera, world, node_index);
+    if (n.camera >= 0) camera(n.camera, world, node_index);
     for (const auto& [ext, v] : n.extensions) {
       if (ext == "KHR_lights_punctual") light(v, world, node_index);
       else warn(idx("nodes", node_index) + ": extension '" + ext + "' ignored");
@@ -182,6 +181,13 @@ class Converter {
     light_positions_.push_back(dvec3(world[3]));  // rebased with the instances
   }
 
+  /// A camera's aspect ratio as recorded: the render never obeys it (the image
+  /// size decides), so a missing or unusable value is 0, not an error.
+  static float aspect_hint(double a) {
+    const float f = float(a);
+    return std::isfinite(a) && f > 0.0f && std::isfinite(f) ? f : 0.0f;
+  }
+
   void camera(int ci, const dmat4& world, int node_index) {
     if (ci >= int(m_.cameras.size())) fail(idx("nodes", node_index) + ".camera", "camera index out of range");
     const tinygltf::Camera& c = m_.cameras[ci];
@@ -197,19 +203,21 @@ class Converter {
     rigid[2] = glm::dvec4(z, 0.0);
     rigid[3] = world[3];
     cam.to_world = mat4(rigid);
-    camera_world_ = rigid;
+    cam.node = node_index;
     if (!finite(cam.to_world)) fail(idx("nodes", node_index), "the camera's world transform is not finite in single precision");
     if (c.type == "orthographic") {
       cam.type = Camera::Type::Orthographic;
       cam.ymag = float(c.orthographic.ymag);
       if (!(cam.ymag > 0.0f) || !std::isfinite(cam.ymag)) fail(idx("cameras", ci) + ".orthographic.ymag", "must be > 0");
+      cam.aspect_ratio = aspect_hint(std::abs(c.orthographic.xmag) / c.orthographic.ymag);
     } else {
       cam.type = Camera::Type::Perspective;
       cam.yfov = float(c.perspective.yfov);
       if (!(cam.yfov > 0.0f && cam.yfov < kPi)) fail(idx("cameras", ci) + ".perspective.yfov", "must be in (0, pi)");
+      cam.aspect_ratio = aspect_hint(c.perspective.aspectRatio);
     }
-    out_.camera = cam;
-    out_.has_camera = true;
+    out_.cameras.push_back(cam);
+    camera_worlds_.push_back(rigid);
   }
 
   /// Adds the instances found by visit(), in double until each transform is
@@ -248,21 +256,10 @@ class Converter {
     }
     const dmat4 shift = glm::translate(dmat4(1.0), -origin);
     for (const PendingInstance& p : pending_) out_.add_instance(p.mesh, origin == dvec3(0.0) ? p.world : shift * p.world, p.name);
-    if (out_.has_camera) out_.camera.to_world = mat4(shift * camera_world_);
+    for (size_t i = 0; i < out_.cameras.size(); ++i) out_.cameras[i].to_world = mat4(shift * camera_worlds_[i]);
     for (size_t i = 0; i < out_.punctual_lights.size(); ++i)
       out_.punctual_lights[i].position = vec3(light_positions_[i] - origin);
     out_.origin_in_file = origin;
-  }
-
-  void default_camera() {
-    warn("the scene has no camera: a default camera looks at the scene's bounds from +z");
-    const AABB b = out_.world_bounds();
-    Camera cam;
-    const vec3 c = b.empty() ? vec3(0.0f) : b.center();
-    const float r = b.empty() ? 1.0f : 0.5f * glm::length(b.extent());
-    const float dist = r / std::sin(0.5f * cam.yfov) + (b.empty() ? 0.0f : 0.5f * b.extent().z);
-    cam.to_world = glm::translate(mat4(1.0f), c + vec3(0.0f, 0.0f, std::max(dist, 1e-3f)));
-    out_.camera = cam;
   }
 
   /// Converts a glTF mesh on first use; −1 when it has no renderable triangle.
@@ -443,7 +440,7 @@ class Converter {
     std::string name;
   };
   std::vector<PendingInstance> pending_;
-  dmat4 camera_world_{1.0};
+  std::vector<dmat4> camera_worlds_;  ///< cameras' rigid transforms in the file's coordinates, rebased with the instances
   std::vector<dvec3> light_positions_;  ///< punctual lights' positions in the file's coordinates
   std::map<std::string, int> warn_counts_;
 };

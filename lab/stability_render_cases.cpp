@@ -4,6 +4,7 @@
 #include "accel/accel.h"
 #include "scheduler/arena_pool.h"
 #include "core/denormals.h"
+#include "render/camera_choice.h"
 #include "scheduler/render_scene.h"
 #include "lab/stability_cases.h"
 #include "lab/stability_format.h"
@@ -49,10 +50,12 @@ PrimaryCost primary_cost(const Scene& scene, int size) {
   TraceCounters c;
   const auto t0 = std::chrono::steady_clock::now();
   uint64_t rays = 0;
+  std::vector<std::string> warnings;
+  const Camera camera = resolve_camera(scene, CameraSpec{}, 1.0f, warnings);
   for (int rep = 0; rep < 4; ++rep) {
     for (int y = 0; y < size; ++y) {
       for (int x = 0; x < size; ++x) {
-        Ray ray = scene.camera.generate_ray((float(x) + 0.5f) / float(size), (float(y) + 0.5f) / float(size), 1.0f);
+        Ray ray = camera.generate_ray((float(x) + 0.5f) / float(size), (float(y) + 0.5f) / float(size), 1.0f);
         SurfaceHit hit;
         (void)accel.intersect(ray, hit, c);
         ++rays;

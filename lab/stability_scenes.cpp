@@ -99,7 +99,7 @@ Scene scene_of(std::vector<Mesh> meshes, vec3 albedo, vec3 emission) {
     s.meshes.push_back(std::move(m));
     s.add_instance(uint32_t(s.meshes.size() - 1), mat4(1.0f), s.meshes.back().name);
   }
-  s.has_camera = true;
+  s.cameras.push_back(Camera{});
   return s;
 }
 
@@ -220,15 +220,16 @@ void set_camera(Scene& scene, vec3 eye, float tilt_x, float tilt_y, float ortho_
   mat4 m = glm::translate(mat4(1.0f), eye);
   if (tilt_x != 0.0f) m = glm::rotate(m, tilt_x, vec3(1, 0, 0));
   if (tilt_y != 0.0f) m = glm::rotate(m, tilt_y, vec3(0, 1, 0));
-  scene.camera.to_world = m;
+  scene.cameras.resize(1);  // the one camera a render then uses
+  Camera& cam = scene.cameras.front();
+  cam.to_world = m;
   if (ortho_ymag > 0.0f) {
-    scene.camera.type = Camera::Type::Orthographic;
-    scene.camera.ymag = ortho_ymag;
+    cam.type = Camera::Type::Orthographic;
+    cam.ymag = ortho_ymag;
   } else {
-    scene.camera.type = Camera::Type::Perspective;
-    if (yfov > 0.0f) scene.camera.yfov = yfov;
+    cam.type = Camera::Type::Perspective;
+    if (yfov > 0.0f) cam.yfov = yfov;
   }
-  scene.has_camera = true;
 }
 
 }  // namespace tessera::stability

@@ -1,4 +1,4 @@
-add_library(tessera_render config_reference.cpp error_metrics.cpp film.cpp path_integrator.cpp
+add_library(tessera_render camera_choice.cpp config_reference.cpp error_metrics.cpp film.cpp path_integrator.cpp
   path_integrator_record.cpp render_config.cpp scene_features.cpp)
 target_link_libraries(tessera_render PUBLIC tessera_shading tessera_lights tessera_io nlohmann_json::nlohmann_json)
 

@@ -26,6 +26,7 @@ PathIntegrator::PathIntegrator(const Scene& scene, const Accel& accel, const Are
       lights_(lights, scene.punctual_lights, scene_radius(scene)),
       cfg_(cfg),
       aspect_(float(cfg.width) / float(cfg.height)),
+      camera_(resolve_camera(scene, cfg.camera, aspect_, camera_warnings_)),
       alpha_{&scene} {
   features_ = scene_features(scene, lights_, accel);
   const FeatureSet needed = features_.used & feat::kCompiledBits;

@@ -12,6 +12,7 @@
 
 #include <functional>
 #include "lights/area_lights.h"
+#include "render/camera_choice.h"
 #include "render/film.h"
 #include "lights/light_sampler.h"
 #include "render/ray_recorder.h"
@@ -51,6 +52,9 @@ class PathIntegrator {
   /// Index into kRenderVariants of the path render_tile() runs.
   [[nodiscard]] size_t render_path() const { return path_; }
   [[nodiscard]] const LightSampler& lights() const { return lights_; }
+  /// The camera cfg.camera chose (resolve_camera) and what that choice warned of.
+  [[nodiscard]] const Camera& camera() const { return camera_; }
+  [[nodiscard]] const std::vector<std::string>& camera_warnings() const { return camera_warnings_; }
 
  private:
   /// `rec` sees every ray traced (NoRayRecorder: compiled away); a
@@ -86,6 +90,8 @@ class PathIntegrator {
   LightSampler lights_;
   RenderConfig cfg_;
   float aspect_;
+  std::vector<std::string> camera_warnings_;
+  Camera camera_;
   AlphaTest alpha_;
   SceneFeatures features_;
   size_t path_ = kFullVariant;

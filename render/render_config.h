@@ -5,6 +5,7 @@
 #include "accel/accel_info.h"
 #include "core/input_error.h"
 #include "core/named_values.h"
+#include "render/camera_choice.h"
 #include "render/render_variants.h"
 #include "sampling/sampler.h"
 
@@ -72,6 +73,8 @@ struct RenderConfig {
   /// variant's name from render_variants.h ("full" = every feature). The
   /// member keeps the old name while render/path_integrator.cpp reads it.
   std::string render_path = "auto";
+  /// Which camera renders (render/camera_choice.h); "auto" frames a scene without one.
+  CameraSpec camera;
 
   [[nodiscard]] int samples_per_pixel() const { return spp[0] * spp[1]; }
   [[nodiscard]] bool progressive() const { return time_limit_s > 0.0 || target_relmse > 0.0; }

@@ -14,6 +14,11 @@ struct Camera {
   float yfov = 0.6981317f;  ///< radians, perspective
   float ymag = 1.0f;        ///< half height of the view volume, orthographic
   float znear = 0.0f;
+  /// The file's width / height for this camera (perspective aspectRatio, or
+  /// orthographic xmag / ymag); 0 when not given. Recorded, not obeyed: the
+  /// image aspect always comes from the render size (see render/camera_choice.h).
+  float aspect_ratio = 0.0f;
+  int node = -1;  ///< glTF node that placed it, for messages; −1 when not from a file
 
   /// Ray through film position (fx, fy) in [0,1]^2, y down (row 0 is the top).
   [[nodiscard]] Ray generate_ray(float fx, float fy, float aspect) const {

@@ -1,6 +1,6 @@
 #pragma once
 /// A loaded scene: meshes (object space), their instances, materials and the
-/// textures they use, punctual lights, the camera, and what the loader found
+/// textures they use, punctual lights, the cameras, and what the loader found
 /// but could not honour (warnings).
 #include "scene/camera.h"
 #include "scene/instance.h"
@@ -20,8 +20,10 @@ struct Scene {
   std::vector<Material> materials;
   std::vector<TextureImage> textures;        ///< the scene's texture cache: decoded images its materials use
   std::vector<PunctualLight> punctual_lights;  ///< KHR_lights_punctual, world space
-  Camera camera;
-  bool has_camera = false;
+  /// Every camera of the rendered glTF scene in node order (depth first, as
+  /// the scene's roots list them); which one a render uses, or a framing view
+  /// when there is none, is chosen by resolve_camera (render/camera_choice.h).
+  std::vector<Camera> cameras;
   std::vector<std::string> warnings;
   uint64_t dropped_triangles = 0;  ///< degenerate or non-finite triangles removed at load
   /// Where the scene's world origin lies in the file's coordinates: the loader

@@ -23,6 +23,8 @@ RenderResult render_scene(ArenaPool& pool, const Scene& scene, const RenderConfi
   for (const Mesh& m : scene.meshes) st.triangles += m.triangle_count();
   st.instanced_triangles = scene.instanced_triangle_count();
   st.warnings = scene.warnings;
+  const std::vector<std::string>& camera_warnings = session.integrator().camera_warnings();
+  st.warnings.insert(st.warnings.end(), camera_warnings.begin(), camera_warnings.end());
   const SceneFeatures& features = session.integrator().features();
   st.features_used = features.used_names;
   st.features_left_out = features.left_out_names;

@@ -226,8 +226,9 @@ TEST(Tlas, BunnyFieldModesAgreeAndShareOneBlas) {
   ASSERT_EQ(s.meshes.size(), 3u);
   std::vector<Ray> rays;
   const float aspect = 16.0f / 9.0f;
+  ASSERT_EQ(s.cameras.size(), 1u);
   for (int y = 0; y < 27; ++y)
-    for (int x = 0; x < 48; ++x) rays.push_back(s.camera.generate_ray((x + 0.5f) / 48.0f, (y + 0.5f) / 27.0f, aspect));
+    for (int x = 0; x < 48; ++x) rays.push_back(s.cameras[0].generate_ray((x + 0.5f) / 48.0f, (y + 0.5f) / 27.0f, aspect));
   expect_modes_agree(s, rays, "bunny-field");
   const Accel a(s, TlasMode::Auto);
   EXPECT_TRUE(a.info().tlas_used) << a.info().tlas_reason;

@@ -299,16 +299,19 @@ TEST(GltfLoader, PerspectiveCameraFromAChildNode) {
   const int cam = d.node({{"camera", 0}, {"rotation", {0.0, std::sin(kPi / 4), 0.0, std::cos(kPi / 4)}}}, false);  // 90° about y
   d.node({{"children", {cam}}, {"translation", {1.0, 2.0, 3.0}}, {"scale", {5.0, 5.0, 5.0}}});
   const Scene s = d.load();
-  ASSERT_TRUE(s.has_camera);
-  EXPECT_EQ(s.camera.type, Camera::Type::Perspective);
-  EXPECT_FLOAT_EQ(s.camera.yfov, 0.5f);
-  const Ray r = s.camera.generate_ray(0.5f, 0.5f, 1.0f);
+  ASSERT_EQ(s.cameras.size(), 1u);
+  const Camera& c = s.cameras[0];
+  EXPECT_EQ(c.type, Camera::Type::Perspective);
+  EXPECT_FLOAT_EQ(c.yfov, 0.5f);
+  EXPECT_EQ(c.aspect_ratio, 0.0f) << "no aspectRatio in the file";
+  EXPECT_EQ(c.node, cam);
+  const Ray r = c.generate_ray(0.5f, 0.5f, 1.0f);
   expect_near(r.origin(), vec3(1, 2, 3));
   // Local −z rotated 90° about +y looks down −x; the parent's scale does not skew it.
   expect_near(r.direction(), vec3(-1, 0, 0));
   // Top of the image is +y.
-  EXPECT_GT(s.camera.generate_ray(0.5f, 0.0f, 1.0f).direction().y, 0.0f);
-  EXPECT_FALSE(has_warning(s, "no camera")) << warnings_of(s);
+  EXPECT_GT(c.generate_ray(0.5f, 0.0f, 1.0f).direction().y, 0.0f);
+  EXPECT_FALSE(has_warning(s, "camera")) << warnings_of(s);
 }
 
 TEST(GltfLoader, OrthographicCamera) {
@@ -317,21 +320,56 @@ TEST(GltfLoader, OrthographicCamera) {
   d.j()["cameras"] = {{{"type", "orthographic"}, {"orthographic", {{"xmag", 2.0}, {"ymag", 3.0}, {"znear", 0.0}, {"zfar", 100.0}}}}};
   d.node({{"camera", 0}, {"translation", {0.0, 0.0, 10.0}}});
   const Scene s = d.load();
-  ASSERT_TRUE(s.has_camera);
-  EXPECT_EQ(s.camera.type, Camera::Type::Orthographic);
-  EXPECT_FLOAT_EQ(s.camera.ymag, 3.0f);
-  const Ray top = s.camera.generate_ray(0.5f, 0.0f, 1.0f), mid = s.camera.generate_ray(0.5f, 0.5f, 1.0f);
+  ASSERT_EQ(s.cameras.size(), 1u);
+  const Camera& c = s.cameras[0];
+  EXPECT_EQ(c.type, Camera::Type::Orthographic);
+  EXPECT_FLOAT_EQ(c.ymag, 3.0f);
+  EXPECT_FLOAT_EQ(c.aspect_ratio, 2.0f / 3.0f) << "xmag / ymag";
+  const Ray top = c.generate_ray(0.5f, 0.0f, 1.0f), mid = c.generate_ray(0.5f, 0.5f, 1.0f);
   expect_near(top.direction(), mid.direction());
   expect_near(top.direction(), vec3(0, 0, -1));
   expect_near(top.origin(), vec3(0, 3, 10));
   expect_near(mid.origin(), vec3(0, 0, 10));
 }
 
-TEST(GltfLoader, MissingCameraGetsADefaultAndAWarning) {
+// The loader keeps no camera of its own making: the render's camera choice
+// (render/camera_choice.h) frames such a scene and says so in its stats.
+TEST(GltfLoader, MissingCameraLeavesTheListEmptyWithoutWarning) {
   Doc d;
   d.node({{"mesh", d.unit_triangle_mesh()}});
   const Scene s = d.load();
-  EXPECT_TRUE(has_warning(s, "no camera")) << warnings_of(s);
+  EXPECT_TRUE(s.cameras.empty());
+  EXPECT_FALSE(has_warning(s, "camera")) << warnings_of(s);
+}
+
+TEST(GltfLoader, EveryCameraInNodeOrderWithItsAspectRatio) {
+  Doc d;
+  d.node({{"mesh", d.unit_triangle_mesh()}});
+  d.j()["cameras"] = {{{"type", "perspective"}, {"perspective", {{"yfov", 0.5}, {"aspectRatio", 1.5}, {"znear", 0.1}}}},
+                      {{"type", "perspective"}, {"perspective", {{"yfov", 0.7}, {"znear", 0.1}}}}};
+  // Depth first from the roots: the child of the first root comes before the second root.
+  const int child = d.node({{"camera", 1}, {"translation", {0.0, 0.0, 2.0}}}, false);
+  d.node({{"children", {child}}, {"translation", {1.0, 0.0, 0.0}}});
+  d.node({{"camera", 0}, {"translation", {0.0, 0.0, 5.0}}});
+  const Scene s = d.load();
+  ASSERT_EQ(s.cameras.size(), 2u);
+  EXPECT_FLOAT_EQ(s.cameras[0].yfov, 0.7f);
+  EXPECT_EQ(s.cameras[0].node, child);
+  expect_near(vec3(s.cameras[0].to_world[3]), vec3(1, 0, 2));
+  EXPECT_EQ(s.cameras[0].aspect_ratio, 0.0f);
+  EXPECT_FLOAT_EQ(s.cameras[1].yfov, 0.5f);
+  EXPECT_FLOAT_EQ(s.cameras[1].aspect_ratio, 1.5f);
+  expect_near(vec3(s.cameras[1].to_world[3]), vec3(0, 0, 5));
+}
+
+TEST(GltfLoader, EveryCameraIsValidatedNotOnlyTheFirst) {
+  Doc d;
+  d.node({{"mesh", d.unit_triangle_mesh()}});
+  d.j()["cameras"] = {{{"type", "perspective"}, {"perspective", {{"yfov", 0.5}, {"znear", 0.1}}}},
+                      {{"type", "perspective"}, {"perspective", {{"yfov", 4.0}, {"znear", 0.1}}}}};
+  d.node({{"camera", 0}});
+  d.node({{"camera", 1}});
+  expect_input_error([&] { return d.load(); }, InputError::Kind::Invalid, {"cameras[1].perspective.yfov"});
 }
 
 // ---------------------------------------------------------------- materials
@@ -635,7 +673,7 @@ TEST(GltfLoaderFiles, BinaryGlbFromMemory) {
 TEST(GltfLoaderFiles, BundledScenesLoadWithoutErrors) {
   const Scene s = load_gltf_file(test::source_path("scenes/cornell-bunny.gltf"));
   EXPECT_EQ(s.instances.size(), 7u);
-  EXPECT_TRUE(s.has_camera);
+  EXPECT_EQ(s.cameras.size(), 1u);
   uint64_t tris = 0;
   for (const Mesh& m : s.meshes) tris += m.triangle_count();
   EXPECT_EQ(tris + s.dropped_triangles, 69451u + 12u);

@@ -59,9 +59,10 @@ TEST_F(StabilityPlacement, RebaseMovesAFarSceneAroundItsCentreOnly) {
   // The camera keeps its place relative to the scene, (0, 0, 3.5) from the
   // box's centre, and the walls (placed by the translation alone) are
   // identity instances again: the rebase undoes the offset exactly.
-  EXPECT_NEAR(far.camera.to_world[3].x, 0.0f, 1e-6f);
-  EXPECT_NEAR(far.camera.to_world[3].y, 0.0f, 1e-6f);
-  EXPECT_NEAR(far.camera.to_world[3].z, 3.5f, 1e-6f);
+  ASSERT_EQ(far.cameras.size(), 1u);
+  EXPECT_NEAR(far.cameras[0].to_world[3].x, 0.0f, 1e-6f);
+  EXPECT_NEAR(far.cameras[0].to_world[3].y, 0.0f, 1e-6f);
+  EXPECT_NEAR(far.cameras[0].to_world[3].z, 3.5f, 1e-6f);
   EXPECT_TRUE(far.instances[0].identity);
   bool warned = false;
   for (const std::string& w : far.warnings) warned |= w.find("far from its origin") != std::string::npos;

@@ -584,9 +584,9 @@ TEST(Cameras, AnyNodeInTheHierarchy) {
   doc["nodes"].push_back({{"translation", {0, 0, 4}}, {"camera", 0}});
   doc["scenes"][0]["nodes"] = {0, 1};
   const Scene s = load_json(doc);
-  ASSERT_TRUE(s.has_camera);
-  EXPECT_EQ(vec3(s.camera.to_world[3]), vec3(1, 2, 7));
-  EXPECT_FLOAT_EQ(s.camera.yfov, 0.5f);
+  ASSERT_EQ(s.cameras.size(), 1u);
+  EXPECT_EQ(vec3(s.cameras[0].to_world[3]), vec3(1, 2, 7));
+  EXPECT_FLOAT_EQ(s.cameras[0].yfov, 0.5f);
 }
 
 TEST(Glb, BinaryContainerWithEmbeddedImage) {
