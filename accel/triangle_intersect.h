@@ -26,7 +26,7 @@ struct WatertightRay {
   WatertightRay() = default;
   explicit WatertightRay(const Ray& r) : WatertightRay(r.origin(), r.direction()) {}
   WatertightRay(const vec3& o, const vec3& d) : origin(o) {
-    const vec3 ad = glm::abs(d);
+    const vec3 ad = component_abs(d);
     kz = max_dimension(ad);
     kx = kz + 1 == 3 ? 0 : kz + 1;
     ky = kx + 1 == 3 ? 0 : kx + 1;
@@ -163,11 +163,11 @@ inline F t_error_bound(F max_xt, F max_yt, F max_zu, F max_zt, F max_e, F abs_in
   // (|z| ≫ |s_x·z|: a camera 1e6 away then hit nothing) or with a short
   // direction (a ray to a nearby vertex slipped through), too small for a
   // long one (a shadow ray across a large scene hit the surface it left).
-  const float max_zu = max_component(glm::abs(vec3(p0t.z, p1t.z, p2t.z)));
-  const float max_xt = max_component(glm::abs(vec3(p0t.x, p1t.x, p2t.x)));
-  const float max_yt = max_component(glm::abs(vec3(p0t.y, p1t.y, p2t.y)));
+  const float max_zu = max_component(component_abs(vec3(p0t.z, p1t.z, p2t.z)));
+  const float max_xt = max_component(component_abs(vec3(p0t.x, p1t.x, p2t.x)));
+  const float max_yt = max_component(component_abs(vec3(p0t.y, p1t.y, p2t.y)));
   const float z0 = p0t.z * wr.sz, z1 = p1t.z * wr.sz, z2 = p2t.z * wr.sz;
-  const float max_zt = max_component(glm::abs(vec3(z0, z1, z2)));
+  const float max_zt = max_component(component_abs(vec3(z0, z1, z2)));
 
   // t decided in double from the vertices; false when it is not positive.
   const auto refine_t = [&](float& t_out) {

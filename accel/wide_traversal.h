@@ -11,6 +11,7 @@
 
 #include <bit>
 #include <type_traits>
+#include <utility>
 
 namespace tessera {
 
@@ -66,11 +67,13 @@ inline uint32_t intersect_children(const WideNode<N>& n, const NodeRay<N, Isa>& 
 template <int N>
 inline constexpr int kWideStackSize = kBvhStackSize * (N - 1) + 1;
 
-/// Closest hit. `leaf(first, count, tmax)` tests a leaf's items and shrinks
-/// `tmax` on a hit, returning whether it found one.
-template <int N, class Isa, typename LeafFn>
-inline bool wide_closest(const WideBvh<N>& bvh, const NodeRay<N, Isa>& ray, float& tmax, TraversalCounters& c,
-                         LeafFn&& leaf) {
+/// The one traversal loop for both queries (accel/bvh_traversal.h's Query):
+/// a closest-hit query visits hit children nearest first and drops popped
+/// entries beyond the closest hit; an any-hit query takes the children in
+/// slot order and stops at the first leaf that holds a hit.
+template <Query Q, int N, class Isa, typename LeafFn>
+inline bool wide_traverse(const WideBvh<N>& bvh, const NodeRay<N, Isa>& ray, float& tmax, TraversalCounters& c,
+                          LeafFn&& leaf) {
   if (bvh.nodes.empty()) return false;
   struct Entry {
     uint32_t ref;
@@ -92,6 +95,14 @@ inline bool wide_closest(const WideBvh<N>& bvh, const NodeRay<N, Isa>& ray, floa
         mask &= mask - 1;
         if (mask == 0) {  // one child: descend without touching the stack
           cur = node.child[i0];
+          continue;
+        }
+        if constexpr (Q == Query::Any) {  // the first now, the rest pushed, unsorted
+          cur = node.child[i0];
+          for (; mask; mask &= mask - 1) {
+            const int i = std::countr_zero(mask);
+            stack[sp++] = {node.child[i], tn[i]};
+          }
           continue;
         }
         const int i1 = std::countr_zero(mask);
@@ -122,14 +133,16 @@ inline bool wide_closest(const WideBvh<N>& bvh, const NodeRay<N, Isa>& ray, floa
         cur = stack[--sp].ref;
         continue;
       }
+    } else if constexpr (Q == Query::Any) {
+      if (leaf(WideRef::first(cur), WideRef::count(cur))) return true;
     } else {
       hit |= leaf(WideRef::first(cur), WideRef::count(cur), tmax);
     }
-    // Pop, skipping entries that lie beyond the closest hit so far.
+    // Pop; a closest-hit query skips entries that lie beyond the closest hit so far.
     for (;;) {
       if (sp == 0) return hit;
       const Entry e = stack[--sp];
-      if (e.t <= tmax) {
+      if (Q == Query::Any || e.t <= tmax) {
         cur = e.ref;
         break;
       }
@@ -137,32 +150,19 @@ inline bool wide_closest(const WideBvh<N>& bvh, const NodeRay<N, Isa>& ray, floa
   }
 }
 
+/// Closest hit. `leaf(first, count, tmax)` tests a leaf's items and shrinks
+/// `tmax` on a hit, returning whether it found one.
+template <int N, class Isa, typename LeafFn>
+inline bool wide_closest(const WideBvh<N>& bvh, const NodeRay<N, Isa>& ray, float& tmax, TraversalCounters& c,
+                         LeafFn&& leaf) {
+  return wide_traverse<Query::Closest>(bvh, ray, tmax, c, std::forward<LeafFn>(leaf));
+}
+
 /// Any hit: stops as soon as `leaf(first, count)` returns true.
 template <int N, class Isa, typename LeafFn>
 inline bool wide_any(const WideBvh<N>& bvh, const NodeRay<N, Isa>& ray, float tmax, TraversalCounters& c,
                      LeafFn&& leaf) {
-  if (bvh.nodes.empty()) return false;
-  uint32_t stack[kWideStackSize<N>];
-  int sp = 0;
-  const WideNode<N>* nodes = bvh.nodes.data();
-  alignas(32) float tn[N];
-  uint32_t cur = 0;
-  for (;;) {
-    if (!WideRef::is_leaf(cur)) {
-      const WideNode<N>& node = nodes[cur];
-      c.box_tests += N;
-      uint32_t mask = intersect_children<N, Isa>(node, ray, tmax, tn);
-      if (mask != 0) {
-        cur = node.child[std::countr_zero(mask)];
-        for (mask &= mask - 1; mask; mask &= mask - 1) stack[sp++] = node.child[std::countr_zero(mask)];
-        continue;
-      }
-    } else if (leaf(WideRef::first(cur), WideRef::count(cur))) {
-      return true;
-    }
-    if (sp == 0) return false;
-    cur = stack[--sp];
-  }
+  return wide_traverse<Query::Any>(bvh, ray, tmax, c, std::forward<LeafFn>(leaf));
 }
 
 }  // namespace tessera

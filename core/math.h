@@ -55,6 +55,10 @@ inline constexpr float kOneMinusEpsilon = 0x1.fffffep-1f;
 
 [[nodiscard]] inline float max_component(const vec3& v) { return glm::max(v.x, glm::max(v.y, v.z)); }
 
+/// |v| per component. glm::abs(vec3) goes through a function pointer that
+/// g++ leaves as a call in the error-bound code of every hit and ray.
+[[nodiscard]] inline vec3 component_abs(const vec3& v) { return vec3(std::abs(v.x), std::abs(v.y), std::abs(v.z)); }
+
 [[nodiscard]] inline int max_dimension(const vec3& v) {
   return (v.x > v.y) ? (v.x > v.z ? 0 : 2) : (v.y > v.z ? 1 : 2);
 }

@@ -88,7 +88,7 @@ AreaSample AreaLights::sample(float u_select, vec2 u) const {
   // Interpolation error plus that of the world vertices (transformed once in
   // float, while rays meet the instance in object space): a few ulps of the
   // vertex magnitudes, generously bounded.
-  s.p_error = gamma(10) * (glm::abs(t.p0) + glm::abs(t.p0 + t.e1) + glm::abs(t.p0 + t.e2));
+  s.p_error = gamma(10) * (component_abs(t.p0) + component_abs(t.p0 + t.e1) + component_abs(t.p0 + t.e2));
   s.normal = t.normal;
   s.radiance = t.radiance;
   s.pdf_area = pmf_[i] / t.area;

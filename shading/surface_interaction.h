@@ -24,7 +24,7 @@ struct SurfaceInteraction {
   const vec3& p2 = mesh.positions[v.z];
   const float b0 = 1.0f - h.b1 - h.b2;
   const vec3 po = b0 * p0 + h.b1 * p1 + h.b2 * p2;
-  vec3 err = gamma(7) * (glm::abs(b0 * p0) + glm::abs(h.b1 * p1) + glm::abs(h.b2 * p2));
+  vec3 err = gamma(7) * (component_abs(b0 * p0) + component_abs(h.b1 * p1) + component_abs(h.b2 * p2));
   // Robust to tiny and huge triangles (a float cross product would under- or
   // overflow there and normalise to NaN). Loaded triangles are never
   // degenerate; a hand-built one gets an arbitrary finite normal.
@@ -38,11 +38,11 @@ struct SurfaceInteraction {
     si.ng = n_obj;
   } else {
     const mat3 m3(inst.to_world);
-    const mat3 am(glm::abs(m3[0]), glm::abs(m3[1]), glm::abs(m3[2]));
+    const mat3 am(component_abs(m3[0]), component_abs(m3[1]), component_abs(m3[2]));
     si.p = vec3(inst.to_world * vec4(po, 1.0f));
     // Error of the transformed point: the input error carried through |M|,
     // plus the rounding of the transform itself.
-    si.p_error = (1.0f + gamma(3)) * (am * err) + gamma(3) * (am * glm::abs(po) + glm::abs(vec3(inst.to_world[3])));
+    si.p_error = (1.0f + gamma(3)) * (am * err) + gamma(3) * (am * component_abs(po) + component_abs(vec3(inst.to_world[3])));
     si.ng = transform_normal(inst.normal_to_world, n_obj);
   }
   return si;
@@ -51,7 +51,7 @@ struct SurfaceInteraction {
 /// Origin for a ray leaving `p` in direction `w`: pushed off the surface along
 /// the normal by the error bound, then one ulp further away.
 [[nodiscard]] inline vec3 offset_ray_origin(const vec3& p, const vec3& p_error, const vec3& n, const vec3& w) {
-  const float d = glm::dot(glm::abs(n), p_error);
+  const float d = glm::dot(component_abs(n), p_error);
   vec3 offset = d * n;
   if (glm::dot(w, n) < 0.0f) offset = -offset;
   vec3 po = p + offset;
