@@ -4,16 +4,20 @@
 
 #include <tiny_gltf.h>
 
+#include <initializer_list>
+
 namespace tessera::gltf {
+
+bool known_material_extension(const std::string& e) {
+  return e == "KHR_materials_emissive_strength" || e == "KHR_materials_ior" || e == "KHR_materials_transmission" ||
+         e == "KHR_materials_volume" || e == "KHR_materials_specular" || e == "KHR_materials_clearcoat" ||
+         e == "KHR_materials_sheen";
+}
+
 namespace {
 
 std::string idx(const char* array, int i) { return std::string(array) + "[" + std::to_string(i) + "]"; }
 
-/// Material extensions Tessera reads; any other is warned about.
-bool known_material_extension(const std::string& e) {
-  return e == "KHR_materials_emissive_strength" || e == "KHR_materials_ior" || e == "KHR_materials_transmission" ||
-         e == "KHR_materials_volume";
-}
 
 TextureWrap wrap_mode(int gl) {
   switch (gl) {
@@ -120,7 +124,7 @@ Material MaterialConverter::convert(const tinygltf::Material& g, const std::stri
   }
 
   float strength = 1.0f;
-  bool has_ior = false, has_transmission = false;
+  bool has_ior = false, has_transmission = false, has_specular = false;
   for (const auto& [ext, v] : g.extensions) {
     const std::string ef = f + ".extensions." + ext;
     auto number = [&](const char* key, double def) {
@@ -128,6 +132,30 @@ Material MaterialConverter::convert(const tinygltf::Material& g, const std::stri
       const tinygltf::Value& x = v.Get(key);
       if (!x.IsNumber() || !std::isfinite(x.GetNumberAsDouble())) fail(ef + "." + key, "expected a finite number");
       return x.GetNumberAsDouble();
+    };
+    auto unit = [&](const char* key, double def) {
+      const double x = number(key, def);
+      if (x < 0.0 || x > 1.0) fail(ef + "." + key, "must be in [0, 1]");
+      return float(x);
+    };
+    auto colour = [&](const char* key, vec3 def, double max) {
+      if (!v.IsObject() || !v.Has(key)) return def;
+      const tinygltf::Value& x = v.Get(key);
+      if (!x.IsArray() || x.ArrayLen() != 3) fail(ef + "." + key, "expected 3 numbers");
+      vec3 c;
+      for (int i = 0; i < 3; ++i) {
+        const tinygltf::Value& e = x.Get(i);
+        const double d = e.IsNumber() ? e.GetNumberAsDouble() : -1.0;
+        if (!std::isfinite(d) || d < 0.0 || d > max)
+          fail(ef + "." + key + "[" + std::to_string(i) + "]", "must be a number in [0, " + (max > 1.0 ? std::string("1e6") : std::string("1")) + "]");
+        c[i] = float(d);
+      }
+      return c;
+    };
+    // Textures of the layer extensions are not read: their factors apply everywhere.
+    auto ignored_textures = [&](std::initializer_list<const char*> keys) {
+      for (const char* k : keys)
+        if (v.IsObject() && v.Has(k)) warn_(f + ": " + ext + " " + k + " ignored (its factor applies everywhere)");
     };
     if (ext == "KHR_materials_emissive_strength") {
       strength = float(number("emissiveStrength", 1.0));
@@ -152,6 +180,19 @@ Material MaterialConverter::convert(const tinygltf::Material& g, const std::stri
       if (v.IsObject() && (v.Has("attenuationDistance") || v.Has("attenuationColor")))
         warn_(f + ": KHR_materials_volume attenuation ignored (the volume is clear)");
       if (v.IsObject() && v.Has("thicknessTexture")) warn_(f + ": KHR_materials_volume thicknessTexture ignored");
+    } else if (ext == "KHR_materials_specular") {
+      mat.specular = unit("specularFactor", 1.0);
+      mat.specular_color = colour("specularColorFactor", vec3(1.0f), 1e6);
+      has_specular = mat.specular != 1.0f || mat.specular_color != vec3(1.0f);
+      ignored_textures({"specularTexture", "specularColorTexture"});
+    } else if (ext == "KHR_materials_clearcoat") {
+      mat.clearcoat = unit("clearcoatFactor", 0.0);
+      mat.clearcoat_roughness = unit("clearcoatRoughnessFactor", 0.0);
+      ignored_textures({"clearcoatTexture", "clearcoatRoughnessTexture", "clearcoatNormalTexture"});
+    } else if (ext == "KHR_materials_sheen") {
+      mat.sheen_color = colour("sheenColorFactor", vec3(0.0f), 1.0);
+      mat.sheen_roughness = unit("sheenRoughnessFactor", 0.0);
+      ignored_textures({"sheenColorTexture", "sheenRoughnessTexture"});
     } else if (!known_material_extension(ext)) {
       warn_(f + ": extension '" + ext + "' not supported, ignored");
     }
@@ -168,7 +209,7 @@ Material MaterialConverter::convert(const tinygltf::Material& g, const std::stri
   // Scenes' convention (scenes/README.md): a fully rough non-metal without
   // further specular data is exactly Lambertian.
   mat.lambert = mat.metallic == 0.0f && mat.roughness == 1.0f && !mat.metallic_roughness_tex.used() && !has_ior &&
-                !has_transmission;
+                !has_transmission && !has_specular && !mat.layered();
   return mat;
 }
 

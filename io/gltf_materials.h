@@ -21,6 +21,10 @@ struct Material;
 
 namespace tessera::gltf {
 
+/// The material extensions Tessera reads (their factors; the layer
+/// extensions' textures are warned about); any other is warned about.
+[[nodiscard]] bool known_material_extension(const std::string& e);
+
 class MaterialConverter {
  public:
   using WarnFn = std::function<void(const std::string&)>;

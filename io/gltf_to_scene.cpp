@@ -28,8 +28,7 @@ bool finite(const mat4& m) {
 
 /// Extensions whose meaning Tessera renders (others are named in a warning).
 bool supported_extension(const std::string& e) {
-  return e == "KHR_materials_emissive_strength" || e == "KHR_materials_ior" || e == "KHR_materials_transmission" ||
-         e == "KHR_materials_volume" || e == "KHR_texture_transform" || e == "KHR_lights_punctual";
+  return gltf::known_material_extension(e) || e == "KHR_texture_transform" || e == "KHR_lights_punctual";
 }
 
 class Converter {

@@ -1,7 +1,8 @@
 #pragma once
 /// Surface materials: glTF 2.0 metallic-roughness plus the extensions Tessera
 /// honours (emissive_strength, ior, transmission, volume's thickness as the
-/// thin/solid switch, texture_transform). Plain data: the BSDF for a hit is
+/// thin/solid switch, specular, clearcoat, sheen — their factors —,
+/// texture_transform). Plain data: the BSDF for a hit is
 /// built from it in bsdf.h, no virtual call anywhere.
 #include "core/math.h"
 
@@ -48,12 +49,20 @@ struct Material {
   AlphaMode alpha_mode = AlphaMode::Opaque;
   float alpha_cutoff = 0.5f;
   float normal_scale = 1.0f;
+  float specular = 1.0f;         ///< KHR_materials_specular specularFactor
+  vec3 specular_color{1.0f};     ///< KHR_materials_specular specularColorFactor (linear)
+  float clearcoat = 0.0f;        ///< KHR_materials_clearcoat clearcoatFactor
+  float clearcoat_roughness = 0.0f;
+  vec3 sheen_color{0.0f};        ///< KHR_materials_sheen sheenColorFactor (linear)
+  float sheen_roughness = 0.0f;
   TextureSlot base_color_tex, metallic_roughness_tex, emissive_tex, normal_tex;
   /// Exactly Lambertian: metallic 0, roughness 1, no metallic-roughness
   /// texture, no ior/transmission (the convention of scenes/README.md; the
   /// reference renders treat such materials as pure diffuse).
   bool lambert = true;
 
+  /// A clearcoat or sheen layer over the base.
+  [[nodiscard]] bool layered() const { return clearcoat > 0.0f || max_component(sheen_color) > 0.0f; }
   [[nodiscard]] bool emissive() const { return emission.x > 0.0f || emission.y > 0.0f || emission.z > 0.0f; }
   [[nodiscard]] bool textured() const {
     return base_color_tex.used() || metallic_roughness_tex.used() || emissive_tex.used() || normal_tex.used();

@@ -1,2 +1,2 @@
-add_library(tessera_shading bsdf_albedo.cpp)
+add_library(tessera_shading bsdf_albedo.cpp sheen_albedo.cpp)
 target_link_libraries(tessera_shading PUBLIC tessera_accel tessera_sampling)

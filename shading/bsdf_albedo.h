@@ -1,7 +1,8 @@
 #pragma once
 /// Directional albedo of the single-scattering GGX lobe with Schlick
-/// Fresnel, tabulated once: E(μ, α, F0) = F0·A(μ, α) + B(μ, α) (Schlick is
-/// linear in F0), and its cosine-weighted hemispherical average
+/// Fresnel, tabulated once: E(μ, α, F0, F90) = F0·A(μ, α) + F90·B(μ, α)
+/// (Schlick, F0 + (F90 − F0)(1 − cos)⁵, is linear in both; F90 is 1 but
+/// under KHR_materials_specular), and its cosine-weighted hemispherical average
 /// E_avg(α, F0) = F0·Ā(α) + B̄(α). The principled BRDF weights its diffuse
 /// lobe by (1 − E(μo))(1 − E(μi)) / (1 − E_avg) (Kelemen & Szirmay-Kalos
 /// 2001; Kulla & Conty 2017), which is reciprocal and makes the pair
@@ -24,18 +25,18 @@ class SpecularAlbedo {
   /// Whether the table has been built in this process.
   [[nodiscard]] static bool built();
 
-  /// E(μ) for F0 (bilinear in μ and α).
-  [[nodiscard]] float E(float mu, float alpha, float f0) const {
+  /// E(μ) for F0 and F90 (bilinear in μ and α).
+  [[nodiscard]] float E(float mu, float alpha, float f0, float f90 = 1.0f) const {
     const vec2 ab = lookup(a_, b_, mu, alpha);
-    return f0 * ab.x + ab.y;
+    return f0 * ab.x + f90 * ab.y;
   }
-  [[nodiscard]] float E_avg(float alpha, float f0) const {
+  [[nodiscard]] float E_avg(float alpha, float f0, float f90 = 1.0f) const {
     const float x = std::sqrt(glm::clamp(alpha, 0.0f, 1.0f)) * float(kAlpha - 1);
     const int i = std::min(int(x), kAlpha - 2);
     const float t = x - float(i);
     const float a = (1 - t) * a_avg_[i] + t * a_avg_[i + 1];
     const float b = (1 - t) * b_avg_[i] + t * b_avg_[i + 1];
-    return f0 * a + b;
+    return f0 * a + f90 * b;
   }
 
  private:

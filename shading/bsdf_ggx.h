@@ -81,6 +81,10 @@ struct Distribution {
   return f0 + (vec3(1.0f) - f0) * schlick_weight(cos_theta);
 }
 [[nodiscard]] inline float schlick(float f0, float cos_theta) { return f0 + (1.0f - f0) * schlick_weight(cos_theta); }
+/// With a reflectance at grazing other than 1 (KHR_materials_specular's F90).
+[[nodiscard]] inline vec3 schlick(const vec3& f0, float f90, float cos_theta) {
+  return f0 + (vec3(f90) - f0) * schlick_weight(cos_theta);
+}
 
 [[nodiscard]] inline vec3 reflect(const vec3& wo, const vec3& h) { return 2.0f * glm::dot(wo, h) * h - wo; }
 

@@ -2,7 +2,9 @@
 /// glTF's metallic-roughness BRDF (glTF 2.0 spec, appendix B): a GGX
 /// specular lobe with Schlick Fresnel, F0 = mix(f0_dielectric, baseColor,
 /// metallic), over a Lambertian lobe of colour baseColor·(1 − metallic)
-/// weighted by what the specular lobe does not reflect.
+/// weighted by what the specular lobe does not reflect. KHR_materials_specular
+/// scales the dielectric's F0 by specularColor and both its F0 and F90 by
+/// specularFactor (the extension's appendix form).
 ///
 /// The diffuse weight: appendix B's (1 − F(v·h)) gains energy at grazing
 /// angles (a white smooth dielectric reflects up to 1.7× what it receives at
@@ -26,6 +28,8 @@ struct PrincipledLobes {
   vec3 f0;            ///< specular reflectance at normal incidence
   float f0_dielectric;  ///< the non-metal part's F0, ((ior − 1)/(ior + 1))²
   float alpha;        ///< GGX α; below ggx::kSmoothAlpha the lobe is a mirror
+  float f90 = 1.0f;   ///< reflectance at grazing: mix(f90_dielectric, 1, metallic)
+  float f90_dielectric = 1.0f;  ///< the non-metal part's F90 (KHR_materials_specular's specularFactor)
 
   [[nodiscard]] bool smooth() const { return alpha < ggx::kSmoothAlpha; }
   [[nodiscard]] bool has_diffuse() const { return diffuse.x > 0.0f || diffuse.y > 0.0f || diffuse.z > 0.0f; }
@@ -34,9 +38,10 @@ struct PrincipledLobes {
   [[nodiscard]] float diffuse_weight(float cos_o, float cos_i) const {
     const SpecularAlbedo& t = SpecularAlbedo::get();
     const float a = smooth() ? 0.0f : alpha;
-    const float denom = 1.0f - t.E_avg(a, f0_dielectric);
+    const float denom = 1.0f - t.E_avg(a, f0_dielectric, f90_dielectric);
     if (!(denom > 1e-4f)) return 0.0f;
-    return (1.0f - t.E(cos_o, a, f0_dielectric)) * (1.0f - t.E(cos_i, a, f0_dielectric)) / denom;
+    return (1.0f - t.E(cos_o, a, f0_dielectric, f90_dielectric)) * (1.0f - t.E(cos_i, a, f0_dielectric, f90_dielectric)) /
+           denom;
   }
 
   /// Probability of sampling the specular lobe from wo: its Fresnel at wo
@@ -44,8 +49,8 @@ struct PrincipledLobes {
   /// so neither is starved.
   [[nodiscard]] float specular_probability(float cos_o) const {
     if (!has_diffuse()) return 1.0f;
-    const float s = luminance(ggx::schlick(f0, cos_o));
-    const float dw = luminance(diffuse) * (1.0f - SpecularAlbedo::get().E(cos_o, alpha, f0_dielectric));
+    const float s = luminance(ggx::schlick(f0, f90, cos_o));
+    const float dw = luminance(diffuse) * (1.0f - SpecularAlbedo::get().E(cos_o, alpha, f0_dielectric, f90_dielectric));
     const float p = s / std::max(s + dw, 1e-20f);
     return glm::clamp(p, 0.1f, 0.9f);
   }
@@ -57,7 +62,7 @@ struct PrincipledLobes {
     if (!smooth()) {
       const vec3 h = glm::normalize(wo + wi);
       const ggx::Distribution d{alpha};
-      f += ggx::schlick(f0, glm::dot(wo, h)) * (d.D(h) * d.G2(wo, wi) / (4.0f * wo.z * wi.z));
+      f += ggx::schlick(f0, f90, glm::dot(wo, h)) * (d.D(h) * d.G2(wo, wi) / (4.0f * wo.z * wi.z));
     }
     return f;
   }
@@ -83,7 +88,7 @@ struct PrincipledLobes {
         s.wi = vec3(-wo.x, -wo.y, wo.z);
         s.delta = true;
         s.pdf = ps;
-        s.weight = ggx::schlick(f0, wo.z) / ps;
+        s.weight = ggx::schlick(f0, f90, wo.z) / ps;
         return true;
       }
       const vec3 h = ggx::Distribution{alpha}.sample_visible(wo, u);

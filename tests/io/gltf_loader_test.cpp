@@ -402,21 +402,21 @@ TEST(GltfLoader, UnsupportedFeaturesAreWarnedByName) {
   d.j()["materials"] = {
       {{"name", "textured"}, {"pbrMetallicRoughness", {{"baseColorTexture", {{"index", 0}}}, {"metallicFactor", 0.0}}}},
       {{"name", "metal"}, {"pbrMetallicRoughness", {{"metallicFactor", 1.0}}}},
-      {{"name", "clearcoat"},
+      {{"name", "iridescent"},
        {"pbrMetallicRoughness", {{"metallicFactor", 0.0}}},
-       {"extensions", {{"KHR_materials_clearcoat", {{"clearcoatFactor", 1.0}}}}}}};
-  d.j()["extensionsUsed"] = {"KHR_materials_clearcoat", "KHR_lights_punctual"};
+       {"extensions", {{"KHR_materials_iridescence", {{"iridescenceFactor", 1.0}}}}}}};
+  d.j()["extensionsUsed"] = {"KHR_materials_iridescence", "KHR_lights_punctual"};
   d.j()["extensions"] = {{"KHR_lights_punctual", {{"lights", {{{"type", "point"}, {"intensity", 10.0}}}}}}};
   d.node({{"mesh", d.mesh({Doc::primitive(pos, -1, 0), Doc::primitive(pos, -1, 1), Doc::primitive(pos, -1, 2)})}});
   d.node({{"extensions", {{"KHR_lights_punctual", {{"light", 0}}}}}, {"translation", {0.0, 1.0, 0.0}}});
   const Scene s = d.load();
   // Textures, metals and punctual lights are rendered: no warning for them;
-  // clearcoat is not, and must be named.
+  // iridescence is not, and must be named.
   EXPECT_FALSE(has_warning(s, "baseColorTexture")) << warnings_of(s);
   EXPECT_FALSE(has_warning(s, "metallicFactor")) << warnings_of(s);
   EXPECT_EQ(s.punctual_lights.size(), 1u);
   EXPECT_EQ(s.textures.size(), 1u);
-  EXPECT_TRUE(has_warning(s, "KHR_materials_clearcoat")) << warnings_of(s);
+  EXPECT_TRUE(has_warning(s, "KHR_materials_iridescence")) << warnings_of(s);
   // The unsupported material still renders (as Lambertian), nothing dropped.
   EXPECT_EQ(s.meshes[0].triangle_count(), 3u);
 }

@@ -333,3 +333,67 @@ TEST(GgxSampling, SmoothLobesAreDeltas) {
 
 }  // namespace
 }  // namespace tessera
+
+namespace tessera {
+namespace {
+
+Bsdf layered(float coat, float coat_alpha, vec3 sheen_color, float sheen_roughness) {
+  Bsdf b;
+  b.kind = Bsdf::Kind::Layered;
+  b.pr = PrincipledLobes{vec3(0.5f, 0.4f, 0.3f), vec3(0.04f), 0.04f, 0.3f};
+  b.layers = LayerLobes{coat, coat_alpha, sheen_color, sheen_roughness};
+  return b;
+}
+
+TEST(LayeredSampling, ClearcoatAndSheenMixtureMatchesItsPdf) {
+  EXPECT_GT(chi_square_p(layered(0.8f, 0.1f, vec3(0.6f, 0.5f, 0.4f), 0.5f), dir(0.8f, 0.0f), 500), kSignificance);
+  EXPECT_GT(chi_square_p(layered(1.0f, 0.3f, vec3(0.0f), 0.0f), dir(1.2f, 0.3f), 501), kSignificance);
+  EXPECT_GT(chi_square_p(layered(0.0f, 0.0f, vec3(1.0f), 0.2f), dir(0.3f, 0.3f), 502), kSignificance);
+}
+
+// The sheen albedo table against a direct Monte Carlo estimate of
+// ∫ f cos dω (uniform hemisphere samples): within 1% where the lobe returns
+// a fair share of the light, and within 0.001 of the incoming light where it
+// returns almost none (a smooth sheen seen head-on: the table interpolates a
+// lobe that changes as sin^(1/α) between its roughness rows).
+TEST(LayeredSampling, SheenAlbedoTableMatchesItsLobe) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u01(0.0f, 1.0f);
+  for (const float roughness : {0.2f, 0.5f, 1.0f})
+    for (const float mu : {0.2f, 0.6f, 0.95f}) {
+      const vec3 wo(std::sqrt(1.0f - mu * mu), 0.0f, mu);
+      const float alpha = sheen::alpha_from_roughness(roughness);
+      double sum = 0.0, sum2 = 0.0;
+      constexpr int n = 400000;
+      for (int i = 0; i < n; ++i) {
+        const vec3 wi = sheen::sample(vec2(u01(rng), u01(rng)));
+        const double x = double(sheen::eval(alpha, wo, wi) * wi.z / sheen::pdf(wi));
+        sum += x;
+        sum2 += x * x;
+      }
+      const double mean = sum / n, se = std::sqrt((sum2 / n - mean * mean) / n);
+      EXPECT_LT(se, std::max(0.003 * mean, 1e-4));
+      EXPECT_NEAR(SheenAlbedo::get().E(mu, roughness), mean, std::max(0.01 * mean, 1e-3))
+          << "roughness " << roughness << ", mu " << mu;
+    }
+}
+
+// A mirror coat over a base: a delta with the coat's share c·Fc(μo), and
+// the base below it dimmed by exactly that share.
+TEST(LayeredSampling, AMirrorCoatIsADeltaWithItsFresnelShare) {
+  const Bsdf b = layered(1.0f, 0.0f, vec3(0.0f), 0.0f);
+  const vec3 wo = dir(1.0f, 0.0f);
+  const float fc = ggx::schlick(LayerLobes::kCoatF0, wo.z);
+  BsdfSample s;
+  ASSERT_TRUE(b.sample(wo, 0.5f * fc, vec2(0.3f), s));
+  EXPECT_TRUE(s.delta);
+  EXPECT_NEAR(s.pdf, fc, 1e-6f);
+  EXPECT_NEAR(s.wi.z, wo.z, 1e-6f);
+  const vec3 wi = dir(0.5f, 2.0f);
+  Bsdf base = b;
+  base.kind = Bsdf::Kind::Principled;
+  EXPECT_NEAR(b.eval(wo, wi).x, (1.0f - fc) * base.eval(wo, wi).x, 1e-6f);
+}
+
+}  // namespace
+}  // namespace tessera

@@ -1,0 +1,47 @@
+#include "shading/bsdf_sheen.h"
+
+#include <atomic>
+
+namespace tessera {
+
+namespace {
+std::atomic<bool> g_built{false};
+}  // namespace
+
+const SheenAlbedo& SheenAlbedo::get() {
+  static const SheenAlbedo table = [] {
+    SheenAlbedo t;
+    g_built.store(true, std::memory_order_release);
+    return t;
+  }();
+  return table;
+}
+
+bool SheenAlbedo::built() { return g_built.load(std::memory_order_acquire); }
+
+SheenAlbedo::SheenAlbedo() {
+  // Midpoint quadrature in (cos θi, φ): the lobe is smooth but reaches its
+  // peak at grazing, so cos θi is sampled finely.
+  constexpr int kTheta = 96, kPhi = 48;
+  for (int j = 0; j < kRoughness; ++j) {
+    const float alpha = sheen::alpha_from_roughness(float(j) / float(kRoughness - 1));
+    for (int i = 0; i < kMu; ++i) {
+      const float mu = std::max(float(i) / float(kMu - 1), 1e-3f);
+      const vec3 wo(std::sqrt(1.0f - mu * mu), 0.0f, mu);
+      double sum = 0.0;
+      for (int t = 0; t < kTheta; ++t) {
+        const float z = (float(t) + 0.5f) / kTheta;
+        const float r = std::sqrt(1.0f - z * z);
+        for (int p = 0; p < kPhi; ++p) {
+          const float phi = 2.0f * kPi * (float(p) + 0.5f) / kPhi;
+          const vec3 wi(r * std::cos(phi), r * std::sin(phi), z);
+          sum += double(sheen::eval(alpha, wo, wi)) * double(z);
+        }
+      }
+      // dω = dz dφ over the hemisphere: 2π / (kTheta kPhi) per cell.
+      e_[j][i] = float(sum * 2.0 * double(kPi) / (kTheta * kPhi));
+    }
+  }
+}
+
+}  // namespace tessera
