@@ -63,7 +63,7 @@ int main(int argc, char** argv) {
   const char* modes[2] = {"auto", "full"};
   for (int r = 0; r < reps; ++r) {
     for (int m = 0; m < 2; ++m) {  // alternate, so drifting machine load hits both alike
-      cfg.render_path = modes[m];
+      cfg.variant = modes[m];
       const double c0 = cpu_seconds();
       const tessera::RenderResult res = tessera::render_scene(pool, scene, cfg);
       const double cpu = cpu_seconds() - c0;

@@ -1,8 +1,8 @@
 #pragma once
 /// One next-event sample of a light, as the point it lights sees it: the
 /// same plain type for every kind of light (emissive triangles, point, spot
-/// and directional lights), so direct lighting reads one way whatever it
-/// sampled.
+/// and directional lights, the environment), so direct lighting reads one
+/// way whatever it sampled.
 #include "lights/light_sampler.h"
 
 #include <cmath>
@@ -99,6 +99,52 @@ template <bool kArea, bool kDelta, typename Emitter = ConstantEmitters>
   }
   if constexpr (kDelta) return sample_punctual_light(lights.punctual()[ch.punctual], ch.prob, p, s);
   else return false;
+}
+
+/// The density with which next-event estimation at a point of shading
+/// normal n samples direction d of the environment (d unit), its selection
+/// probability not included: a map by its importance distribution; a uniform
+/// environment cosine-weighted about n, which cancels the cosine of a diffuse
+/// surface exactly: zero variance where uniform sphere sampling has 5/3 (ρL)²
+/// (tests/lights/environment_nee_test.cpp measures both).
+[[nodiscard, gnu::always_inline]] inline float environment_nee_pdf(const EnvironmentLight& env, const vec3& d,
+                                                                   const vec3& n) {
+  return env.is_uniform() ? EnvironmentLight::pdf_cosine(d, n) : env.pdf(d);
+}
+
+/// A direction towards the environment for the point `p` of shading normal
+/// n, chosen with probability `prob` (see environment_nee_pdf).
+[[nodiscard, gnu::always_inline]] inline bool sample_environment_light(const EnvironmentLight& env, float prob, vec2 u,
+                                                                       const vec3& n, LightSample& s) {
+  const EnvironmentSample e = env.is_uniform() ? env.sample_cosine(u, n) : env.sample(u);
+  if (!(e.pdf > 0.0f)) return false;
+  s.wi = e.direction;
+  s.dist = kInfinity;
+  s.li = e.radiance;
+  s.pdf = prob * e.pdf;
+  s.is_delta = false;
+  return true;
+}
+
+/// sample_light() with an environment beside the other lights (kEnv: the
+/// caller's scenes may have one): the environment is chosen with probability
+/// lights.p_environment(), the other lights share the rest. Without kEnv it
+/// is sample_light() itself.
+template <bool kArea, bool kDelta, bool kEnv, typename Emitter = ConstantEmitters>
+[[nodiscard, gnu::always_inline]] inline bool sample_any_light(const LightSampler& lights, float u_choose, vec2 u,
+                                                               const vec3& p, const vec3& n, LightSample& s,
+                                                               const Emitter& emitter = {}) {
+  if constexpr (kEnv) {
+    const float p_env = lights.p_environment();
+    if (u_choose < p_env) return sample_environment_light(lights.environment(), p_env, u, n, s);
+    const float rest = 1.0f - p_env;
+    if (!sample_light<kArea, kDelta>(lights, std::min((u_choose - p_env) / rest, kOneMinusEpsilon), u, p, s, emitter))
+      return false;
+    s.pdf *= rest;
+    return true;
+  } else {
+    return sample_light<kArea, kDelta>(lights, u_choose, u, p, s, emitter);
+  }
 }
 
 }  // namespace tessera

@@ -16,11 +16,29 @@ double punctual_power(const PunctualLight& l, float scene_radius) {
   return 0.0;
 }
 
-LightSampler::LightSampler(const AreaLights& area, std::vector<PunctualLight> punctual, float scene_radius)
-    : area_(&area), punctual_(std::move(punctual)) {
+LightSampler::LightSampler(const AreaLights& area, std::vector<PunctualLight> punctual, float scene_radius,
+                           const EnvironmentLight* env)
+    : area_(&area), punctual_(std::move(punctual)), env_(env) {
+  const double other_power = choose_among_others(area, scene_radius);
+  area_weight_ = p_area_;
+  if (!env_) return;
+  const bool others = !area.empty() || !punctual_.empty();
+  if (!others) {
+    p_env_ = 1.0f;
+  } else {
+    const double env_power = std::max(0.0, env_->power(scene_radius));
+    p_env_ = env_power + other_power > 0.0 ? float(env_power / (env_power + other_power)) : 0.5f;
+    // Keep every light reachable whatever the power estimates say.
+    p_env_ = glm::clamp(p_env_, 0.05f, 0.95f);
+  }
+  area_weight_ = p_area_ * (1.0f - p_env_);
+}
+
+double LightSampler::choose_among_others(const AreaLights& area, float scene_radius) {
+  const double area_power = area.empty() ? 0.0 : area.total_power();
   if (punctual_.empty()) {
     p_area_ = 1.0f;
-    return;
+    return area_power;
   }
   std::vector<double> power(punctual_.size());
   double sum = 0.0;
@@ -37,10 +55,10 @@ LightSampler::LightSampler(const AreaLights& area, std::vector<PunctualLight> pu
     cdf_[i + 1] = float(acc / sum);
   }
   cdf_.back() = 1.0f;
-  const double area_power = area.empty() ? 0.0 : area.total_power();
   p_area_ = area.empty() ? 0.0f : float(area_power / (area_power + sum));
   // Keep both groups reachable whatever the power estimates say.
   if (!area.empty()) p_area_ = glm::clamp(p_area_, 0.05f, 0.95f);
+  return area_power + sum;
 }
 
 }  // namespace tessera

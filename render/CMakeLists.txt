@@ -1,11 +1,11 @@
-add_library(tessera_render camera_choice.cpp config_reference.cpp error_metrics.cpp film.cpp path_integrator.cpp
+add_library(tessera_render camera_choice.cpp config_environment.cpp config_reference.cpp environment_choice.cpp json_fields.cpp error_metrics.cpp film.cpp path_integrator.cpp
   path_integrator_record.cpp render_config.cpp scene_features.cpp)
 target_link_libraries(tessera_render PUBLIC tessera_shading tessera_lights tessera_io nlohmann_json::nlohmann_json)
 
 # The path loop is compiled once per variant (kRenderVariants in
 # render_variants.h), each in its own translation unit so that every variant
 # gets the compiler's full inlining budget.
-set(TESSERA_VARIANT_COUNT 10)
+set(TESSERA_VARIANT_COUNT 13)
 math(EXPR last_variant "${TESSERA_VARIANT_COUNT} - 1")
 foreach(v RANGE ${last_variant})
   add_library(tessera_variant_${v} OBJECT path_integrator_variant.cpp)

@@ -1,5 +1,7 @@
 #include "render/camera_choice.h"
 
+#include "render/json_fields.h"
+
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -8,52 +10,18 @@ namespace tessera {
 namespace {
 
 using nlohmann::json;
+using namespace json_fields;
 
 constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
-
-[[noreturn]] void bad(const std::string& field, const std::string& msg) {
-  throw InputError(InputError::Kind::Invalid, field, msg);
-}
-
-std::string got(const json& v) { return ", got " + v.dump(); }
 
 const char* const kForms =
     "\"auto\", a camera index, {\"position\": [x,y,z], \"look_at\": [x,y,z], \"up\": [x,y,z], \"yfov_deg\": f} "
     "or {\"fit\": true, \"azimuth_deg\": a, \"elevation_deg\": e, \"yfov_deg\": f}";
 
-/// A finite number that float can hold too (the camera is float).
-double number(const json& v, const std::string& field) {
-  if (!v.is_number()) bad(field, "expected a number" + got(v));
-  const double d = v.get<double>();
-  if (!std::isfinite(d) || std::abs(d) > double(std::numeric_limits<float>::max()))
-    bad(field, "expected a finite number within float range" + got(v));
-  return d;
-}
-
-dvec3 vector3(const json& v, const std::string& field) {
-  if (!v.is_array() || v.size() != 3) bad(field, "expected [x, y, z]" + got(v));
-  return dvec3(number(v[0], field + "[0]"), number(v[1], field + "[1]"), number(v[2], field + "[2]"));
-}
-
 double yfov_deg(const json& v, const std::string& field) {
   const double d = number(v, field);
   if (!(d > 0.0 && d < 180.0)) bad(field, "expected degrees in (0, 180)" + got(v));
   return d;
-}
-
-/// Rejects members outside `allowed`, naming every one of them.
-void only_keys(const json& j, const std::string& field, std::initializer_list<const char*> allowed) {
-  std::string unknown, list;
-  for (const char* k : allowed) list += (list.empty() ? "" : ", ") + std::string(k);
-  std::string first;
-  for (const auto& [k, v] : j.items()) {
-    bool ok = false;
-    for (const char* a : allowed) ok = ok || k == a;
-    if (ok) continue;
-    if (first.empty()) first = k;
-    unknown += (unknown.empty() ? "'" : ", '") + k + "'";
-  }
-  if (!first.empty()) bad(field + "." + first, "unknown key " + unknown + " (allowed here: " + list + ")");
 }
 
 std::string fmt(const char* f, double a) {

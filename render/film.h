@@ -1,10 +1,13 @@
 #pragma once
 /// The image being rendered: per pixel, the sum and the sum of squares of its
 /// sample values in double (the error estimate needs the variance; float sums
-/// lose it at high sample counts), and the number of finite samples.
-/// A box pixel filter: each sample lands in exactly one pixel.
+/// lose it at high sample counts), the number of finite samples and how
+/// many of them were opaque (alpha). A box pixel filter: each sample lands in
+/// exactly one pixel. With AOVs requested (render/aov.h), a second buffer
+/// sums what each camera ray hit first.
 #include "core/image.h"
 #include "core/math.h"
+#include "render/aov.h"
 
 #include <cstdint>
 #include <vector>
@@ -15,13 +18,15 @@ struct FilmPixel {
   double sum[3] = {0, 0, 0};
   double sum_sq[3] = {0, 0, 0};
   uint64_t n = 0;
+  uint64_t opaque = 0;  ///< samples with alpha 1: the camera ray hit a surface or saw a visible environment
 
-  void add(const vec3& v) {
+  void add(const vec3& v, bool is_opaque = true) {
     for (int c = 0; c < 3; ++c) {
       sum[c] += v[c];
       sum_sq[c] += double(v[c]) * double(v[c]);
     }
     ++n;
+    opaque += is_opaque ? 1 : 0;
   }
   void merge(const FilmPixel& o) {
     for (int c = 0; c < 3; ++c) {
@@ -29,8 +34,10 @@ struct FilmPixel {
       sum_sq[c] += o.sum_sq[c];
     }
     n += o.n;
+    opaque += o.opaque;
   }
   [[nodiscard]] double mean(int c) const { return n ? sum[c] / double(n) : 0.0; }
+  [[nodiscard]] double alpha() const { return n ? double(opaque) / double(n) : 0.0; }
   /// Unbiased sample variance of one sample value, channel c.
   [[nodiscard]] double sample_variance(int c) const {
     if (n < 2) return 0.0;
@@ -41,21 +48,42 @@ struct FilmPixel {
   [[nodiscard]] double variance_of_mean(int c) const { return n ? sample_variance(c) / double(n) : 0.0; }
 };
 
+struct ChannelPlane;
+
+/// Per-pixel sums of the first hits, in this layout (render/aov.h says how
+/// each is averaged).
+namespace aov_slot {
+inline constexpr int kSamples = 0, kHits = 1, kAlbedo = 2, kNormal = 5, kDepth = 8, kPosition = 9, kCount = 12;
+}
+
 class Film {
  public:
   Film() = default;
-  Film(int width, int height) : width_(width), height_(height), pixels_(size_t(width) * size_t(height)) {}
+  Film(int width, int height, AovSet aovs = 0)
+      : width_(width),
+        height_(height),
+        pixels_(size_t(width) * size_t(height)),
+        aovs_(aovs),
+        aov_sums_(aovs ? pixels_.size() * aov_slot::kCount : 0) {}
 
   [[nodiscard]] int width() const { return width_; }
   [[nodiscard]] int height() const { return height_; }
   [[nodiscard]] FilmPixel& at(int x, int y) { return pixels_[size_t(y) * size_t(width_) + size_t(x)]; }
   [[nodiscard]] const FilmPixel& at(int x, int y) const { return pixels_[size_t(y) * size_t(width_) + size_t(x)]; }
   [[nodiscard]] const std::vector<FilmPixel>& pixels() const { return pixels_; }
+  [[nodiscard]] AovSet aovs() const { return aovs_; }
+  /// The pixel's AOV sums (aov_slot layout), or null when no AOV is kept.
+  [[nodiscard]] double* aov_at(int x, int y) {
+    return aovs_ ? &aov_sums_[(size_t(y) * size_t(width_) + size_t(x)) * aov_slot::kCount] : nullptr;
+  }
 
   /// Interleaved RGB float means, row-major from the top row.
   [[nodiscard]] std::vector<float> rgb() const;
   /// The same means as an image (what encoders and metrics take).
   [[nodiscard]] RgbImage image() const { return RgbImage{width_, height_, rgb()}; }
+  /// The channels an EXR carries beside R, G, B: A (alpha: the fraction of
+  /// opaque samples), then the requested AOVs in kAovs order.
+  [[nodiscard]] std::vector<ChannelPlane> extra_channels() const;
   /// Mean of each channel over the image.
   [[nodiscard]] dvec3 mean_rgb() const;
   [[nodiscard]] static constexpr size_t bytes_per_pixel() { return sizeof(FilmPixel); }
@@ -63,6 +91,8 @@ class Film {
  private:
   int width_ = 0, height_ = 0;
   std::vector<FilmPixel> pixels_;
+  AovSet aovs_ = 0;
+  std::vector<double> aov_sums_;
 };
 
 }  // namespace tessera

@@ -20,33 +20,35 @@ std::string feature_list(FeatureSet f) {
 
 }  // namespace
 
-PathIntegrator::PathIntegrator(const Scene& scene, const Accel& accel, const AreaLights& lights, const RenderConfig& cfg)
+PathIntegrator::PathIntegrator(const Scene& scene, const Accel& accel, const AreaLights& lights, const RenderConfig& cfg,
+                               const EnvironmentLight* environment, bool environment_visible)
     : scene_(scene),
       accel_(accel),
-      lights_(lights, scene.punctual_lights, scene_radius(scene)),
+      lights_(lights, scene.punctual_lights, scene_radius(scene), environment),
       cfg_(cfg),
       aspect_(float(cfg.width) / float(cfg.height)),
       camera_(resolve_camera(scene, cfg.camera, aspect_, camera_warnings_)),
       alpha_{&scene} {
   features_ = scene_features(scene, lights_, accel);
   const FeatureSet needed = features_.used & feat::kCompiledBits;
-  path_ = choose_variant(needed);
-  if (cfg.render_path != "auto") {
+  environment_visible_ = environment_visible;
+  variant_ = choose_variant(needed);
+  if (cfg.variant != "auto") {
     size_t i = 0;
-    while (i < kRenderVariants.size() && cfg.render_path != kRenderVariants[i].name) ++i;
+    while (i < kRenderVariants.size() && cfg.variant != kRenderVariants[i].name) ++i;
     if (i == kRenderVariants.size())
-      throw InputError(InputError::Kind::Invalid, "config.render_path", "unknown render path '" + cfg.render_path + "'");
+      throw InputError(InputError::Kind::Invalid, "config.variant", "unknown variant '" + cfg.variant + "'");
     const FeatureSet missing = needed & ~kRenderVariants[i].features;
     if (missing)
-      throw InputError(InputError::Kind::Invalid, "config.render_path",
-                       "render path '" + cfg.render_path + "' lacks what the scene needs: " + feature_list(missing));
-    path_ = i;
+      throw InputError(InputError::Kind::Invalid, "config.variant",
+                       "variant '" + cfg.variant + "' lacks what the scene needs: " + feature_list(missing));
+    variant_ = i;
   }
   const SamplerSetup setup{cfg_.sampler, cfg_.seed, cfg_.width, cfg_.height};
   with_sampler(setup, [&](auto& prototype) {
     tile_fn_ = [this, prototype](const Tile& tile, Film& film, TraceCounters& c, uint64_t first, uint64_t count) {
       NoRayRecorder none;
-      with_variant(path_, [&](auto fs) {
+      with_variant(variant_, [&](auto fs) {
         render_tile_with<decltype(fs)::value>(prototype, tile, &film, c, first, count, none);
       });
     };
@@ -59,10 +61,10 @@ void PathIntegrator::render_tile(const Tile& tile, Film& film, TraceCounters& co
   tile_fn_(tile, film, counters, first_sample, count);
 }
 
-// The path loop of each render path is compiled in its own translation unit
-// (path_integrator_variant.cpp, once per path): one unit holding all of them
+// The path loop of each variant is compiled in its own translation unit
+// (path_integrator_variant.cpp, once per variant): one unit holding all of them
 // exhausts the compiler's inlining budget and leaves the traversal's slab
 // test and triangle test as calls in the cheap paths.
-static_assert(kRenderVariants.size() == TESSERA_VARIANT_COUNT, "render/CMakeLists.txt compiles one unit per render path");
+static_assert(kRenderVariants.size() == TESSERA_VARIANT_COUNT, "render/CMakeLists.txt compiles one unit per variant");
 
 }  // namespace tessera

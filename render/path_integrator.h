@@ -1,12 +1,12 @@
 #pragma once
 /// Unidirectional path tracing with next-event estimation (emissive
-/// triangles and punctual lights) and MIS (power heuristic) between BSDF and
-/// area-light sampling. Knows nothing of threads: it fills the film pixels of
+/// triangles, punctual lights, the environment) and MIS (power heuristic)
+/// between BSDF and light sampling. Knows nothing of threads: it fills the film pixels of
 /// one tile and counts.
 ///
 /// The path loop is a template on the scene's feature set (render_variants.h):
 /// the constructor compiles the scene into its features and picks the
-/// cheapest compiled render path covering them; render_tile() runs it.
+/// cheapest compiled variant covering them; render_tile() runs it.
 #include "accel/accel.h"
 #include "accel/hit_filters.h"
 
@@ -27,12 +27,16 @@ namespace tessera {
 struct Bsdf;
 struct PathVertex;
 struct PathBounce;
+struct FirstHit;
 
 class PathIntegrator {
  public:
-  /// Lights: `lights` (the emissive triangles) plus the scene's punctual lights.
-  /// Throws InputError when cfg.render_path names a path that lacks a feature the scene needs.
-  PathIntegrator(const Scene& scene, const Accel& accel, const AreaLights& lights, const RenderConfig& cfg);
+  /// Lights: `lights` (the emissive triangles), the scene's punctual lights
+  /// and `environment` (null: none; it must outlive the integrator), which
+  /// camera rays see when `environment_visible`.
+  /// Throws InputError when cfg.variant names a variant that lacks a feature the scene needs.
+  PathIntegrator(const Scene& scene, const Accel& accel, const AreaLights& lights, const RenderConfig& cfg,
+                 const EnvironmentLight* environment = nullptr, bool environment_visible = true);
 
   /// Renders samples [first_sample, first_sample + count) of every pixel in
   /// `tile`, adding them to the film. Each sample is a pure function of
@@ -44,13 +48,13 @@ class PathIntegrator {
 
   /// Traces the same paths as render_tile() but writes no film: every ray
   /// goes to `rec` (for `tessera bench traverse`). Compiled apart from the
-  /// render paths (path_integrator_record.cpp), so rendering pays nothing.
+  /// variants (path_integrator_record.cpp), so rendering pays nothing.
   void record_tile(const Tile& tile, RayRecorder& rec, TraceCounters& counters, uint64_t first_sample,
                    uint64_t count) const;
 
   [[nodiscard]] const SceneFeatures& features() const { return features_; }
-  /// Index into kRenderVariants of the path render_tile() runs.
-  [[nodiscard]] size_t render_path() const { return path_; }
+  /// Index into kRenderVariants of the variant render_tile() runs.
+  [[nodiscard]] size_t variant() const { return variant_; }
   [[nodiscard]] const LightSampler& lights() const { return lights_; }
   /// The camera cfg.camera chose (resolve_camera) and what that choice warned of.
   [[nodiscard]] const Camera& camera() const { return camera_; }
@@ -59,11 +63,12 @@ class PathIntegrator {
  private:
   /// `rec` sees every ray traced (NoRayRecorder: compiled away); a
   /// recorder whose kRecords is true also leaves the film alone (null).
+  /// `first` receives what the camera ray hit (its AOV values only when cfg.aovs asks).
   template <FeatureSet F, typename Sampler, typename Recorder>
-  [[nodiscard]] vec3 radiance_path(Ray ray, Sampler& sampler, TraceCounters& c, Recorder& rec) const;
+  [[nodiscard]] vec3 radiance_path(Ray ray, Sampler& sampler, TraceCounters& c, Recorder& rec, FirstHit& first) const;
 
   // The steps of the path loop (path_integrator_impl.h), forced inline so
-  // that each render path's loop compiles as one function.
+  // that each variant's loop compiles as one function.
   template <FeatureSet F>
   [[nodiscard, gnu::always_inline]] inline bool intersect(Ray& ray, SurfaceHit& hit, TraceCounters& c) const;
   template <FeatureSet F>
@@ -78,6 +83,8 @@ class PathIntegrator {
   [[nodiscard, gnu::always_inline]] inline vec3 direct_lighting(Sampler& sampler, const PathVertex& v,
                                                                 const Bsdf& bsdf, TraceCounters& c,
                                                                 Recorder& rec) const;
+  template <FeatureSet F>
+  [[nodiscard, gnu::always_inline]] inline vec3 escaped_radiance(const Ray& ray, int depth, const PathBounce& prev) const;
   template <typename Sampler>
   [[nodiscard, gnu::always_inline]] inline bool russian_roulette(Sampler& sampler, int depth, vec3& beta) const;
 
@@ -94,7 +101,8 @@ class PathIntegrator {
   Camera camera_;
   AlphaTest alpha_;
   SceneFeatures features_;
-  size_t path_ = kFullVariant;
+  size_t variant_ = kFullVariant;
+  bool environment_visible_ = true;
   /// render_tile_with() bound to a sampler built once here: building one
   /// (Owen prefix tables, ~5 ms) per tile cost more than a small tile's
   /// samples, and a progressive render pays it every pass. Each tile copies

@@ -1,10 +1,10 @@
 #pragma once
 /// The path loop (PathIntegrator::radiance_path), its steps and
 /// render_tile_with, included by path_integrator_variant.cpp, which compiles
-/// them for one render path per translation unit, and by
+/// them for one variant per translation unit, and by
 /// path_integrator_record.cpp. The steps are plain functions on plain data,
-/// forced inline: each render path's loop compiles as one function with its
-/// state in registers, and a step the render path leaves out compiles away.
+/// forced inline: each variant's loop compiles as one function with its
+/// state in registers, and a step the variant leaves out compiles away.
 #include "lights/light_sample.h"
 #include "render/path_integrator.h"
 #include "sampling/sampler.h"
@@ -15,7 +15,7 @@
 
 namespace tessera {
 
-/// Whether render path F shades each hit from its own data (interpolated
+/// Whether variant F shades each hit from its own data (interpolated
 /// normals, vertex colours, textures, specular lobes). Otherwise a hit
 /// shades with its geometric normal turned to the viewer, reads no vertex
 /// attribute and no texture, and its BSDF is Lambertian.
@@ -31,7 +31,7 @@ struct PathVertex {
   const Material* mat = nullptr;
   vec3 wo{0.0f};      ///< unit, towards the previous vertex
   float cos_o = 0.0f;  ///< of wo and the front-face normal: negative on the back face
-  vec3 wo_l{0.0f};    ///< wo in the shading frame (render paths that shade per hit)
+  vec3 wo_l{0.0f};    ///< wo in the shading frame (variants that shade per hit)
 
   /// Emitters are one-sided unless their material is doubleSided.
   [[nodiscard]] bool emits_towards_wo() const {
@@ -46,7 +46,28 @@ struct PathBounce {
   float pdf = 0.0f;    ///< solid-angle pdf; a delta lobe: its selection probability
   bool delta = false;  ///< from a delta lobe, which light sampling cannot reach: no MIS
   bool nee = false;    ///< the vertex also sampled the lights, so an emitter found along wi is weighted by MIS
+  vec3 n{0.0f};        ///< the vertex's shading normal: where NEE aimed at a uniform environment
 };
+
+/// What a camera ray found first: its alpha, and the AOV values (render/aov.h)
+/// when the config asks for them.
+struct FirstHit {
+  bool hit = false;  ///< a surface
+  bool opaque = false;  ///< alpha 1: a surface, or a visible environment
+  vec3 albedo{0.0f};
+  vec3 normal{0.0f};
+  vec3 position{0.0f};
+  float depth = 0.0f;
+};
+
+/// The AOV albedo of a BSDF: the diffuse colour plus the specular F0 (a
+/// metal's colour), 1 for a dielectric's transmission (what denoisers expect
+/// of glass).
+[[nodiscard]] inline vec3 aov_albedo(const Bsdf& b) {
+  if (b.kind == Bsdf::Kind::Lambert) return b.albedo;
+  const vec3 reflect = glm::min(b.pr.diffuse + b.pr.f0, vec3(1.0f));
+  return (1.0f - b.mix_t) * reflect + vec3(b.mix_t);
+}
 
 /// A BSDF's response to light arriving along one direction.
 struct BsdfValue {
@@ -55,7 +76,7 @@ struct BsdfValue {
   float pdf = 0.0f;  ///< the BSDF's own pdf of that direction, for MIS
 };
 
-/// The hit the path ray finds, alpha-tested where render path F has masks.
+/// The hit the path ray finds, alpha-tested where variant F has masks.
 template <FeatureSet F>
 bool PathIntegrator::intersect(Ray& ray, SurfaceHit& hit, TraceCounters& c) const {
   if constexpr ((F & feat::kAlphaMask) != 0) return accel_.intersect(ray, hit, c, alpha_);
@@ -105,7 +126,7 @@ float PathIntegrator::emission_mis_weight(const PathVertex& v, const Ray& ray, c
   return 1.0f;
 }
 
-/// sample_light's emitter hook for render path F: an emitter's alpha mask
+/// sample_light's emitter hook for variant F: an emitter's alpha mask
 /// drops the points it cuts away (they neither shade nor light), and an
 /// emissive texture gives the radiance at the point.
 template <FeatureSet F>
@@ -180,6 +201,7 @@ vec3 PathIntegrator::direct_lighting(Sampler& sampler, const PathVertex& v, cons
                                      Recorder& rec) const {
   constexpr bool kArea = (F & feat::kAreaLights) != 0;
   constexpr bool kDelta = (F & feat::kDeltaLights) != 0;
+  constexpr bool kEnv = (F & feat::kEnvironment) != 0;
   const int nx = cfg_.light_samples[0];
   const int ny = cfg_.light_samples[1];
   const float n_light = float(cfg_.light_samples_per_point());
@@ -191,7 +213,7 @@ vec3 PathIntegrator::direct_lighting(Sampler& sampler, const PathVertex& v, cons
       const float u_choose = sampler.get1d();
       const vec2 u((float(i) + u2.x) / float(nx), (float(j) + u2.y) / float(ny));
       LightSample ls;
-      if (!sample_light<kArea, kDelta>(lights_, u_choose, u, v.si.p, ls, emitter)) continue;
+      if (!sample_any_light<kArea, kDelta, kEnv>(lights_, u_choose, u, v.si.p, v.sp.n, ls, emitter)) continue;
       if (!(ls.pdf > 0.0f)) continue;
       BsdfValue fb;
       if (!eval_bsdf<F>(bsdf, v, ls.wi, ls.is_delta, fb)) continue;
@@ -239,6 +261,25 @@ template <FeatureSet F, typename Sampler>
   return true;
 }
 
+/// The radiance a ray that left the scene brings back: the environment's,
+/// weighted by MIS against the light sampling of the vertex it left (as
+/// emission_mis_weight does for emitters); a camera ray sees it only when it
+/// is visible. Black without an environment.
+template <FeatureSet F>
+vec3 PathIntegrator::escaped_radiance(const Ray& ray, int depth, const PathBounce& prev) const {
+  if constexpr ((F & feat::kEnvironment) != 0) {
+    if (!lights_.has_environment() || (depth == 0 && !environment_visible_)) return vec3(0.0f);
+    const EnvironmentLight& env = lights_.environment();
+    const vec3 le = env.eval(ray.direction());
+    if (!prev.nee || prev.delta) return le;
+    const float light_pdf = lights_.p_environment() * environment_nee_pdf(env, ray.direction(), prev.n);
+    return le * power_heuristic(1.0f, prev.pdf, float(cfg_.light_samples_per_point()), light_pdf);
+  } else {
+    (void)ray, (void)depth, (void)prev;
+    return vec3(0.0f);
+  }
+}
+
 /// Russian roulette from depth rr_depth on (0: never): false ends the path,
 /// else beta is scaled by the survival probability. That probability is the
 /// throughput (pbrt-v4), so a surviving path carries weight ~1; a floor on
@@ -258,9 +299,10 @@ bool PathIntegrator::russian_roulette(Sampler& sampler, int depth, vec3& beta) c
 /// there, weighted by MIS against the light sampling of the vertex before;
 /// direct lighting; then a direction from the BSDF, and Russian roulette.
 template <FeatureSet F, typename Sampler, typename Recorder>
-vec3 PathIntegrator::radiance_path(Ray ray, Sampler& sampler, TraceCounters& c, Recorder& rec) const {
+vec3 PathIntegrator::radiance_path(Ray ray, Sampler& sampler, TraceCounters& c, Recorder& rec, FirstHit& first) const {
   const bool has_lights = ((F & feat::kAreaLights) != 0 && lights_.has_area()) ||
-                          ((F & feat::kDeltaLights) != 0 && lights_.has_punctual());
+                          ((F & feat::kDeltaLights) != 0 && lights_.has_punctual()) ||
+                          ((F & feat::kEnvironment) != 0 && lights_.has_environment());
   const float inv_n_light = 1.0f / float(cfg_.light_samples_per_point());
   vec3 L(0.0f);
   vec3 beta(1.0f);  // throughput
@@ -268,19 +310,33 @@ vec3 PathIntegrator::radiance_path(Ray ray, Sampler& sampler, TraceCounters& c, 
 
   for (int depth = 0;; ++depth) {  // depth = scattering events so far
     SurfaceHit hit;
-    if (!intersect<F>(ray, hit, c)) break;  // no environment light
+    if (!intersect<F>(ray, hit, c)) {
+      L += beta * escaped_radiance<F>(ray, depth, prev);
+      if (depth == 0) first.opaque = (F & feat::kEnvironment) != 0 && lights_.has_environment() && environment_visible_;
+      break;
+    }
     const PathVertex v = make_vertex<F>(ray, hit);
+    if (depth == 0) {
+      first.hit = first.opaque = true;
+      if (cfg_.aovs) {
+        first.normal = v.sp.n;
+        first.position = v.si.p + vec3(scene_.origin_in_file);  // the file's coordinates, as the camera key takes them
+        first.depth = hit.t * glm::length(ray.direction());
+      }
+    }
     if (v.emits_towards_wo())
       L += beta * eval_emission<F>(scene_, *v.mat, v.sp) * emission_mis_weight<F>(v, ray, hit, prev);
     if (depth >= cfg_.max_depth) break;
 
     const Bsdf bsdf = make_bsdf<F>(scene_, *v.mat, v.sp);
+    if (depth == 0 && cfg_.aovs) first.albedo = aov_albedo(bsdf);
     const bool nee = has_lights && (depth + 1 < cfg_.max_depth || cfg_.nee_at_max_depth);
     if (nee) L += beta * direct_lighting<F>(sampler, v, bsdf, c, rec) * inv_n_light;
 
     PathBounce next;
     if (!sample_bsdf<F>(sampler, v, bsdf, next)) break;
     next.nee = nee;
+    next.n = v.sp.n;
     beta *= next.weight;
     prev = next;
     if (!russian_roulette(sampler, depth, beta)) break;
@@ -291,6 +347,19 @@ vec3 PathIntegrator::radiance_path(Ray ray, Sampler& sampler, TraceCounters& c, 
     rec.on_bounce(ray);
   }
   return L;
+}
+
+/// Adds one camera sample's first hit to a pixel's AOV sums (aov_slot layout).
+inline void add_first_hit(double* s, const FirstHit& f) {
+  s[aov_slot::kSamples] += 1.0;
+  if (!f.hit) return;
+  s[aov_slot::kHits] += 1.0;
+  for (int c = 0; c < 3; ++c) {
+    s[aov_slot::kAlbedo + c] += f.albedo[c];
+    s[aov_slot::kNormal + c] += f.normal[c];
+    s[aov_slot::kPosition + c] += f.position[c];
+  }
+  s[aov_slot::kDepth] += f.depth;
 }
 
 template <FeatureSet F, typename Sampler, typename Recorder>
@@ -307,7 +376,11 @@ void PathIntegrator::render_tile_with(Sampler sampler, const Tile& tile, Film* f
       // film after samples [0, N) then has the same bits however [0, N) was
       // split into passes (progressive rendering relies on it).
       FilmPixel acc;
-      if constexpr (!Recorder::kRecords) acc = film->at(x, y);
+      double* aov = nullptr;
+      if constexpr (!Recorder::kRecords) {
+        acc = film->at(x, y);
+        aov = film->aov_at(x, y);
+      }
       for (uint64_t s = first; s < first + count; ++s) {
         sampler.start_pixel_sample(glm::ivec2(x, y), s);
         // Jittered strata: sample s lands in stratum (s mod X, (s / X) mod Y).
@@ -318,7 +391,9 @@ void PathIntegrator::render_tile_with(Sampler sampler, const Tile& tile, Film* f
         const Ray ray = camera_.generate_ray(fx, fy, aspect_);
         ++c.camera_rays;
         rec.on_camera(ray);
-        vec3 L = radiance_path<F>(ray, sampler, c, rec);
+        FirstHit first;
+        vec3 L = radiance_path<F>(ray, sampler, c, rec, first);
+        if (aov) add_first_hit(aov, first);
         if (!is_finite(L)) {  // last line of defence: never written, always counted
           ++c.nonfinite_samples;
           continue;
@@ -327,7 +402,7 @@ void PathIntegrator::render_tile_with(Sampler sampler, const Tile& tile, Film* f
           const float m = max_component(L);
           if (m > clamp) L *= clamp / m;
         }
-        acc.add(L);
+        acc.add(L, first.opaque);
       }
       if constexpr (!Recorder::kRecords) film->at(x, y) = acc;
     }

@@ -1,4 +1,4 @@
-/// One render path's instantiation of the path loop, for every sampler.
+/// One variant's instantiation of the path loop, for every sampler.
 /// CMake compiles this file once per entry of kRenderVariants with
 /// TESSERA_VARIANT set to its index (see render/CMakeLists.txt).
 #include "render/path_integrator_impl.h"

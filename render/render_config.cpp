@@ -144,6 +144,41 @@ Format<std::string> variant_name() {
   }};
 }
 
+Format<CameraSpec> camera_spec() {
+  return {[](const std::string& k, const json& v) { return parse_camera_spec(v, "config." + k); },
+          [](const CameraSpec& s) { return camera_spec_to_json(s); }};
+}
+
+Format<EnvironmentSpec> environment_spec() {
+  return {[](const std::string& k, const json& v) { return parse_environment_spec(v, "config." + k); },
+          [](const EnvironmentSpec& s) { return environment_spec_to_json(s); }};
+}
+
+/// A list of names from kAovs, each at most once.
+Format<AovSet> aov_set() {
+  return {[](const std::string& k, const json& v) {
+            std::vector<std::string_view> names;
+            for (const AovInfo& i : kAovs) names.push_back(i.name);
+            const std::string expected = "a list of " + quoted_choices(names);
+            if (!v.is_array()) bad(k, v, expected);
+            AovSet set = 0;
+            for (size_t i = 0; i < v.size(); ++i) {
+              const std::string ki = k + "[" + std::to_string(i) + "]";
+              const auto a = v[i].is_string() ? parse_aov(v[i].get<std::string>()) : std::nullopt;
+              if (!a) bad(ki, v[i], quoted_choices(names));
+              if (set & aov_bit(*a)) bad(ki, v[i], "each AOV once");
+              set |= aov_bit(*a);
+            }
+            return set;
+          },
+          [](const AovSet& set) {
+            json j = json::array();
+            for (const AovInfo& i : kAovs)
+              if (set & aov_bit(i.aov)) j.push_back(i.name);
+            return j;
+          }};
+}
+
 /// One config key: how set() parses it into the config and how to_json()
 /// writes it. An old name (alias_of set) parses as the key it stands for,
 /// with errors naming the old name, and is not written.
@@ -187,7 +222,10 @@ const std::vector<Key>& config_keys() {
       key("target_relmse", &C::target_relmse, nonneg("0 = off")),
       key("max_spp", &C::max_spp, max_spp()),
       key("reference", &C::reference, file_name()),
-      key("variant", &C::render_path, variant_name()),
+      key("variant", &C::variant, variant_name()),
+      key("camera", &C::camera, camera_spec()),
+      key("environment", &C::environment, environment_spec()),
+      key("aovs", &C::aovs, aov_set()),
       old_name("render_path", "variant"),  // accepted for one release
   };
   return keys;

@@ -1,11 +1,14 @@
 #pragma once
-/// The render configuration: every key optional, defaults are the seed's
-/// profiling setup. Parsing validates each key and throws InputError naming
-/// the key, the value and what is allowed.
+/// The render configuration: every key optional; the defaults are the
+/// profiling setup (500×500, 3×3 spp, depth 10, one thread). Parsing
+/// validates each key and throws InputError naming the key, the value and
+/// what is allowed.
 #include "accel/accel_info.h"
 #include "core/input_error.h"
 #include "core/named_values.h"
+#include "render/aov.h"
 #include "render/camera_choice.h"
+#include "render/environment_choice.h"
 #include "render/render_variants.h"
 #include "sampling/sampler.h"
 
@@ -70,11 +73,14 @@ struct RenderConfig {
   std::string reference;       ///< reference image, a file name inside the scene's folder; "" = none
   /// Key "variant" (and its old name "render_path", still accepted): "auto",
   /// the cheapest compiled variant covering the scene's features; or a
-  /// variant's name from render_variants.h ("full" = every feature). The
-  /// member keeps the old name while render/path_integrator.cpp reads it.
-  std::string render_path = "auto";
+  /// variant's name from render_variants.h ("full" = every feature).
+  std::string variant = "auto";
   /// Which camera renders (render/camera_choice.h); "auto" frames a scene without one.
   CameraSpec camera;
+  /// What escaped rays see (render/environment_choice.h); "auto" lights a scene without lights.
+  EnvironmentSpec environment;
+  /// Extra EXR channels (render/aov.h); none by default.
+  AovSet aovs = 0;
 
   [[nodiscard]] int samples_per_pixel() const { return spp[0] * spp[1]; }
   [[nodiscard]] bool progressive() const { return time_limit_s > 0.0 || target_relmse > 0.0; }

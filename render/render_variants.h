@@ -25,19 +25,28 @@ struct RenderVariant {
   const char* name;
   FeatureSet features;
 };
-inline constexpr std::array<RenderVariant, 10> kRenderVariants = {{
+namespace variant_bits {
+inline constexpr FeatureSet kSmooth = feat::kShadingNormals | feat::kVertexColors;
+inline constexpr FeatureSet kPbr = kSmooth | feat::kSpecular | feat::kTransmission;
+inline constexpr FeatureSet kPbrTextured = kPbr | feat::kTextures | feat::kNormalMaps;
+}  // namespace variant_bits
+
+/// Variants with an environment light are what glTF models without lights
+/// need; with an environment and punctual lights or alpha masks together,
+/// or with clearcoat or sheen, a scene runs on "full".
+inline constexpr std::array<RenderVariant, 13> kRenderVariants = {{
     {"lambert", feat::kAreaLights},
     {"lambert+punctual", feat::kAreaLights | feat::kDeltaLights},
-    {"lambert-smooth", feat::kAreaLights | feat::kShadingNormals | feat::kVertexColors},
-    {"lambert-smooth+punctual", feat::kAreaLights | feat::kDeltaLights | feat::kShadingNormals | feat::kVertexColors},
-    {"pbr", feat::kAreaLights | feat::kShadingNormals | feat::kVertexColors | feat::kSpecular | feat::kTransmission},
-    {"pbr+punctual", feat::kAreaLights | feat::kDeltaLights | feat::kShadingNormals | feat::kVertexColors |
-                         feat::kSpecular | feat::kTransmission},
-    {"pbr-textured", feat::kAreaLights | feat::kShadingNormals | feat::kVertexColors | feat::kSpecular |
-                         feat::kTransmission | feat::kTextures | feat::kNormalMaps},
-    {"pbr-textured+punctual", feat::kAreaLights | feat::kDeltaLights | feat::kShadingNormals | feat::kVertexColors |
-                                  feat::kSpecular | feat::kTransmission | feat::kTextures | feat::kNormalMaps},
-    {"pbr-textured-masked", feat::kAll & ~feat::kDeltaLights},
+    {"lambert+env", feat::kAreaLights | feat::kEnvironment},
+    {"lambert-smooth", feat::kAreaLights | variant_bits::kSmooth},
+    {"lambert-smooth+punctual", feat::kAreaLights | feat::kDeltaLights | variant_bits::kSmooth},
+    {"pbr", feat::kAreaLights | variant_bits::kPbr},
+    {"pbr+punctual", feat::kAreaLights | feat::kDeltaLights | variant_bits::kPbr},
+    {"pbr+env", feat::kAreaLights | feat::kEnvironment | variant_bits::kPbr},
+    {"pbr-textured", feat::kAreaLights | variant_bits::kPbrTextured},
+    {"pbr-textured+punctual", feat::kAreaLights | feat::kDeltaLights | variant_bits::kPbrTextured},
+    {"pbr-textured+env", feat::kAreaLights | feat::kEnvironment | variant_bits::kPbrTextured},
+    {"pbr-textured-masked", feat::kAll & ~(feat::kDeltaLights | feat::kEnvironment | feat::kLayers)},
     {"full", feat::kAll},
 }};
 inline constexpr size_t kFullVariant = kRenderVariants.size() - 1;

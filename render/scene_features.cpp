@@ -4,6 +4,8 @@
 #include "lights/light_sampler.h"
 #include "scene/scene.h"
 
+#include <cmath>
+
 namespace tessera {
 
 SceneFeatures scene_features(const Scene& scene, const LightSampler& lights, const Accel& accel) {
@@ -18,7 +20,7 @@ SceneFeatures scene_features(const Scene& scene, const LightSampler& lights, con
     transformed = transformed || !i.identity;
   }
   std::vector<bool> mat_used(scene.materials.size(), false);
-  size_t n_textured = 0, n_normal_mapped = 0, n_specular = 0, n_transmissive = 0;
+  size_t n_textured = 0, n_normal_mapped = 0, n_specular = 0, n_transmissive = 0, n_layered = 0;
   for (size_t m = 0; m < scene.meshes.size(); ++m) {
     if (!mesh_used[m]) continue;
     const Mesh& mesh = scene.meshes[m];
@@ -45,10 +47,15 @@ SceneFeatures scene_features(const Scene& scene, const LightSampler& lights, con
         f |= feat::kTransmission;
         ++n_transmissive;
       }
+      if (mat.layered()) {
+        f |= feat::kLayers;
+        ++n_layered;
+      }
     }
   }
   if (lights.has_area()) f |= feat::kAreaLights;
   if (lights.has_punctual()) f |= feat::kDeltaLights;
+  if (lights.has_environment()) f |= feat::kEnvironment;
   if (transformed) f |= feat::kInstancing;
   if (accel.info().tlas_used) f |= feat::kTlas;
   out.used = f;
@@ -67,10 +74,21 @@ SceneFeatures scene_features(const Scene& scene, const LightSampler& lights, con
   line(feat::kSpecular, n(n_specular, "metallic-roughness materials (GGX)"),
        "every material is Lambertian (metallic 0, roughness 1): GGX never evaluated");
   line(feat::kTransmission, n(n_transmissive, "transmissive materials"), "no KHR_materials_transmission");
+  line(feat::kLayers, n(n_layered, "materials with KHR_materials_clearcoat or _sheen layers"),
+       "no clearcoat or sheen: no layer over the base");
   line(feat::kAreaLights, std::to_string(lights.has_area() ? lights.area().size() : 0) + " emissive triangles sampled by NEE with MIS",
        "no emissive triangles");
   line(feat::kDeltaLights, std::to_string(lights.punctual().size()) + " KHR_lights_punctual lights sampled by NEE",
        "no punctual lights: no light-type branch in NEE");
+  std::string env_line = "none: escaped rays carry nothing (config.environment)";
+  if (lights.has_environment()) {
+    const EnvironmentLight& env = lights.environment();
+    env_line = env.is_uniform() ? "uniform radiance, NEE cosine-weighted"
+                                : std::to_string(env.width()) + "x" + std::to_string(env.height()) +
+                                      " lat-long map, importance-sampled";
+    env_line += ", chosen for " + std::to_string(int(std::lround(100.0 * lights.p_environment()))) + "% of light samples";
+  }
+  line(feat::kEnvironment, env_line, env_line);
   line(feat::kInstancing, "some instances are transformed (rays enter their object space)",
        "every instance is untransformed: rays never transformed");
   return out;

@@ -13,6 +13,8 @@ const char* feature_name(FeatureSet bit) {
     case feat::kTransmission: return "transmission";
     case feat::kAreaLights: return "area lights";
     case feat::kDeltaLights: return "punctual lights";
+    case feat::kEnvironment: return "environment light";
+    case feat::kLayers: return "clearcoat and sheen";
     case feat::kInstancing: return "instance transforms";
     case feat::kTlas: return "tlas";
     default: return "?";

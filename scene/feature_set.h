@@ -20,12 +20,14 @@ inline constexpr FeatureSet kSpecular = 1u << 5;        ///< GGX metallic-roughn
 inline constexpr FeatureSet kTransmission = 1u << 6;    ///< dielectric transmission
 inline constexpr FeatureSet kAreaLights = 1u << 7;      ///< NEE on emissive triangles, MIS
 inline constexpr FeatureSet kDeltaLights = 1u << 8;     ///< KHR_lights_punctual in NEE
-inline constexpr FeatureSet kCompiledBits = (1u << 9) - 1;
+inline constexpr FeatureSet kEnvironment = 1u << 9;     ///< a light at infinity: escaped rays, NEE with MIS
+inline constexpr FeatureSet kLayers = 1u << 10;         ///< KHR_materials_clearcoat / _sheen layers over the base
+inline constexpr FeatureSet kCompiledBits = (1u << 11) - 1;
 // Reported only: handled at run time by the accel and the per-instance identity flag.
-inline constexpr FeatureSet kInstancing = 1u << 9;  ///< some instance has a transform
-inline constexpr FeatureSet kTlas = 1u << 10;       ///< a TLAS over many objects
+inline constexpr FeatureSet kInstancing = 1u << 11;  ///< some instance has a transform
+inline constexpr FeatureSet kTlas = 1u << 12;        ///< a TLAS over many objects
 inline constexpr FeatureSet kAll = kCompiledBits;
-inline constexpr int kCount = 11;
+inline constexpr int kCount = 13;
 }  // namespace feat
 
 /// Human-readable name of one feature bit.

@@ -3,6 +3,7 @@
 /// JPEG) and optionally the stats JSON — checked before the scene is loaded
 /// and written all or nothing after the render.
 #include "io/tonemap.h"
+#include "render/film.h"
 #include "render/render_config.h"
 #include "scheduler/render_stats.h"
 
@@ -22,12 +23,12 @@ struct RenderOutputs {
 /// naming the field otherwise.
 void check_render_outputs(const RenderOutputs& out);
 
-/// Writes the image (EXR: the stats document in the header; PNG/JPEG: a
-/// one-line summary as the image description) and the stats JSON, each to a
+/// Writes the image (EXR: alpha and the AOVs as extra channels, the stats
+/// document in the header; PNG/JPEG: the colour alone, a one-line summary as
+/// the image description) and the stats JSON, each to a
 /// temporary, and puts them in place only when all are written. On failure
 /// it throws and leaves every target as it was.
-void write_render_outputs(const RenderOutputs& out, const RgbImage& image, const RenderStats& st,
-                          const RenderConfig& cfg);
+void write_render_outputs(const RenderOutputs& out, const Film& film, const RenderStats& st, const RenderConfig& cfg);
 
 /// The one-line summary a PNG or JPEG carries: size, samples, time, threads,
 /// noise estimate and error against a reference when there is one.

@@ -7,14 +7,39 @@
 #include "scheduler/render_session.h"
 
 #include <chrono>
+#include <optional>
+#include <string>
 
 namespace tessera {
+namespace {
+
+/// Why the image came out black, when it did: nothing emits, or nothing that
+/// emits or is lit is in view.
+std::optional<std::string> black_image_warning(const Film& film, const RenderSession& session) {
+  for (const FilmPixel& p : film.pixels())
+    for (int c = 0; c < 3; ++c)
+      if (p.sum[c] != 0.0) return std::nullopt;
+  const LightSampler& lights = session.integrator().lights();
+  const bool emitters = lights.has_area() || lights.has_punctual();
+  const std::optional<EnvironmentLight>& env = session.environment();
+  if (!emitters && (!env || env->is_black()))
+    return "the image is black: nothing in the scene emits light and there is no environment "
+           "(config.environment \"none\" or black); give the scene a light or set environment to \"auto\" or [r, g, b]";
+  uint64_t opaque = 0;
+  for (const FilmPixel& p : film.pixels()) opaque += p.opaque;
+  if (opaque == 0)
+    return "the image is black: no camera ray hit the scene (nothing is in view); the config key camera "
+           "chooses the view (\"auto\" frames the scene)";
+  return "the image is black: no light reaches the camera (lights blocked, facing away, or max_depth too small)";
+}
+
+}  // namespace
 
 RenderResult render_scene(ArenaPool& pool, const Scene& scene, const RenderConfig& cfg, const RenderCallbacks& cb) {
   using Clock = std::chrono::steady_clock;
   RenderResult out;
   RenderStats& st = out.stats;
-  RenderSession session(pool, scene, cfg);
+  RenderSession session(pool, scene, cfg, cb.environment_map);
   if (cb.reference) check_same_size(session.film(), *cb.reference, "reference");
   st.build_seconds = session.build_seconds();
   st.accel = session.accel().info();
@@ -25,15 +50,17 @@ RenderResult render_scene(ArenaPool& pool, const Scene& scene, const RenderConfi
   st.warnings = scene.warnings;
   const std::vector<std::string>& camera_warnings = session.integrator().camera_warnings();
   st.warnings.insert(st.warnings.end(), camera_warnings.begin(), camera_warnings.end());
+  const std::vector<std::string>& env_warnings = session.environment_warnings();
+  st.warnings.insert(st.warnings.end(), env_warnings.begin(), env_warnings.end());
   const SceneFeatures& features = session.integrator().features();
   st.features_used = features.used_names;
   st.features_left_out = features.left_out_names;
   st.features_used.push_back("accel: " + std::string(accel_type_name(st.accel.accel)) + " (" + st.accel.isa +
                              " node test), config.accel");
   (st.accel.tlas_used ? st.features_used : st.features_left_out).push_back("tlas: " + st.accel.tlas_reason);
-  if (session.lights().empty() && scene.punctual_lights.empty())
-    st.features_left_out.push_back("next-event estimation: the scene has no emissive triangles");
-  st.variant = kRenderVariants[session.integrator().render_path()].name;
+  if (session.integrator().lights().empty())
+    st.features_left_out.push_back("next-event estimation: the scene has no light to sample");
+  st.variant = kRenderVariants[session.integrator().variant()].name;
   st.punctual_lights = scene.punctual_lights.size();
   st.textures = scene.textures.size();
   st.texture_bytes = scene.texture_bytes();
@@ -95,6 +122,9 @@ RenderResult render_scene(ArenaPool& pool, const Scene& scene, const RenderConfi
       st.flip = f.value;
       st.flip_note = f.note;
     }
+  }
+  if (!st.cancelled) {
+    if (const std::optional<std::string> w = black_image_warning(session.film(), session)) st.warnings.push_back(*w);
   }
   out.film = std::move(session.film());
   return out;

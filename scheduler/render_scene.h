@@ -27,6 +27,9 @@ struct RenderCallbacks {
   /// Also compute FLIP against the reference once the render is done
   /// (flip_metric.h: an outside tool, about a second; skipped when cancelled).
   bool flip = false;
+  /// The decoded map of an image environment (config.environment), read by
+  /// the front end from where its rules allow; required for one.
+  const RgbImage* environment_map = nullptr;
 };
 
 struct RenderResult {

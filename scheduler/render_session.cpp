@@ -2,6 +2,7 @@
 
 #include "scheduler/tile_order.h"
 #include "shading/bsdf_albedo.h"
+#include "shading/bsdf_sheen.h"
 
 namespace tessera {
 namespace {
@@ -9,22 +10,27 @@ namespace {
 /// Builds the process-wide tables the scene's shading needs, so that the
 /// first sample of the timed render does not, and returns the build time.
 double finish_build(const PathIntegrator& integrator, std::chrono::steady_clock::time_point start) {
-  if (integrator.features().used & (feat::kSpecular | feat::kTransmission)) (void)SpecularAlbedo::get();
+  const FeatureSet used = integrator.features().used;
+  if (used & (feat::kSpecular | feat::kTransmission | feat::kLayers)) (void)SpecularAlbedo::get();
+  if (used & feat::kLayers) (void)SheenAlbedo::get();
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 }  // namespace
 
-RenderSession::RenderSession(ArenaPool& pool, const Scene& scene, const RenderConfig& cfg)
+RenderSession::RenderSession(ArenaPool& pool, const Scene& scene, const RenderConfig& cfg,
+                             const RgbImage* environment_map)
     : pool_(pool),
       cfg_(cfg),
       build_start_(std::chrono::steady_clock::now()),
       accel_(scene, cfg.tlas, cfg.accel),
       lights_(scene),
-      integrator_(scene, accel_, lights_, cfg),
+      environment_(make_environment(cfg.environment, environment_map,
+                                    !lights_.empty() || !scene.punctual_lights.empty(), environment_warnings_)),
+      integrator_(scene, accel_, lights_, cfg, environment_ ? &*environment_ : nullptr, cfg.environment.visible),
       build_seconds_(finish_build(integrator_, build_start_)),
       tiles_(make_tiles(cfg.width, cfg.height, cfg.tile_size, cfg.tile_order)),
-      film_(cfg.width, cfg.height),
+      film_(cfg.width, cfg.height, cfg.aovs),
       threads_(cfg.resolved_threads()) {}
 
 ScheduleResult RenderSession::add_samples(uint64_t count, const ProgressFn& progress, const CancelToken* cancel) {

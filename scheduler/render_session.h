@@ -13,13 +13,16 @@
 #include "scheduler/tile_scheduler.h"
 
 #include <chrono>
+#include <optional>
+#include <string>
 #include <vector>
 
 namespace tessera {
 
 class RenderSession {
  public:
-  RenderSession(ArenaPool& pool, const Scene& scene, const RenderConfig& cfg);
+  /// `environment_map`: the decoded image of an image environment (config.environment), else null.
+  RenderSession(ArenaPool& pool, const Scene& scene, const RenderConfig& cfg, const RgbImage* environment_map = nullptr);
   RenderSession(const RenderSession&) = delete;  // the integrator points at our accel and lights
   RenderSession& operator=(const RenderSession&) = delete;
 
@@ -34,6 +37,10 @@ class RenderSession {
   [[nodiscard]] const Accel& accel() const { return accel_; }
   [[nodiscard]] const AreaLights& lights() const { return lights_; }
   [[nodiscard]] const PathIntegrator& integrator() const { return integrator_; }
+  /// The environment the config chose for this scene, if any.
+  [[nodiscard]] const std::optional<EnvironmentLight>& environment() const { return environment_; }
+  /// What choosing the environment warned of ("auto" lighting a scene without lights).
+  [[nodiscard]] const std::vector<std::string>& environment_warnings() const { return environment_warnings_; }
   [[nodiscard]] double build_seconds() const { return build_seconds_; }
   [[nodiscard]] int threads() const { return threads_; }
 
@@ -43,6 +50,8 @@ class RenderSession {
   std::chrono::steady_clock::time_point build_start_;  // first: the members below are timed from it
   Accel accel_;
   AreaLights lights_;
+  std::vector<std::string> environment_warnings_;
+  std::optional<EnvironmentLight> environment_;  // its map's sampling distribution: part of the build time
   PathIntegrator integrator_;  // builds the sampler's tables: part of the build time
   // The shading tables too (render_session.cpp), before build_seconds_ is taken.
   double build_seconds_;

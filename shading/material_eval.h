@@ -75,10 +75,23 @@ template <FeatureSet F>
     }
     const float m = bsdf.mix_t < 1.0f ? metallic / (1.0f - bsdf.mix_t) : 0.0f;
     const float r = (mat.ior - 1.0f) / (mat.ior + 1.0f);
-    bsdf.pr.f0_dielectric = r * r;
-    bsdf.pr.f0 = glm::mix(vec3(bsdf.pr.f0_dielectric), base, m);
+    // KHR_materials_specular: F0 = min(F0(ior) · specularColor, 1) · specularFactor, F90 = specularFactor.
+    const vec3 f0_dielectric = glm::min(vec3(r * r) * mat.specular_color, vec3(1.0f)) * mat.specular;
+    bsdf.pr.f0_dielectric = max_component(f0_dielectric);  // the diffuse weight keeps the strongest channel's share
+    bsdf.pr.f90_dielectric = mat.specular;
+    bsdf.pr.f0 = glm::mix(f0_dielectric, base, m);
+    bsdf.pr.f90 = 1.0f - (1.0f - mat.specular) * (1.0f - m);  // mix(specular, 1, m), exactly 1 when specular is
     bsdf.pr.diffuse = base * (1.0f - m);
     bsdf.pr.alpha = alpha;
+    if constexpr ((F & feat::kLayers) != 0) {
+      if (mat.layered()) {
+        bsdf.kind = Bsdf::Kind::Layered;
+        bsdf.layers.coat = glm::clamp(mat.clearcoat, 0.0f, 1.0f);
+        bsdf.layers.coat_alpha = ggx::alpha_from_roughness(mat.clearcoat_roughness);
+        bsdf.layers.sheen_color = mat.sheen_color;
+        bsdf.layers.sheen_roughness = mat.sheen_roughness;
+      }
+    }
     return bsdf;
   }
 }

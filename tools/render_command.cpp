@@ -7,6 +7,7 @@
 #include "io/gltf_loader.h"
 #include "io/image_output.h"
 #include "io/reference_image.h"
+#include "render/config_environment.h"
 #include "render/config_reference.h"
 #include "scheduler/render_outputs.h"
 #include "scheduler/render_scene.h"
@@ -144,10 +145,14 @@ int run_render(int argc, char** argv) {
     reference_name = cfg.reference;
   }
 
+  const std::optional<RgbImage> environment_map =
+      load_environment_map(cfg, std::filesystem::absolute(scene_path).parent_path());
+
   ArenaPool pool;
   ProgressBar bar(!quiet);
   RenderCallbacks cb;
   cb.progress = [&](size_t d, size_t t) { bar.update(d, t); };
+  if (environment_map) cb.environment_map = &*environment_map;
   if (reference) {
     cb.reference = &*reference;
     cb.reference_name = reference_name;
@@ -158,7 +163,7 @@ int run_render(int argc, char** argv) {
   r.stats.load_seconds = load_seconds;
   if (reference && !flip) r.stats.flip_note = "flip skipped (--no-flip)";
 
-  write_render_outputs(outputs, r.film.image(), r.stats, cfg);
+  write_render_outputs(outputs, r.film, r.stats, cfg);
   if (!quiet) print_summary(r.stats, outputs.image);
   return 0;
 }

@@ -341,19 +341,54 @@ TEST(Materials, UnsupportedPropertiesAreNamedInWarnings) {
   b.material_json({{"pbrMetallicRoughness", {{"metallicFactor", 0.0}}},
                    {"occlusionTexture", {{"index", 0}}},
                    {"extensions",
-                    {{"KHR_materials_clearcoat", {{"clearcoatFactor", 1.0}}},
+                    {{"KHR_materials_iridescence", {{"iridescenceFactor", 1.0}}},
                      {"KHR_materials_volume", {{"thicknessFactor", 1.0}, {"attenuationDistance", 2.0}}},
                      {"KHR_materials_transmission", {{"transmissionFactor", 0.5}, {"transmissionTexture", {{"index", 0}}}}}}}});
   b.material_json({{"alphaMode", "BLEND"}});
   b.node(b.mesh({quad(0), quad(1, 1.0f)}));
-  b.use_extension("KHR_materials_clearcoat", true);
+  b.use_extension("KHR_materials_iridescence", true);
   const Scene s = b.load();
   EXPECT_TRUE(has_warning(s, "occlusionTexture ignored"));
-  EXPECT_TRUE(has_warning(s, "'KHR_materials_clearcoat' not supported"));
-  EXPECT_TRUE(has_warning(s, "extensionsRequired names 'KHR_materials_clearcoat'"));
+  EXPECT_TRUE(has_warning(s, "'KHR_materials_iridescence' not supported"));
+  EXPECT_TRUE(has_warning(s, "extensionsRequired names 'KHR_materials_iridescence'"));
   EXPECT_TRUE(has_warning(s, "attenuation ignored"));
   EXPECT_TRUE(has_warning(s, "transmissionTexture ignored"));
   EXPECT_TRUE(has_warning(s, "alphaMode BLEND rendered as MASK"));
+}
+
+TEST(Materials, ClearcoatSheenAndSpecularFactorsAreReadAndTheirTexturesNamed) {
+  test::GltfBuilder b;
+  b.image(test::encode_png(1, 1, 4, {255, 255, 255, 255}));
+  b.texture(0);
+  b.material_json({{"pbrMetallicRoughness", {{"metallicFactor", 0.0}}},
+                   {"extensions",
+                    {{"KHR_materials_clearcoat", {{"clearcoatFactor", 0.7}, {"clearcoatRoughnessFactor", 0.2},
+                                                  {"clearcoatNormalTexture", {{"index", 0}}}}},
+                     {"KHR_materials_sheen", {{"sheenColorFactor", {0.5, 0.4, 0.3}}, {"sheenRoughnessFactor", 0.6}}},
+                     {"KHR_materials_specular", {{"specularFactor", 0.5}, {"specularColorFactor", {1.0, 0.5, 2.0}},
+                                                 {"specularTexture", {{"index", 0}}}}}}}});
+  b.material_json({{"pbrMetallicRoughness", {{"metallicFactor", 0.0}}},
+                   {"extensions", {{"KHR_materials_specular", {{"specularFactor", 0.0}}}}}});
+  b.node(b.mesh({quad(0), quad(1, 1.0f)}));
+  b.use_extension("KHR_materials_clearcoat", true);
+  const Scene s = b.load();
+  const Material& m = s.materials[0];
+  EXPECT_FLOAT_EQ(m.clearcoat, 0.7f);
+  EXPECT_FLOAT_EQ(m.clearcoat_roughness, 0.2f);
+  EXPECT_EQ(m.sheen_color, vec3(0.5f, 0.4f, 0.3f));
+  EXPECT_FLOAT_EQ(m.sheen_roughness, 0.6f);
+  EXPECT_FLOAT_EQ(m.specular, 0.5f);
+  EXPECT_EQ(m.specular_color, vec3(1.0f, 0.5f, 2.0f));
+  EXPECT_TRUE(m.layered());
+  EXPECT_FALSE(m.lambert);
+  EXPECT_FALSE(s.materials[1].layered());
+  EXPECT_FALSE(s.materials[1].lambert);  // specular 0: no longer the convention's Lambertian
+  EXPECT_FALSE(has_warning(s, "not supported")) << s.warnings.size();
+  EXPECT_FALSE(has_warning(s, "extensionsRequired"));
+  EXPECT_TRUE(has_warning(s, "clearcoatNormalTexture ignored"));
+  EXPECT_TRUE(has_warning(s, "specularTexture ignored"));
+  // Clearcoat and sheen are compiled into the full variant only.
+  EXPECT_EQ(test::render_square(s, 8, 2).stats.variant, "full");
 }
 
 TEST(Materials, MalformedValuesAreErrorsNamingTheField) {
@@ -368,6 +403,13 @@ TEST(Materials, MalformedValuesAreErrorsNamingTheField) {
   expect_input_error([&] { return with({{"extensions", {{"KHR_materials_transmission", {{"transmissionFactor", 2.0}}}}}}).load(); },
                      "transmissionFactor");
   expect_input_error([&] { return with({{"emissiveTexture", {{"index", 7}}}}).load(); }, "emissiveTexture.index");
+  expect_input_error([&] { return with({{"extensions", {{"KHR_materials_clearcoat", {{"clearcoatFactor", 1.5}}}}}}).load(); },
+                     "KHR_materials_clearcoat.clearcoatFactor");
+  expect_input_error(
+      [&] { return with({{"extensions", {{"KHR_materials_sheen", {{"sheenColorFactor", {0.5, -1, 0}}}}}}}).load(); },
+      "KHR_materials_sheen.sheenColorFactor[1]");
+  expect_input_error([&] { return with({{"extensions", {{"KHR_materials_specular", {{"specularColorFactor", 3}}}}}}).load(); },
+                     "KHR_materials_specular.specularColorFactor");
   test::GltfBuilder t = with({{"emissiveTexture", {{"index", 0}}}, {"emissiveFactor", {1, 1, 1}}});
   t.image(test::encode_png(1, 1, 4, {255, 255, 255, 255}));
   t.texture(0, 3);  // sampler 3 does not exist

@@ -252,8 +252,8 @@ TEST(RenderConfig, VariantAndItsOldNameRenderPathAreOneKey) {
     RenderConfig a, b;
     a.set("variant", name);
     b.set("render_path", name);
-    EXPECT_EQ(a.render_path, name);
-    EXPECT_EQ(b.render_path, name);
+    EXPECT_EQ(a.variant, name);
+    EXPECT_EQ(b.variant, name);
     EXPECT_EQ(a.to_json(), b.to_json()) << name;
     EXPECT_EQ(a.to_json()["variant"], name);
     EXPECT_FALSE(a.to_json().contains("render_path")) << "only the new name is written";
@@ -261,11 +261,11 @@ TEST(RenderConfig, VariantAndItsOldNameRenderPathAreOneKey) {
   EXPECT_EQ(RenderConfig::from_json(json{{"render_path", "full"}}).to_json(),
             RenderConfig::from_json(json{{"variant", "full"}}).to_json());
   // Later keys win, whichever name they use.
-  EXPECT_EQ(RenderConfig::from_json(json::parse(R"({"variant": "pbr"})")).render_path, "pbr");
+  EXPECT_EQ(RenderConfig::from_json(json::parse(R"({"variant": "pbr"})")).variant, "pbr");
   RenderConfig c;
   c.set("variant", "pbr");
   c.set("render_path", "lambert");
-  EXPECT_EQ(c.render_path, "lambert");
+  EXPECT_EQ(c.variant, "lambert");
   // An error names the key as given, and lists "auto" and every variant.
   for (const char* key : {"variant", "render_path"}) {
     expect_rejected(key, "\"fastest\"", "\"auto\", \"lambert\"");

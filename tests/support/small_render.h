@@ -16,7 +16,7 @@ inline RenderResult render_square(const Scene& scene, int size, int depth = 0, i
   cfg.spp = {spp, spp};
   cfg.max_depth = depth;
   cfg.threads = 2;
-  cfg.render_path = variant;  // the field of config key "variant"
+  cfg.variant = variant;
   ArenaPool pool;
   return render_scene(pool, scene, cfg);
 }

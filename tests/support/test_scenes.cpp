@@ -321,4 +321,13 @@ GltfBuilder furnace_box(vec3 albedo, vec3 emission) {
   return b;
 }
 
+int box_mesh(GltfBuilder& b, vec3 lo, vec3 hi, int material) {
+  std::vector<vec3> p;
+  for (int i = 0; i < 8; ++i) p.push_back(vec3((i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z));
+  // Outward faces, counter-clockwise seen from outside.
+  const std::vector<uint32_t> idx = {0, 2, 3, 0, 3, 1, 4, 5, 7, 4, 7, 6, 0, 1, 5, 0, 5, 4,
+                                     2, 6, 7, 2, 7, 3, 0, 4, 6, 0, 6, 2, 1, 3, 7, 1, 7, 5};
+  return b.mesh(p, idx, material);
+}
+
 }  // namespace tessera::test

@@ -14,6 +14,10 @@
 
 namespace tessera::test {
 
+class GltfBuilder;
+/// A closed box mesh over [lo, hi] of one material, faces outward; returns the mesh index.
+int box_mesh(GltfBuilder& b, vec3 lo, vec3 hi, int material);
+
 /// The repository root (for scenes/ and scenes/refs/).
 std::string source_path(const std::string& rel);
 

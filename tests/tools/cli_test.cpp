@@ -4,6 +4,7 @@
 // --stats JSON has the documented keys.
 #include "accel/accel_info.h"
 #include "io/exr_io.h"
+#include "support/cli_run.h"
 #include "support/test_scenes.h"
 
 #include <OpenImageIO/imageio.h>
@@ -22,10 +23,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int code = -1;
-  std::string out, err;
-};
+using Outcome = test::CliOutcome;
+using test::slurp;
 
 class CliTest : public ::testing::Test {
  protected:
@@ -39,30 +38,10 @@ class CliTest : public ::testing::Test {
     fs::remove_all(dir_, ec);
   }
 
-  static std::string quote(const std::string& s) {
-    std::string q = "'";
-    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return q + "'";
-  }
+  static std::string quote(const std::string& s) { return test::shell_quote(s); }
 
   /// Runs TESSERA_BINARY with `args` (already shell-quoted where needed).
-  Outcome run(const std::string& args) const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = quote(TESSERA_BINARY) + " " + args + " >" + quote(out.string()) + " 2>" + quote(err.string()) + " </dev/null";
-    const int status = std::system(cmd.c_str());
-    Outcome r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
-  }
-
-  static std::string slurp(const fs::path& p) {
-    std::ifstream f(p, std::ios::binary);
-    std::stringstream ss;
-    ss << f.rdbuf();
-    return ss.str();
-  }
+  Outcome run(const std::string& args) const { return test::run_tessera_logged(dir_, args); }
 
   /// Exit code 2 and exactly one line on stderr containing every needle.
   void expect_usage_error(const std::string& args, std::initializer_list<std::string> needles) const {
@@ -103,6 +82,19 @@ TEST_F(CliTest, BadInputExitsTwoWithOneLine) {
   expect_usage_error("render " + scene() + out + " --set sampler=sobol", {"config.sampler", "sobol", "halton-owen"});
   expect_usage_error("render " + scene() + out + " --set width", {"--set", "key=JSON", "width"});
   expect_usage_error("render " + scene() + out + " --set =3", {"--set"});
+  // Environment maps: missing, not an image, negative texels; the JSON form itself.
+  expect_usage_error("render " + scene() + out + " --set " + quote(R"(environment={"image": "no-sky.exr"})"),
+                     {"config.environment.image", "no-sky.exr"});
+  {
+    std::ofstream(path("sky.exr")) << "not an image";
+    expect_usage_error("render " + scene() + out + " --set " + quote("environment={\"image\": \"" + path("sky.exr") + "\"}"),
+                       {"config.environment.image"});
+    write_exr(path("negative.exr"), RgbImage{2, 1, {1.0f, 1.0f, 1.0f, -1.0f, 0.0f, 0.0f}});
+    expect_usage_error("render " + scene() + out + " --set " + quote("environment={\"image\": \"" + path("negative.exr") + "\"}"),
+                       {"config.environment.image"});
+  }
+  expect_usage_error("render " + scene() + out + " --set " + quote("environment=[1, -2, 0]"), {"config.environment[1]"});
+  expect_usage_error("render " + scene() + out + " --set " + quote(R"(aovs=["albedo", "glow"])"), {"config.aovs[1]", "glow"});
   expect_usage_error("render " + quote(path("missing.gltf")) + out, {path("missing.gltf"), "no such scene file"});
   expect_usage_error("render " + scene(), {"-o"});
   expect_usage_error("render -o " + quote(path("x.exr")), {"scene"});
@@ -145,7 +137,9 @@ TEST_F(CliTest, TinyRenderWritesExrWithAttributesAndStats) {
   auto in = OIIO::ImageInput::open(exr);
   ASSERT_TRUE(in) << OIIO::geterror();
   const OIIO::ImageSpec& spec = in->spec();
-  EXPECT_EQ(spec.nchannels, 3);
+  ASSERT_EQ(spec.nchannels, 4);  // R, G, B and alpha
+  EXPECT_EQ(spec.channelnames[3], "A");
+  EXPECT_EQ(spec.alpha_channel, 3);
   EXPECT_EQ(spec.format, OIIO::TypeDesc::FLOAT);
   EXPECT_EQ(spec.get_string_attribute("compression"), "zip");
   EXPECT_GT(spec.get_float_attribute("tessera:render_seconds", -1.0f), 0.0f);

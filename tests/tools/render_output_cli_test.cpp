@@ -2,6 +2,7 @@
 // bad output is refused in one line with exit code 2 before the scene is
 // loaded, and the image and the --stats JSON appear together or not at all.
 #include "io/exr_io.h"
+#include "support/cli_run.h"
 #include "support/test_scenes.h"
 
 #include <OpenImageIO/imageio.h>
@@ -23,24 +24,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
-struct Outcome {
-  int code = -1;
-  std::string out, err;
-  double seconds = 0.0;
-};
+using Outcome = test::CliOutcome;
+using test::slurp;
 
-std::string quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-std::string slurp(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
+std::string quote(const std::string& s) { return test::shell_quote(s); }
 
 // A render that would take many minutes: an output error that comes back
 // within the time the binary takes to start and fail on a busy machine was
@@ -66,17 +53,7 @@ class RenderOutputCliTest : public ::testing::Test {
 
   /// Runs TESSERA_BINARY with `args`, after `prefix` (a wrapper command).
   Outcome run(const std::string& args, const std::string& prefix = "") const {
-    const fs::path out = root_ / "log" / "stdout.txt", err = root_ / "log" / "stderr.txt";
-    const std::string cmd = prefix + quote(TESSERA_BINARY) + " " + args + " >" + quote(out.string()) + " 2>" +
-                            quote(err.string()) + " </dev/null";
-    const auto t0 = std::chrono::steady_clock::now();
-    const int status = std::system(cmd.c_str());
-    Outcome r;
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
+    return test::run_tessera_logged(root_ / "log", args, prefix);
   }
 
   /// Exit code 2, one line on stderr with every needle, quickly, and no file written.
