@@ -73,6 +73,8 @@ std::vector<BatchEntry> parse_sweep(const Json& body, SceneLibrary& scenes, cons
     // A sweep over width, height or reference needs the reference that fits each entry.
     if (cfg.reference != first.config.reference || cfg.width != first.config.width || cfg.height != first.config.height)
       r.reference = load_request_reference(cfg, r.scene, at("sweep", out.size()));
+    if (cfg.environment != first.config.environment)
+      r.environment_map = load_request_environment(cfg, r.scene, at("sweep", out.size()));
     r.config = cfg;
     out.push_back({std::move(r), std::move(label)});
   }

@@ -76,6 +76,7 @@ void Dispatcher::run() {
       cb.cancel = &job->cancel_token();
       cb.reference = job->reference();
       cb.reference_name = job->config().reference;
+      cb.environment_map = job->environment_map();
       cb.flip = true;
       RenderResult r = render_scene(pool_, *scene, job->config(), cb);
       metrics_.render(r.stats.counters.rays(), r.stats.render_seconds);

@@ -32,6 +32,7 @@ Job::Job(std::string id, RenderRequest request, Metrics* metrics, std::string ba
       config_(request.config),
       load_seconds_(request.scene.load_seconds),
       reference_(std::move(request.reference)),
+      environment_map_(std::move(request.environment_map)),
       metrics_(metrics),
       scene_(std::move(request.scene.scene)),
       created_(std::chrono::steady_clock::now()) {}
@@ -76,7 +77,10 @@ void Job::finish(RenderResult&& r) {
   std::lock_guard lock(mu_);
   stats_ = std::move(r.stats);
   has_stats_ = true;
-  if (!stats_.cancelled) image_ = r.film.image();
+  if (!stats_.cancelled) {
+    image_ = r.film.image();
+    channels_ = r.film.extra_channels();
+  }
   set_state(stats_.cancelled ? JobState::Cancelled : JobState::Done);
 }
 
@@ -135,7 +139,7 @@ Bytes Job::exr() {
     if (state_ != JobState::Done) return nullptr;
     opt = film_exr_options(stats_, config_);
   }
-  exr_ = std::make_shared<const std::vector<uint8_t>>(encode_exr(image_, opt));
+  exr_ = std::make_shared<const std::vector<uint8_t>>(encode_exr(image_, opt, channels_));
   return exr_;
 }
 

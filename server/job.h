@@ -5,6 +5,7 @@
 /// and the PNG preview are encoded on first request, by the HTTP thread that
 /// asks, so the dispatcher only renders.
 #include "core/image.h"
+#include "io/exr_io.h"
 #include "server/render_request.h"
 #include "scheduler/render_scene.h"
 
@@ -57,6 +58,8 @@ class Job {
   [[nodiscard]] double load_seconds() const { return load_seconds_; }
   /// The config's reference image (immutable, shared); null = none.
   [[nodiscard]] const RgbImage* reference() const { return reference_.get(); }
+  /// The decoded map of an image environment (immutable, shared); null = none.
+  [[nodiscard]] const RgbImage* environment_map() const { return environment_map_.get(); }
 
   // --- readers ------------------------------------------------------------
   /// Waits until the job is final or `timeout` passes; returns the state.
@@ -81,6 +84,7 @@ class Job {
   const RenderConfig config_;
   const double load_seconds_;
   const std::shared_ptr<const RgbImage> reference_;
+  const std::shared_ptr<const RgbImage> environment_map_;
   Metrics* const metrics_;
   CancelToken cancel_;
   std::atomic<size_t> tiles_done_{0}, tiles_total_{0};
@@ -90,6 +94,7 @@ class Job {
   JobState state_ = JobState::Queued;
   std::shared_ptr<const Scene> scene_;
   RgbImage image_;  ///< set once, on Done; immutable after (read without mu_ once Done is seen)
+  std::vector<ChannelPlane> channels_;  ///< the EXR's extra channels (alpha, AOVs); set with image_
   RenderStats stats_;
   bool has_stats_ = false;
   std::string error_;

@@ -22,7 +22,8 @@ paths:
       description: |
         Queues a job and waits for it. A client that disconnects while it
         waits cancels its job. The answer is the EXR (stats in the
-        `X-Tessera-Stats` header), or JSON with `Accept: application/json`.
+        `X-Tessera-Stats` header), JSON with `Accept: application/json`, or
+        an 8-bit sRGB PNG with `Accept: image/png`.
       requestBody:
         required: true
         content:
@@ -46,6 +47,8 @@ paths:
               schema: {type: string}
           content:
             image/x-exr:
+              schema: {type: string, format: binary}
+            image/png:
               schema: {type: string, format: binary}
             application/json:
               schema:
@@ -120,13 +123,26 @@ paths:
       summary: The job's EXR
       responses:
         '200':
-          description: Linear RGB, float (or half with config.half_float), zip; the stats document in the header attributes `tessera:*`.
+          description: Linear RGB and alpha (A), then the AOV channels config.aovs asks for, float (or half with config.half_float), zip; the stats document in the header attributes `tessera:*`.
           headers:
             X-Tessera-Stats: {schema: {type: string}}
           content: {image/x-exr: {schema: {type: string, format: binary}}}
         '404': {$ref: '#/components/responses/NotFound'}
         '409':
           description: Not done yet (`not_ready`) or finished without an image (`no_image`).
+          content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
+  /v1/jobs/{id}/image.png:
+    parameters:
+      - {name: id, in: path, required: true, schema: {type: string}}
+    get:
+      summary: The job's image as an 8-bit sRGB PNG (the same bytes as preview.png)
+      responses:
+        '200':
+          description: The image, clamped to [0, 1], sRGB transfer function.
+          content: {image/png: {schema: {type: string, format: binary}}}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409':
+          description: Not done yet, or no image.
           content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
   /v1/jobs/{id}/preview.png:
     parameters:
@@ -329,9 +345,10 @@ components:
           default: [1, 1]
         max_depth: {type: integer, minimum: 0, description: 'Scattering events; held to --max-depth', default: 10}
         nee_at_max_depth: {type: boolean, default: true}
-        tlas: {type: string, enum: ['off', 'on', auto], default: 'off'}
+        tlas: {type: string, enum: ['off', 'on', auto], default: auto}
+        accel: {type: string, enum: [bvh2, bvh4, bvh8], default: bvh8}
         threads: {type: integer, minimum: 0, description: '0 = all hardware threads; more than --max-threads is refused (422)', default: 1}
-        sampler: {type: string, enum: [halton-owen, halton-permute, halton-none, independent], default: halton-owen}
+        sampler: {type: string, enum: [halton-owen, halton-permute, halton-none, sobol-owen, independent], default: halton-owen}
         seed: {type: integer, minimum: 0, default: 0}
         tile_size: {type: integer, minimum: 1, maximum: 4096, default: 32}
         tile_order: {type: string, enum: [row-major, morton, spiral], default: row-major}
@@ -339,12 +356,38 @@ components:
         clamp: {type: number, minimum: 0, default: 0}
         scene_index: {type: integer, minimum: -1, default: -1}
         half_float: {type: boolean, default: false}
+        time_limit_s: {type: number, minimum: 0, default: 0}
+        target_relmse: {type: number, minimum: 0, default: 0}
+        max_spp: {type: integer, minimum: 0, default: 0}
+        reference: {type: string, description: 'A file in the named scene''s folder', default: ''}
+        variant: {type: string, description: '"auto", "full" or a compiled variant''s name', default: auto}
+        render_path: {type: string, description: 'Old name of variant, accepted for one release'}
+        camera:
+          description: '"auto" (the file''s first camera, else a view framing the scene), a camera index, {"position", "look_at", "up", "yfov_deg"} or {"fit": true, "azimuth_deg", "elevation_deg", "yfov_deg"}'
+          oneOf:
+            - {type: string, enum: [auto]}
+            - {type: integer, minimum: 0}
+            - {type: object}
+          default: auto
+        environment:
+          description: '"auto" (radiance 1 when the scene has no light), "none", [r, g, b], {"radiance": [r, g, b], "visible": true} or {"image": FILE or data: URI, "strength": 1, "rotation_deg": 0, "visible": true}; a FILE lies in the named scene''s folder'
+          oneOf:
+            - {type: string, enum: [auto, none]}
+            - {type: array, items: {type: number, minimum: 0}, minItems: 3, maxItems: 3}
+            - {type: object}
+          default: auto
+        aovs:
+          type: array
+          items: {type: string, enum: [albedo, normal, depth, position]}
+          uniqueItems: true
+          default: []
     JobLinks:
       type: object
       properties:
         id: {type: string}
         status_url: {type: string}
         image_url: {type: string}
+        image_png_url: {type: string}
         preview_url: {type: string}
     JobStatus:
       type: object

@@ -1,9 +1,13 @@
 #include "server/render_request.h"
 
 #include "server/api_error.h"
+#include "io/environment_image.h"
 #include "io/reference_image.h"
 #include "render/config_reference.h"
+#include "server/base64.h"
 
+#include <filesystem>
+#include <optional>
 #include <thread>
 
 namespace tessera::server {
@@ -68,6 +72,32 @@ std::shared_ptr<const RgbImage> load_request_reference(const RenderConfig& cfg, 
   }
 }
 
+std::shared_ptr<const RgbImage> load_request_environment(const RenderConfig& cfg, const LoadedScene& scene,
+                                                         const std::string& field) {
+  if (cfg.environment.kind != EnvironmentSpec::Kind::Image) return nullptr;
+  const std::string f = field + ".environment.image";
+  const std::string& name = cfg.environment.image;
+  try {
+    if (name.rfind("data:", 0) == 0) {
+      const size_t comma = name.find(',');
+      if (comma == std::string::npos || comma < 12 || name.compare(comma - 7, 7, ";base64") != 0)
+        throw ApiError(422, "invalid", f + ": expected a data URI of the form data:<type>;base64,<bytes>", f);
+      const std::optional<std::vector<uint8_t>> bytes = base64_decode(std::string_view(name).substr(comma + 1));
+      if (!bytes) throw ApiError(422, "invalid", f + ": the data URI's payload is not valid base64", f);
+      return std::make_shared<const RgbImage>(decode_environment_image(*bytes, f));
+    }
+    if (scene.folder.empty())
+      throw ApiError(403, "forbidden",
+                     f + ": an inline scene has no folder to read '" + name +
+                         "' from (give the map as a data: URI, or name a scene of the server's --scenes folder)",
+                     f);
+    const std::filesystem::path p = resolve_inside_folder(scene.folder, name, f);
+    return std::make_shared<const RgbImage>(read_environment_image(p.string(), f, {}, name));
+  } catch (const InputError& e) {
+    throw to_api_error(e);
+  }
+}
+
 RenderRequest parse_render_request(const Json& body, SceneLibrary& scenes, const ServerOptions& opt, const std::string& field) {
   const std::string where = field.empty() ? "body" : field;
   if (!body.is_object()) throw ApiError(422, "invalid", where + ": expected a JSON object {\"scene\", \"config\"}, got " + type_name(body), field);
@@ -89,6 +119,7 @@ RenderRequest parse_render_request(const Json& body, SceneLibrary& scenes, const
     throw ApiError(e.status(), e.code(), field + "." + e.what(), e.field().empty() ? field : field + "." + e.field());
   }
   r.reference = load_request_reference(r.config, r.scene, cfield);
+  r.environment_map = load_request_environment(r.config, r.scene, cfield);
   return r;
 }
 

@@ -16,6 +16,9 @@ struct RenderRequest {
   /// Config `reference`, read from the scene's folder at request time (so a
   /// missing or mis-sized file is a 4xx, not a failed job); null = none.
   std::shared_ptr<const RgbImage> reference;
+  /// The map of an image environment (config.environment.image), decoded at
+  /// request time too; null = none.
+  std::shared_ptr<const RgbImage> environment_map;
 };
 
 /// CONFIG through RenderConfig's strict parser; ApiError 422 naming config.<key>.
@@ -31,6 +34,13 @@ void check_limits(const RenderConfig& cfg, const ServerOptions& opt, const std::
 /// a size that differs from the render's.
 [[nodiscard]] std::shared_ptr<const RgbImage> load_request_reference(const RenderConfig& cfg, const LoadedScene& scene,
                                                                      const std::string& field = "config");
+
+/// The map of an image environment: a data: URI (base64 EXR or Radiance
+/// HDR), or a file inside the scene's folder (403 for an inline scene or a
+/// path out of the folder; 404/422 naming `<field>.environment.image` for a
+/// missing or bad file). Null when the environment is no image.
+[[nodiscard]] std::shared_ptr<const RgbImage> load_request_environment(const RenderConfig& cfg, const LoadedScene& scene,
+                                                                       const std::string& field = "config");
 
 /// A whole {"scene", "config"} object (a POST /v1/render or /v1/jobs body,
 /// or one entry of a batch); `field` prefixes error fields ("jobs[2]").

@@ -150,12 +150,18 @@ bool wants_json(const Request& req) {
   return req.get_header_value("Accept").find(kJsonType) != std::string::npos;
 }
 
+/// An Accept header naming image/png (and not JSON, which wins: it carries the stats).
+bool wants_png(const Request& req) {
+  return !wants_json(req) && req.get_header_value("Accept").find("image/png") != std::string::npos;
+}
+
 std::string job_url(const std::string& id) { return "/v1/jobs/" + id; }
 
 nlohmann::json job_links(const Job& j) {
   return {{"id", j.id()},
           {"status_url", job_url(j.id())},
           {"image_url", job_url(j.id()) + "/image.exr"},
+          {"image_png_url", job_url(j.id()) + "/image.png"},
           {"preview_url", job_url(j.id()) + "/preview.png"}};
 }
 
@@ -199,6 +205,7 @@ std::span<const RenderServer::Route> RenderServer::routes() {
       {"GET", "/v1/jobs/{id}", &S::get_job},
       {"DELETE", "/v1/jobs/{id}", &S::delete_job},
       {"GET", "/v1/jobs/{id}/image.exr", &S::get_job_exr},
+      {"GET", "/v1/jobs/{id}/image.png", &S::get_job_png},
       {"GET", "/v1/jobs/{id}/preview.png", &S::get_job_png},
       {"POST", "/v1/batches", nullptr, &S::post_batch},
       {"GET", "/v1/batches/{id}", &S::get_batch},
@@ -409,12 +416,18 @@ void RenderServer::post_render(const Request& req, const std::string& text, Resp
     throw ApiError(409, "cancelled", "the job was cancelled (DELETE " + job_url(job->id()) + ")");
   }
   const nlohmann::json stats = job->stats();
+  res.set_header("X-Tessera-Stats", stats_header(stats));
+  if (wants_png(req)) {
+    const Bytes png = job->preview_png();
+    res.status = 200;
+    res.set_content(reinterpret_cast<const char*>(png->data()), png->size(), "image/png");
+    return;
+  }
   const Bytes exr = job->exr();
   if (wants_json(req)) {
     send_json(res, 200, {{"id", job->id()}, {"stats", stats}, {"image_exr_base64", base64_encode(exr->data(), exr->size())}});
     return;
   }
-  res.set_header("X-Tessera-Stats", stats_header(stats));
   res.status = 200;
   res.set_content(reinterpret_cast<const char*>(exr->data()), exr->size(), kExrType);
 }

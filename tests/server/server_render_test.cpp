@@ -84,10 +84,7 @@ TEST(ServerRender, InlineGltfAndGlbRender) {
   ASSERT_EQ(r->status, 200) << r->body;
   const RgbImage img = decode(r->body);
   // Furnace: albedo 0.5, emission 0.5, depth 3 → 0.5 (1 + 0.5 + 0.25 + 0.125) everywhere.
-  double mean = 0.0;
-  for (float v : img.rgb) mean += v;
-  mean /= double(img.rgb.size());
-  EXPECT_NEAR(mean, 0.9375, 0.02);
+  EXPECT_NEAR(mean_of(img), 0.9375, 0.02);
 
   // The same document as a GLB: JSON chunk, no BIN chunk (buffers stay data: URIs).
   std::string text = furnace_box(vec3(0.5f), vec3(0.5f)).text();
@@ -130,6 +127,73 @@ TEST(ServerRender, ScenesAreListedAndCountedInMetrics) {
   EXPECT_EQ(metric(m->body, "tessera_http_requests_total{route=\"GET /v1/scenes\",code=\"200\"}"), 1.0);
   EXPECT_EQ(metric(m->body, "tessera_queue_length"), 0.0);
   EXPECT_GT(metric(m->body, "tessera_render_seconds_total"), 0.0);
+}
+
+}  // namespace
+}  // namespace tessera::test
+
+namespace tessera::test {
+namespace {
+
+TEST(ServerRender, AcceptImagePngGivesAPngOfTheRenderAndOfTheJob) {
+  TestServer s;
+  auto c = s.client();
+  auto r = post_json(c, "/v1/render", render_body(inline_box()), {{"Accept", "image/png"}});
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  EXPECT_EQ(r->get_header_value("Content-Type"), "image/png");
+  ASSERT_GT(r->body.size(), 8u);
+  EXPECT_EQ(r->body.substr(1, 3), "PNG");
+  EXPECT_FALSE(r->get_header_value("X-Tessera-Stats").empty());
+
+  auto j = post_json(c, "/v1/jobs", render_body(inline_box()));
+  ASSERT_TRUE(j);
+  const nlohmann::json links = nlohmann::json::parse(j->body);
+  const std::string url = links["image_png_url"];
+  EXPECT_EQ(url, links["status_url"].get<std::string>() + "/image.png");
+  for (int i = 0; i < 500; ++i) {
+    auto st = c.Get(links["status_url"].get<std::string>().c_str());
+    if (st && nlohmann::json::parse(st->body)["state"] == "done") break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  auto png = c.Get(url.c_str());
+  ASSERT_TRUE(png);
+  ASSERT_EQ(png->status, 200) << png->body;
+  EXPECT_EQ(png->get_header_value("Content-Type"), "image/png");
+  EXPECT_EQ(png->body.substr(1, 3), "PNG");
+}
+
+TEST(ServerRender, AnEnvironmentMapAsADataUriLightsAnInlineScene) {
+  TestServer s;
+  auto c = s.client();
+  // A 4 × 2 map of radiance 0.5: the render of a camera-less box under it is grey, not black.
+  const std::vector<uint8_t> exr = encode_exr(RgbImage{4, 2, std::vector<float>(4 * 2 * 3, 0.5f)});
+  const std::string uri = "data:image/x-exr;base64," + server::base64_encode(exr.data(), exr.size());
+  test::GltfBuilder b;
+  const int m = b.material(vec3(0.8f));
+  b.node(box_mesh(b, vec3(-1.0f), vec3(1.0f), m));
+  nlohmann::json cfg = tiny_config(16, 4);
+  cfg["environment"] = {{"image", uri}};
+  auto r = post_json(c, "/v1/render", render_body({{"gltf", b.json()}}, cfg));
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200) << r->body;
+  // The sky (0.5) and the box (its furnace value 0.8 × 0.5, estimated by
+  // sampling the map): the mean lies between, a few standard errors wide.
+  const double mean = mean_of(decode(r->body));
+  EXPECT_GT(mean, 0.4 - 0.03);
+  EXPECT_LT(mean, 0.5 + 0.03);
+
+  // A file name needs a scene folder; a broken data URI is named.
+  cfg["environment"] = {{"image", "sky.exr"}};
+  auto f = post_json(c, "/v1/render", render_body({{"gltf", b.json()}}, cfg));
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->status, 403) << f->body;
+  EXPECT_EQ(error_field(f), "config.environment.image");
+  cfg["environment"] = {{"image", "data:image/x-exr;base64,@@@@"}};
+  auto bad = post_json(c, "/v1/render", render_body({{"gltf", b.json()}}, cfg));
+  ASSERT_TRUE(bad);
+  EXPECT_EQ(bad->status, 422) << bad->body;
+  EXPECT_EQ(error_field(bad), "config.environment.image");
 }
 
 }  // namespace

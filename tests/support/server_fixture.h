@@ -71,6 +71,13 @@ inline httplib::Result post_json(httplib::Client& c, const std::string& path, co
   return c.Post(path.c_str(), headers, body.dump(), "application/json");
 }
 
+/// Mean of every channel value of an image.
+inline double mean_of(const RgbImage& img) {
+  double mean = 0.0;
+  for (float v : img.rgb) mean += v;
+  return img.rgb.empty() ? 0.0 : mean / double(img.rgb.size());
+}
+
 inline nlohmann::json tiny_config(int size = 16, int spp = 1) {
   return {{"width", size}, {"height", size}, {"spp", {spp, 1}}, {"max_depth", 3}};
 }
