@@ -2,24 +2,15 @@
 
 #include "shading/bsdf_ggx.h"
 
-#include <atomic>
+#include "core/built_once.h"
 
 namespace tessera {
 
-namespace {
-std::atomic<bool> g_built{false};
-}  // namespace
-
 const SpecularAlbedo& SpecularAlbedo::get() {
-  static const SpecularAlbedo table = [] {
-    SpecularAlbedo t;
-    g_built.store(true, std::memory_order_release);  // once, not on every lookup
-    return t;
-  }();
-  return table;
+  return BuiltOnce<SpecularAlbedo>::get([] { return SpecularAlbedo(); });
 }
 
-bool SpecularAlbedo::built() { return g_built.load(std::memory_order_acquire); }
+bool SpecularAlbedo::built() { return BuiltOnce<SpecularAlbedo>::built(); }
 
 SpecularAlbedo::SpecularAlbedo() {
   // Stratified visible-normal quadrature: f·cos/pdf of the lobe is

@@ -1,23 +1,14 @@
 #include "shading/bsdf_sheen.h"
 
-#include <atomic>
+#include "core/built_once.h"
 
 namespace tessera {
 
-namespace {
-std::atomic<bool> g_built{false};
-}  // namespace
-
 const SheenAlbedo& SheenAlbedo::get() {
-  static const SheenAlbedo table = [] {
-    SheenAlbedo t;
-    g_built.store(true, std::memory_order_release);
-    return t;
-  }();
-  return table;
+  return BuiltOnce<SheenAlbedo>::get([] { return SheenAlbedo(); });
 }
 
-bool SheenAlbedo::built() { return g_built.load(std::memory_order_acquire); }
+bool SheenAlbedo::built() { return BuiltOnce<SheenAlbedo>::built(); }
 
 SheenAlbedo::SheenAlbedo() {
   // Midpoint quadrature in (cos θi, φ): the lobe is smooth but reaches its
