@@ -6,6 +6,7 @@
 #include "scheduler/render_session.h"
 #include "scheduler/arena_pool.h"
 #include "shading/bsdf_albedo.h"
+#include "shading/bsdf_sheen.h"
 #include "support/test_scenes.h"
 
 #include <gtest/gtest.h>
@@ -55,6 +56,15 @@ TEST(ShadingTables, BuiltWithTheAccelNotInTheTimedRender) {
   {
     const RenderSession metal_session(pool, metal, small_config());
     EXPECT_TRUE(SpecularAlbedo::built()) << "the metal-rough scene's build did not build its table";
+    EXPECT_FALSE(SheenAlbedo::built()) << "a scene without sheen needs no sheen table";
+  }
+  test::GltfBuilder b;
+  b.node(test::box_mesh(b, vec3(-1.0f), vec3(1.0f),
+                        b.material_json({{"extensions", {{"KHR_materials_sheen", {{"sheenColorFactor", {1, 1, 1}}}}}}})));
+  const Scene sheen = b.load();
+  {
+    const RenderSession sheen_session(pool, sheen, small_config());
+    EXPECT_TRUE(SheenAlbedo::built()) << "the sheen scene's build did not build its table";
   }
 }
 
