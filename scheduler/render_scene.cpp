@@ -39,9 +39,11 @@ RenderResult render_scene(ArenaPool& pool, const Scene& scene, const RenderConfi
   using Clock = std::chrono::steady_clock;
   RenderResult out;
   RenderStats& st = out.stats;
-  RenderSession session(pool, scene, cfg, cb.environment_map);
+  RenderSession session(pool, scene, cfg, cb.environment_map, cb.prepared);
   if (cb.reference) check_same_size(session.film(), *cb.reference, "reference");
   st.build_seconds = session.build_seconds();
+  st.accel_cached = session.reused_prepared() && cb.prepared_reused;
+  if (session.reused_prepared() && !cb.prepared_reused) st.build_seconds += cb.prepared->build_seconds;
   st.accel = session.accel().info();
   st.lights = session.lights().size();
   st.instances = scene.instances.size();

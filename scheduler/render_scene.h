@@ -7,6 +7,7 @@
 /// pass of spp X×Y samples. With a reference, the comparison (MSE, relMSE,
 /// FLIP) is part of the render, so every caller reports the same figures.
 #include "scheduler/arena_pool.h"
+#include "scheduler/prepared_scene.h"
 #include "core/image.h"
 #include "render/film.h"
 #include "render/render_config.h"
@@ -30,6 +31,12 @@ struct RenderCallbacks {
   /// The decoded map of an image environment (config.environment), read by
   /// the front end from where its rules allow; required for one.
   const RgbImage* environment_map = nullptr;
+  /// The scene's accel and light table for this config's accel and tlas
+  /// (PreparedSceneCache); null: the render builds its own. `prepared_reused`:
+  /// an earlier render built them (stats accel_cached); otherwise they were
+  /// built for this render and their build time is its build_seconds.
+  std::shared_ptr<const PreparedScene> prepared;
+  bool prepared_reused = false;
 };
 
 struct RenderResult {

@@ -6,6 +6,7 @@
 #include "accel/accel.h"
 #include "lights/area_lights.h"
 #include "scheduler/arena_pool.h"
+#include "scheduler/prepared_scene.h"
 #include "render/film.h"
 #include "render/path_integrator.h"
 #include "render/render_config.h"
@@ -22,8 +23,11 @@ namespace tessera {
 class RenderSession {
  public:
   /// `environment_map`: the decoded image of an image environment (config.environment), else null.
-  RenderSession(ArenaPool& pool, const Scene& scene, const RenderConfig& cfg, const RgbImage* environment_map = nullptr);
-  RenderSession(const RenderSession&) = delete;  // the integrator points at our accel and lights
+  /// `prepared`: the accel and light table built for this scene and cfg's
+  /// accel and tlas before (PreparedSceneCache), else null: built here.
+  RenderSession(ArenaPool& pool, const Scene& scene, const RenderConfig& cfg, const RgbImage* environment_map = nullptr,
+                std::shared_ptr<const PreparedScene> prepared = nullptr);
+  RenderSession(const RenderSession&) = delete;  // the integrator points at our environment
   RenderSession& operator=(const RenderSession&) = delete;
 
   /// Renders samples [samples_per_pixel(), samples_per_pixel() + count) of
@@ -34,8 +38,10 @@ class RenderSession {
   [[nodiscard]] Film& film() { return film_; }
   [[nodiscard]] uint64_t samples_per_pixel() const { return done_; }
   [[nodiscard]] const std::vector<Tile>& tiles() const { return tiles_; }
-  [[nodiscard]] const Accel& accel() const { return accel_; }
-  [[nodiscard]] const AreaLights& lights() const { return lights_; }
+  [[nodiscard]] const Accel& accel() const { return prepared_->accel; }
+  [[nodiscard]] const AreaLights& lights() const { return prepared_->lights; }
+  /// Whether the accel and light table came prebuilt (not built by this session).
+  [[nodiscard]] bool reused_prepared() const { return reused_; }
   [[nodiscard]] const PathIntegrator& integrator() const { return integrator_; }
   /// The environment the config chose for this scene, if any.
   [[nodiscard]] const std::optional<EnvironmentLight>& environment() const { return environment_; }
@@ -48,8 +54,8 @@ class RenderSession {
   ArenaPool& pool_;
   RenderConfig cfg_;
   std::chrono::steady_clock::time_point build_start_;  // first: the members below are timed from it
-  Accel accel_;
-  AreaLights lights_;
+  bool reused_;
+  std::shared_ptr<const PreparedScene> prepared_;
   std::vector<std::string> environment_warnings_;
   std::optional<EnvironmentLight> environment_;  // its map's sampling distribution: part of the build time
   PathIntegrator integrator_;  // builds the sampler's tables: part of the build time

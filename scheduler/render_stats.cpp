@@ -18,6 +18,7 @@ nlohmann::json RenderStats::to_json() const {
   }
   return json{{"load_seconds", load_seconds},
               {"build_seconds", build_seconds},
+              {"accel_cached", accel_cached},
               {"render_seconds", render_seconds},
               {"rays", {{"camera", counters.camera_rays},
                         {"bounce", counters.bounce_rays},
