@@ -7,8 +7,9 @@
 //  2. requests/s for tiny renders (16x16, 1 spp) with 1, 8 and 32 clients,
 //     for a 12-triangle inline scene (with the default halton-owen sampler,
 //     whose per-tile setup dominates, and with the independent sampler, where
-//     the service's own cost shows) and for the named cornell-bunny (its BVH
-//     build, done per job, dominates).
+//     the service's own cost shows) and for the named cornell-bunny, with its
+//     built BVH reused across jobs (the prepared-scene cache) and, beside it
+//     on a second server, built for every job (--scene-cache-bytes 0).
 #include "server/base64.h"
 #include "io/exr_io.h"
 #include "io/gltf_loader.h"
@@ -138,6 +139,11 @@ int main(int argc, char** argv) {
   server::RenderServer srv(opt);
   const int port = srv.bind();
   std::thread serving([&] { srv.run(); });
+  server::ServerOptions no_cache_opt = opt;
+  no_cache_opt.scene_cache_bytes = 0;
+  server::RenderServer no_cache(no_cache_opt);
+  const int no_cache_port = no_cache.bind();
+  std::thread serving_no_cache([&] { no_cache.run(); });
 
   // --- 1. one ~1 s render: service vs library ------------------------------
   const Scene scene = load_gltf_file(a.scenes + "/cornell-bunny.gltf");
@@ -218,20 +224,22 @@ int main(int argc, char** argv) {
   const nlohmann::json box = {{"gltf", tiny_scene()}}, bunny = {{"name", "cornell-bunny"}};
   const std::string bodies[] = {tiny(box, "halton-owen"), tiny(box, "independent"), tiny(bunny, "halton-owen")};
   std::printf("requests/s, 16x16 1 spp renders, %.1f s per point:\n", a.duration);
-  std::printf("  clients   box, halton-owen   box, independent   cornell-bunny, halton-owen\n");
+  std::printf("  clients   box, halton-owen   box, independent   cornell-bunny, halton-owen   the same, no scene cache\n");
   for (int clients : {1, 8, 32}) {
-    double rate[3];
+    double rate[4];
     int failures = 0;
-    for (int b = 0; b < 3; ++b) {
+    for (int b = 0; b < 4; ++b) {
       int f = 0;
-      rate[b] = throughput(port, bodies[b], clients, a.duration, &f);
+      rate[b] = throughput(b < 3 ? port : no_cache_port, bodies[std::min(b, 2)], clients, a.duration, &f);
       failures += f;
     }
-    std::printf("  %7d   %16.1f   %16.1f   %26.1f%s\n", clients, rate[0], rate[1], rate[2],
+    std::printf("  %7d   %16.1f   %16.1f   %26.1f   %24.1f%s\n", clients, rate[0], rate[1], rate[2], rate[3],
                 failures ? "   (some requests failed)" : "");
     std::fflush(stdout);
   }
   srv.shutdown();
   serving.join();
+  no_cache.shutdown();
+  serving_no_cache.join();
   return 0;
 }

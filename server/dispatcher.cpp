@@ -6,8 +6,8 @@
 
 namespace tessera::server {
 
-Dispatcher::Dispatcher(Metrics& metrics, size_t max_queue)
-    : metrics_(metrics), max_queue_(max_queue), thread_([this] { run(); }) {}
+Dispatcher::Dispatcher(Metrics& metrics, size_t max_queue, size_t scene_cache_bytes)
+    : metrics_(metrics), max_queue_(max_queue), cache_(scene_cache_bytes), thread_([this] { run(); }) {}
 
 Dispatcher::~Dispatcher() { shutdown(ShutdownMode::Cancel); }
 
@@ -77,6 +77,9 @@ void Dispatcher::run() {
       cb.reference = job->reference();
       cb.reference_name = job->config().reference;
       cb.environment_map = job->environment_map();
+      const PreparedSceneCache::Lookup prepared = cache_.get(scene, job->config().tlas, job->config().accel);
+      cb.prepared = prepared.prepared;
+      cb.prepared_reused = prepared.hit;
       cb.flip = true;
       RenderResult r = render_scene(pool_, *scene, job->config(), cb);
       metrics_.render(r.stats.counters.rays(), r.stats.render_seconds);

@@ -3,8 +3,10 @@
 /// time, each in the process's long-lived oneTBB arena for its thread count
 /// (ArenaPool), so a job's `threads` is exactly the parallelism it gets and
 /// no two renders compete for cores. HTTP threads only submit, cancel and
-/// wait.
+/// wait. A job on a scene rendered before reuses its accel and light table
+/// from the prepared-scene cache (same scene object, accel and tlas).
 #include "scheduler/arena_pool.h"
+#include "scheduler/prepared_scene.h"
 #include "server/job.h"
 #include "server/server_options.h"
 
@@ -21,7 +23,8 @@ class Dispatcher {
  public:
   enum class Submit { Ok, QueueFull, ShuttingDown };
 
-  Dispatcher(Metrics& metrics, size_t max_queue);
+  /// `scene_cache_bytes`: the prepared-scene cache's budget (0: no reuse).
+  Dispatcher(Metrics& metrics, size_t max_queue, size_t scene_cache_bytes);
   ~Dispatcher();  ///< shutdown(Cancel) if not done yet
   Dispatcher(const Dispatcher&) = delete;
   Dispatcher& operator=(const Dispatcher&) = delete;
@@ -32,6 +35,7 @@ class Dispatcher {
   /// tile); false when the job already finished.
   bool cancel(const std::shared_ptr<Job>& job);
   [[nodiscard]] size_t queue_length() const;
+  [[nodiscard]] PreparedSceneCache::Stats scene_cache_stats() const { return cache_.stats(); }
   /// Refuses new jobs; Cancel: cancels the queue and the running job;
   /// Finish: renders what is queued. Returns when the thread has ended.
   void shutdown(ShutdownMode mode);
@@ -42,6 +46,7 @@ class Dispatcher {
   Metrics& metrics_;
   const size_t max_queue_;
   ArenaPool pool_;  ///< used by the dispatcher thread only
+  PreparedSceneCache cache_;
   mutable std::mutex mu_;
   std::condition_variable cv_;
   std::deque<std::shared_ptr<Job>> queue_;

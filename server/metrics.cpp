@@ -26,7 +26,7 @@ void Metrics::render(uint64_t rays, double seconds) {
 
 uint64_t Metrics::jobs_in(JobState s) const { return uint64_t(std::max<int64_t>(0, jobs_[size_t(s)].load(std::memory_order_relaxed))); }
 
-std::string Metrics::prometheus_text(size_t queue_length) const {
+std::string Metrics::prometheus_text(size_t queue_length, const PreparedSceneCache::Stats& cache) const {
   std::ostringstream o;
   std::lock_guard lock(mu_);
   o << "# HELP tessera_http_requests_total HTTP requests answered, by route pattern and status code.\n"
@@ -55,6 +55,22 @@ std::string Metrics::prometheus_text(size_t queue_length) const {
        "# TYPE tessera_renders_total counter\n"
        "tessera_renders_total "
     << renders_ << "\n";
+  o << "# HELP tessera_scene_cache_hits_total Jobs that reused a scene's built accel and light table.\n"
+       "# TYPE tessera_scene_cache_hits_total counter\n"
+       "tessera_scene_cache_hits_total "
+    << cache.hits << "\n"
+    << "# HELP tessera_scene_cache_misses_total Jobs that built them.\n"
+       "# TYPE tessera_scene_cache_misses_total counter\n"
+       "tessera_scene_cache_misses_total "
+    << cache.misses << "\n"
+    << "# HELP tessera_scene_cache_evictions_total Entries dropped to keep the cache in its budget.\n"
+       "# TYPE tessera_scene_cache_evictions_total counter\n"
+       "tessera_scene_cache_evictions_total "
+    << cache.evictions << "\n"
+    << "# HELP tessera_scene_cache_bytes Memory held by the cached accels and light tables.\n"
+       "# TYPE tessera_scene_cache_bytes gauge\n"
+       "tessera_scene_cache_bytes "
+    << cache.bytes << "\n";
   return o.str();
 }
 

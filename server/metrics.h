@@ -2,6 +2,8 @@
 /// The server's counters, published at GET /metrics in Prometheus' text
 /// format: requests by route and status, jobs by state, queue length, rays
 /// traced and render seconds.
+#include "scheduler/prepared_scene.h"
+
 #include <array>
 #include <atomic>
 #include <cstdint>
@@ -25,8 +27,9 @@ class Metrics {
   void render(uint64_t rays, double seconds);
 
   [[nodiscard]] uint64_t jobs_in(JobState s) const;
-  /// The exposition text; the queue length is the dispatcher's, passed in.
-  [[nodiscard]] std::string prometheus_text(size_t queue_length) const;
+  /// The exposition text; the queue length and the prepared-scene cache's
+  /// counters are the dispatcher's, passed in.
+  [[nodiscard]] std::string prometheus_text(size_t queue_length, const PreparedSceneCache::Stats& cache = {}) const;
 
  private:
   mutable std::mutex mu_;

@@ -236,7 +236,7 @@ RenderServer::RenderServer(ServerOptions opt)
     : opt_(std::move(opt)),
       scenes_(opt_.scenes_dir),
       store_(size_t(std::max(1, opt_.jobs_kept))),
-      dispatcher_(metrics_, size_t(std::max(0, opt_.max_queue))),
+      dispatcher_(metrics_, size_t(std::max(0, opt_.max_queue)), size_t(opt_.scene_cache_bytes)),
       http_(std::make_unique<HttpServer>()) {
   install_routes();
 }
@@ -330,7 +330,8 @@ void RenderServer::get_healthz(const Request&, Response& res) {
 }
 
 void RenderServer::get_metrics(const Request&, Response& res) {
-  res.set_content(metrics_.prometheus_text(dispatcher_.queue_length()), "text/plain; version=0.0.4");
+  res.set_content(metrics_.prometheus_text(dispatcher_.queue_length(), dispatcher_.scene_cache_stats()),
+                  "text/plain; version=0.0.4");
 }
 
 int RenderServer::bind() {

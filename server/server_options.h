@@ -21,6 +21,7 @@ struct ServerOptions {
   int max_depth = 1024;            ///< config.max_depth
   int read_timeout_s = 5;          ///< per read on a connection (slow clients)
   int jobs_kept = 256;             ///< finished jobs kept for GET; older ones are forgotten
+  uint64_t scene_cache_bytes = 1ull << 30;  ///< built accels and light tables kept for reuse across jobs
   ShutdownMode on_shutdown = ShutdownMode::Cancel;
   bool log_requests = false;       ///< one line per request on stderr
 

@@ -36,6 +36,9 @@ options:
   --max-depth N         config.max_depth limit (default 1024)
   --read-timeout S      seconds a connection may stall (default 5)
   --jobs-kept N         finished jobs (and batches) kept for GET (default 256)
+  --scene-cache-bytes N built accels and light tables kept for later jobs on
+                        the same scene, least recently used out (default 2^30;
+                        0 = build for every job)
   --on-shutdown MODE    cancel (default) or finish the queued and running jobs
   --log                 one line per request on stderr
   -h, --help            this text
@@ -84,6 +87,7 @@ int run_serve(int argc, char** argv) {
     else if (a == "--max-depth") opt.max_depth = int(count(0, 100000));
     else if (a == "--read-timeout") opt.read_timeout_s = int(count(1, 3600));
     else if (a == "--jobs-kept") opt.jobs_kept = int(count(1, 1 << 20));
+    else if (a == "--scene-cache-bytes") opt.scene_cache_bytes = count(0, uint64_t(1) << 48);
     else if (a == "--on-shutdown") {
       const std::string m = args.value();
       if (m == "cancel") opt.on_shutdown = server::ShutdownMode::Cancel;

@@ -198,3 +198,31 @@ TEST(ServerRender, AnEnvironmentMapAsADataUriLightsAnInlineScene) {
 
 }  // namespace
 }  // namespace tessera::test
+
+namespace tessera::test {
+namespace {
+
+TEST(ServerRender, RepeatedJobsOnANamedSceneReuseItsBuildWithTheSameImage) {
+  TestServer s;
+  auto c = s.client();
+  const nlohmann::json body = render_body(named("cornell-bunny"), tiny_config(16, 1));
+  auto first = post_json(c, "/v1/render", body);
+  auto second = post_json(c, "/v1/render", body);
+  ASSERT_TRUE(first && second);
+  ASSERT_EQ(first->status, 200) << first->body;
+  ASSERT_EQ(second->status, 200) << second->body;
+  EXPECT_TRUE(same_bits(decode(first->body), decode(second->body)));
+  const nlohmann::json s1 = nlohmann::json::parse(first->get_header_value("X-Tessera-Stats"));
+  const nlohmann::json s2 = nlohmann::json::parse(second->get_header_value("X-Tessera-Stats"));
+  // The dispatcher builds through the cache: the first job's build was a miss, the second's a hit.
+  EXPECT_LT(s2["build_seconds"].get<double>(), s1["build_seconds"].get<double>()) << s1.dump() << "\n" << s2.dump();
+  EXPECT_EQ(s2["accel_cached"], true);
+  auto m = c.Get("/metrics");
+  ASSERT_TRUE(m);
+  EXPECT_NE(m->body.find("tessera_scene_cache_hits_total 1\n"), std::string::npos) << m->body;
+  EXPECT_NE(m->body.find("tessera_scene_cache_misses_total 1\n"), std::string::npos) << m->body;
+  EXPECT_EQ(m->body.find("tessera_scene_cache_bytes 0\n"), std::string::npos) << m->body;
+}
+
+}  // namespace
+}  // namespace tessera::test
