@@ -17,11 +17,12 @@ struct Point {
 };
 
 /// One seed's progressive render: passes of 1, 1, 2, 4 … samples until the
-/// next pass would pass `spp_cap` or (predicted) `max_seconds`.
+/// next pass would pass `spp_cap` or (predicted) `max_seconds`. The scene's
+/// accel and light table are `prepared`, built once for the whole study.
 std::vector<Point> one_seed(ArenaPool& pool, const Scene& scene, const RenderConfig& cfg, const RgbImage& reference,
-                            uint64_t spp_cap, double max_seconds) {
+                            uint64_t spp_cap, double max_seconds, const std::shared_ptr<const PreparedScene>& prepared) {
   std::vector<Point> pts;
-  RenderSession session(pool, scene, cfg);
+  RenderSession session(pool, scene, cfg, nullptr, prepared);
   check_same_size(session.film(), reference, "reference");
   double elapsed = 0.0, last_pass = 0.0;
   uint64_t last_count = 0;
@@ -92,16 +93,17 @@ std::vector<ConvergenceRow> run_convergence(ArenaPool& pool, const Scene& scene,
                                             const RgbImage& reference, const ConvergenceOptions& opt,
                                             const std::function<void(const ConvergenceRow&)>& on_row) {
   std::vector<ConvergenceRow> rows;
+  const auto prepared = std::make_shared<const PreparedScene>(scene, base.tlas, base.accel);
   for (const SamplerType s : opt.samplers) {
     RenderConfig cfg = base;
     cfg.sampler = s;
     cfg.spp = {1, 1};
     std::vector<std::vector<Point>> runs;
-    runs.push_back(one_seed(pool, scene, cfg, reference, opt.max_spp, opt.max_seconds));
+    runs.push_back(one_seed(pool, scene, cfg, reference, opt.max_spp, opt.max_seconds, prepared));
     for (int k = 1; k < opt.seeds; ++k) {
       cfg.seed = base.seed + uint64_t(k);
       runs.push_back(one_seed(pool, scene, cfg, reference, std::min(opt.multi_seed_max_spp, opt.max_spp),
-                              opt.max_seconds));
+                              opt.max_seconds, prepared));
       // The same error at 1 spp under another seed: the image ignores the seed.
       if (k == 1 && !runs[0].empty() && !runs[1].empty() && runs[1][0].relmse == runs[0][0].relmse &&
           runs[1][0].mse == runs[0][0].mse) {

@@ -31,14 +31,20 @@ struct Measured {
 /// The fastest of `repeats` renders (a shared machine slows some runs down;
 /// the fastest is the least disturbed); each tile's cost is its least CPU
 /// time over the repeats, which drops one-off outliers (page faults, a cold
-/// cache after preemption). Repeats are compared bit for bit too.
-Measured measure(ArenaPool& pool, const Scene& scene, const RenderConfig& cfg, int repeats) {
+/// cache after preemption). Repeats are compared bit for bit too. Every
+/// render reuses `prepared` (the scene's accel and light table, built once
+/// per study: a thread count's figures are its tile loop's alone).
+Measured measure(ArenaPool& pool, const Scene& scene, const RenderConfig& cfg, int repeats,
+                 const std::shared_ptr<const PreparedScene>& prepared) {
+  RenderCallbacks cb;
+  cb.prepared = prepared;
+  cb.prepared_reused = true;
   Measured best;
   Film first;
   for (int r = 0; r < std::max(1, repeats); ++r) {
     const double cpu0 = process_cpu_seconds();
     const auto t0 = std::chrono::steady_clock::now();
-    RenderResult res = render_scene(pool, scene, cfg);
+    RenderResult res = render_scene(pool, scene, cfg, cb);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const double cores = (process_cpu_seconds() - cpu0) / wall;
     if (r == 0) first = res.film;
@@ -122,10 +128,11 @@ ScalingReport run_scaling(ArenaPool& pool, const Scene& scene, const RenderConfi
   ScalingReport rep;
   Film first;
   std::vector<double> base_costs;
+  const auto prepared = std::make_shared<const PreparedScene>(scene, cfg.tlas, cfg.accel);
   for (const int t : threads) {
     RenderConfig c = cfg;
     c.threads = t;
-    Measured m = measure(pool, scene, c, repeats);
+    Measured m = measure(pool, scene, c, repeats, prepared);
     const RenderStats& st = m.result.stats;
     ScalingRun run;
     run.threads = t;
@@ -177,13 +184,14 @@ std::vector<TileLayoutRun> compare_tile_layouts(ArenaPool& pool, const Scene& sc
   std::vector<TileLayoutRun> out;
   Film first;
   const QueueOverhead o = measure_queue_overhead(pool, 256);
+  const auto prepared = std::make_shared<const PreparedScene>(scene, cfg.tlas, cfg.accel);
   for (const int size : sizes) {
     std::map<std::pair<int, int>, double> first_costs;  // tile origin → CPU cost, first order of this size
     for (const TileOrder order : orders) {
       RenderConfig c = cfg;
       c.tile_size = size;
       c.tile_order = order;
-      Measured m = measure(pool, scene, c, repeats);
+      Measured m = measure(pool, scene, c, repeats, prepared);
       TileLayoutRun run;
       run.tile_size = size;
       run.order = order;
