@@ -7,22 +7,6 @@ namespace {
 
 using namespace std::chrono_literals;
 
-/// Polls a job until it is final or `limit` passes; returns its last status.
-nlohmann::json wait_job(const TestServer& s, const std::string& id, std::chrono::seconds limit = 60s) {
-  auto c = s.client();
-  const auto end = std::chrono::steady_clock::now() + limit;
-  nlohmann::json st;
-  while (std::chrono::steady_clock::now() < end) {
-    auto r = c.Get(("/v1/jobs/" + id).c_str());
-    if (!r) break;
-    st = nlohmann::json::parse(r->body);
-    const std::string state = st.value("state", "");
-    if (state == "done" || state == "failed" || state == "cancelled") return st;
-    std::this_thread::sleep_for(10ms);
-  }
-  return st;
-}
-
 /// A render that takes many seconds (so it is still running when cancelled),
 /// in small tiles (so it stops soon after).
 nlohmann::json slow_body() {

@@ -129,12 +129,6 @@ TEST(ServerRender, ScenesAreListedAndCountedInMetrics) {
   EXPECT_GT(metric(m->body, "tessera_render_seconds_total"), 0.0);
 }
 
-}  // namespace
-}  // namespace tessera::test
-
-namespace tessera::test {
-namespace {
-
 TEST(ServerRender, AcceptImagePngGivesAPngOfTheRenderAndOfTheJob) {
   TestServer s;
   auto c = s.client();
@@ -151,11 +145,7 @@ TEST(ServerRender, AcceptImagePngGivesAPngOfTheRenderAndOfTheJob) {
   const nlohmann::json links = nlohmann::json::parse(j->body);
   const std::string url = links["image_png_url"];
   EXPECT_EQ(url, links["status_url"].get<std::string>() + "/image.png");
-  for (int i = 0; i < 500; ++i) {
-    auto st = c.Get(links["status_url"].get<std::string>().c_str());
-    if (st && nlohmann::json::parse(st->body)["state"] == "done") break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  ASSERT_EQ(wait_job(s, links["id"].get<std::string>())["state"], "done");
   auto png = c.Get(url.c_str());
   ASSERT_TRUE(png);
   ASSERT_EQ(png->status, 200) << png->body;
@@ -196,12 +186,6 @@ TEST(ServerRender, AnEnvironmentMapAsADataUriLightsAnInlineScene) {
   EXPECT_EQ(error_field(bad), "config.environment.image");
 }
 
-}  // namespace
-}  // namespace tessera::test
-
-namespace tessera::test {
-namespace {
-
 TEST(ServerRender, RepeatedJobsOnANamedSceneReuseItsBuildWithTheSameImage) {
   TestServer s;
   auto c = s.client();
@@ -219,9 +203,9 @@ TEST(ServerRender, RepeatedJobsOnANamedSceneReuseItsBuildWithTheSameImage) {
   EXPECT_EQ(s2["accel_cached"], true);
   auto m = c.Get("/metrics");
   ASSERT_TRUE(m);
-  EXPECT_NE(m->body.find("tessera_scene_cache_hits_total 1\n"), std::string::npos) << m->body;
-  EXPECT_NE(m->body.find("tessera_scene_cache_misses_total 1\n"), std::string::npos) << m->body;
-  EXPECT_EQ(m->body.find("tessera_scene_cache_bytes 0\n"), std::string::npos) << m->body;
+  EXPECT_EQ(metric(m->body, "tessera_scene_cache_hits_total"), 1.0) << m->body;
+  EXPECT_EQ(metric(m->body, "tessera_scene_cache_misses_total"), 1.0) << m->body;
+  EXPECT_GT(metric(m->body, "tessera_scene_cache_bytes"), 0.0) << m->body;
 }
 
 }  // namespace

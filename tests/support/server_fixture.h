@@ -103,6 +103,22 @@ inline std::string error_field(const httplib::Result& r) {
   return j["error"]["field"].get<std::string>();
 }
 
+/// Polls a job until it is final or `limit` passes; returns its last status.
+inline nlohmann::json wait_job(const TestServer& s, const std::string& id, std::chrono::seconds limit = std::chrono::seconds(60)) {
+  auto c = s.client();
+  const auto end = std::chrono::steady_clock::now() + limit;
+  nlohmann::json st;
+  while (std::chrono::steady_clock::now() < end) {
+    auto r = c.Get(("/v1/jobs/" + id).c_str());
+    if (!r) break;
+    st = nlohmann::json::parse(r->body);
+    const std::string state = st.value("state", "");
+    if (state == "done" || state == "failed" || state == "cancelled") return st;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return st;
+}
+
 /// The server answers health checks and still renders.
 inline void expect_still_serves(const TestServer& s) {
   auto c = s.client();
