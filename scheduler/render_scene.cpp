@@ -4,6 +4,7 @@
 
 #include "render/error_metrics.h"
 #include "scheduler/progressive_plan.h"
+#include "scheduler/work_progress.h"
 #include "scheduler/render_session.h"
 
 #include <chrono>
@@ -85,7 +86,15 @@ RenderResult render_scene(ArenaPool& pool, const Scene& scene, const RenderConfi
       st.stop_reason = next.reason;
       break;
     }
-    ScheduleResult sr = session.add_samples(next.samples, cb.progress, cb.cancel);
+    ProgressFn progress = cb.progress;
+    if (cb.work_done) {
+      progress = [&, samples = next.samples](size_t done, size_t total) {
+        if (cb.progress) cb.progress(done, total);
+        const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+        cb.work_done(planned_work_fraction(cfg, st.passes, samples, total ? double(done) / double(total) : 1.0, elapsed));
+      };
+    }
+    ScheduleResult sr = session.add_samples(next.samples, progress, cb.cancel, cb.tile_done);
     const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
     st.counters += sr.counters;
     for (size_t i = 0; i < n_tiles; ++i) {  // a tile's cost over all passes
@@ -107,6 +116,7 @@ RenderResult render_scene(ArenaPool& pool, const Scene& scene, const RenderConfi
     PassRecord p{session.samples_per_pixel(), elapsed, estimated_relmse(session.film()), std::nullopt};
     if (cb.reference) p.relmse = reference_error(session.film(), *cb.reference).relmse;
     st.passes.push_back(p);
+    if (cb.pass_done) cb.pass_done(p);
   }
 
   st.threads = threads;

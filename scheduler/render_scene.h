@@ -11,14 +11,26 @@
 #include "core/image.h"
 #include "render/film.h"
 #include "render/render_config.h"
+#include "scheduler/render_session.h"
 #include "scheduler/render_stats.h"
 #include "scene/scene.h"
 #include "scheduler/tile_scheduler.h"
 
+#include <functional>
+
 namespace tessera {
 
 struct RenderCallbacks {
+  /// Tiles done of the running pass's tiles.
   ProgressFn progress;
+  /// The fraction of the whole planned work done (work_progress.h), after
+  /// every tile; from worker threads, so it may arrive out of order.
+  std::function<void(double fraction)> work_done;
+  /// After every tile, on its worker thread (RenderSession::TileDoneFn):
+  /// what a live preview copies.
+  RenderSession::TileDoneFn tile_done;
+  /// After every finished pass, on the calling thread.
+  std::function<void(const PassRecord& pass)> pass_done;
   const CancelToken* cancel = nullptr;
   /// Compare against this image (same size, else InputError): every pass
   /// and the final stats then carry the true relMSE, the stats the MSE and

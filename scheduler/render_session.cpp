@@ -34,12 +34,17 @@ RenderSession::RenderSession(ArenaPool& pool, const Scene& scene, const RenderCo
       film_(cfg.width, cfg.height, cfg.aovs),
       threads_(cfg.resolved_threads()) {}
 
-ScheduleResult RenderSession::add_samples(uint64_t count, const ProgressFn& progress, const CancelToken* cancel) {
+ScheduleResult RenderSession::add_samples(uint64_t count, const ProgressFn& progress, const CancelToken* cancel,
+                                          const TileDoneFn& tile_done) {
   const uint64_t first = done_;
   TileScheduler sched(pool_);
   ScheduleResult sr = sched.run(
       tiles_.size(), threads_,
-      [&](size_t i, TraceCounters& c) { integrator_.render_tile(tiles_[i], film_, c, first, count); }, progress,
+      [&](size_t i, TraceCounters& c) {
+        integrator_.render_tile(tiles_[i], film_, c, first, count);
+        if (tile_done) tile_done(tiles_[i], film_);
+      },
+      progress,
       cancel);
   done_ += count;
   return sr;

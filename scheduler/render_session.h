@@ -14,6 +14,7 @@
 #include "scheduler/tile_scheduler.h"
 
 #include <chrono>
+#include <functional>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,9 +31,15 @@ class RenderSession {
   RenderSession(const RenderSession&) = delete;  // the integrator points at our environment
   RenderSession& operator=(const RenderSession&) = delete;
 
+  /// Called on the worker thread that rendered a tile, right after: the
+  /// film's pixels inside it hold this pass's samples (other tiles may be
+  /// being written meanwhile).
+  using TileDoneFn = std::function<void(const Tile& tile, const Film& film)>;
+
   /// Renders samples [samples_per_pixel(), samples_per_pixel() + count) of
   /// every pixel. A cancelled pass leaves some tiles without its samples.
-  ScheduleResult add_samples(uint64_t count, const ProgressFn& progress = {}, const CancelToken* cancel = nullptr);
+  ScheduleResult add_samples(uint64_t count, const ProgressFn& progress = {}, const CancelToken* cancel = nullptr,
+                             const TileDoneFn& tile_done = {});
 
   [[nodiscard]] const Film& film() const { return film_; }
   [[nodiscard]] Film& film() { return film_; }
