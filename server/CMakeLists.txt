@@ -3,13 +3,20 @@
 # zlib, brotli support) change class layouts, so every user must compile
 # with them or the ABI breaks.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+# The job database; OpenSSL's libcrypto for the SHA-256 that stores a scene
+# once however many jobs send it (libssl-dev: cpp-httplib's headers need it too).
+find_package(SQLite3 REQUIRED)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
 add_library(tessera_server
   api_error.cpp
   base64.cpp
   batch.cpp
+  content_hash.cpp
+  data_dir.cpp
   dispatcher.cpp
   job.cpp
+  job_database.cpp
   job_store.cpp
   json_body.cpp
   metrics.cpp
@@ -18,5 +25,6 @@ add_library(tessera_server
   render_request.cpp
   render_server.cpp
   scene_source.cpp
+  sqlite_db.cpp
 )
-target_link_libraries(tessera_server PUBLIC tessera_scheduler PkgConfig::HTTPLIB)
+target_link_libraries(tessera_server PUBLIC tessera_scheduler PkgConfig::HTTPLIB SQLite::SQLite3 PRIVATE OpenSSL::Crypto)

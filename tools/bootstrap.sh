@@ -16,7 +16,7 @@ mode="${1:-render}"
 # scripts' matplotlib and numpy, curl for the server tests).
 PRODUCT_PACKAGES=(cmake ninja-build g++ pkg-config
   libtbb-dev libglm-dev libtinygltf-dev libopenimageio-dev openimageio-tools
-  libcpp-httplib-dev nlohmann-json3-dev python3)
+  libcpp-httplib-dev nlohmann-json3-dev libsqlite3-dev libssl-dev python3)
 TEST_PACKAGES=(libgtest-dev libembree-dev python3-matplotlib python3-numpy curl)
 
 install_packages() {
