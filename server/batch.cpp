@@ -114,15 +114,25 @@ std::vector<BatchEntry> parse_batch(const Json& body, SceneLibrary& scenes, cons
   const bool list = body.contains("jobs");
   for (const auto& [k, v] : body.items()) {
     (void)v;
-    const bool ok = list ? k == "jobs" : (k == "scene" || k == "config" || k == "sweep");
+    const bool ok = k == "priority" || k == "max_attempts" || (list ? k == "jobs" : (k == "scene" || k == "config" || k == "sweep"));
     if (!ok)
       throw ApiError(422, "invalid",
-                     k + ": unknown key (a batch is {\"jobs\": [...]} or {\"scene\", \"config\", \"sweep\"})", k);
+                     k + ": unknown key (a batch is {\"jobs\": [...]} or {\"scene\", \"config\", \"sweep\"}, with"
+                         " optional \"priority\" and \"max_attempts\" for all its jobs)",
+                     k);
   }
-  if (list) return parse_list(body["jobs"], scenes, opt);
-  if (!body.contains("scene")) throw ApiError(422, "invalid", "scene: required (or give \"jobs\")", "scene");
-  if (!body.contains("sweep")) throw ApiError(422, "invalid", "sweep: required with \"scene\" (or give \"jobs\")", "sweep");
-  return parse_sweep(body, scenes, opt);
+  // The batch's priority and max_attempts hold for every job that names none of its own.
+  JobOptions all;
+  parse_job_options(body, all);
+  if (!list && !body.contains("scene")) throw ApiError(422, "invalid", "scene: required (or give \"jobs\")", "scene");
+  if (!list && !body.contains("sweep")) throw ApiError(422, "invalid", "sweep: required with \"scene\" (or give \"jobs\")", "sweep");
+  std::vector<BatchEntry> entries = list ? parse_list(body["jobs"], scenes, opt) : parse_sweep(body, scenes, opt);
+  for (size_t i = 0; i < entries.size(); ++i) {
+    const Json* own = list ? &body["jobs"][i] : nullptr;
+    if (!own || !own->contains("priority")) entries[i].request.options.priority = all.priority;
+    if (!own || !own->contains("max_attempts")) entries[i].request.options.max_attempts = all.max_attempts;
+  }
+  return entries;
 }
 
 nlohmann::json batch_report(const Batch& batch, const JobStore& store) {

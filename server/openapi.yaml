@@ -69,8 +69,30 @@ paths:
         '422': {$ref: '#/components/responses/Invalid'}
         '503': {$ref: '#/components/responses/Unavailable'}
   /v1/jobs:
+    get:
+      summary: The jobs the server knows, newest first, with cursor paging
+      parameters:
+        - {name: state, in: query, schema: {type: string, enum: [queued, running, done, failed, cancelled]}}
+        - {name: batch, in: query, schema: {type: string}}
+        - {name: limit, in: query, schema: {type: integer, minimum: 1, maximum: 1000, default: 100}}
+        - {name: after, in: query, description: The `next` of the page before., schema: {type: string, pattern: '^[0-9]+$'}}
+      responses:
+        '200':
+          description: One page.
+          content:
+            application/json:
+              schema:
+                type: object
+                properties:
+                  jobs: {type: array, items: {$ref: '#/components/schemas/JobStatus'}}
+                  next: {type: string, nullable: true, description: The cursor of the next page; null on the last.}
+        '422': {$ref: '#/components/responses/Invalid'}
     post:
       summary: Queue a render and return at once
+      description: |
+        With a data directory the 202 is sent only once the job is committed
+        to the job store (SQLite, synchronous=FULL): it survives a crash of
+        the server.
       requestBody:
         required: true
         content:
@@ -102,6 +124,27 @@ paths:
           description: The job.
           content: {application/json: {schema: {$ref: '#/components/schemas/JobStatus'}}}
         '404': {$ref: '#/components/responses/NotFound'}
+    patch:
+      summary: Change a queued job's priority
+      requestBody:
+        required: true
+        content:
+          application/json:
+            schema:
+              type: object
+              required: [priority]
+              additionalProperties: false
+              properties:
+                priority: {type: integer, minimum: -100, maximum: 100}
+      responses:
+        '200':
+          description: The job, in its new place in the queue.
+          content: {application/json: {schema: {$ref: '#/components/schemas/JobStatus'}}}
+        '404': {$ref: '#/components/responses/NotFound'}
+        '409':
+          description: The job is no longer queued (`code` "not_queued").
+          content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
+        '422': {$ref: '#/components/responses/Invalid'}
     delete:
       summary: Cancel a job
       description: |
@@ -116,6 +159,21 @@ paths:
         '409':
           description: The job had already finished (`code` "finished").
           content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
+  /v1/jobs/{id}/events:
+    parameters:
+      - {name: id, in: path, required: true, schema: {type: string}}
+    get:
+      summary: Live progress as Server-Sent Events
+      description: |
+        Events `state`, `progress` (at most ten a second) and `pass`, each
+        with the JobStatus as `data`. The first is always `state`; the stream
+        ends after the job's final state. A quiet second sends a comment
+        line (`: keep-alive`).
+      responses:
+        '200':
+          description: The event stream.
+          content: {text/event-stream: {schema: {type: string}}}
+        '404': {$ref: '#/components/responses/NotFound'}
   /v1/jobs/{id}/image.exr:
     parameters:
       - {name: id, in: path, required: true, schema: {type: string}}
@@ -149,7 +207,10 @@ paths:
       - {name: id, in: path, required: true, schema: {type: string}}
     get:
       summary: A tone-mapped sRGB PNG of the job's image, for people and browsers
-      description: Linear values clamped to [0, 1], the sRGB transfer function, 8 bits.
+      description: |
+        Linear values clamped to [0, 1], the sRGB transfer function, 8 bits.
+        While the job runs: of the tiles and passes rendered so far
+        (Cache-Control no-store); 409 while it is queued.
       responses:
         '200':
           description: The preview.
@@ -214,6 +275,13 @@ paths:
   /v1/batches/{id}:
     parameters:
       - {name: id, in: path, required: true, schema: {type: string}}
+    delete:
+      summary: Cancel the batch's unfinished jobs
+      responses:
+        '202':
+          description: The batch report right after the request.
+          content: {application/json: {schema: {type: object}}}
+        '404': {$ref: '#/components/responses/NotFound'}
     get:
       summary: Every job of a batch and a summary table against the first entry
       responses:
@@ -302,6 +370,8 @@ components:
       properties:
         scene: {$ref: '#/components/schemas/Scene'}
         config: {$ref: '#/components/schemas/Config'}
+        priority: {type: integer, minimum: -100, maximum: 100, default: 0, description: Higher runs first; FIFO within a priority.}
+        max_attempts: {type: integer, minimum: 1, maximum: 10, default: 2, description: Renders started before a failure that is not the input's is final.}
     Scene:
       description: Exactly one of the three.
       oneOf:
@@ -389,13 +459,25 @@ components:
         image_url: {type: string}
         image_png_url: {type: string}
         preview_url: {type: string}
+        events_url: {type: string}
     JobStatus:
       type: object
       properties:
         id: {type: string}
         state: {type: string, enum: [queued, running, done, failed, cancelled]}
-        progress: {type: number, minimum: 0, maximum: 1, description: Tiles done / tiles.}
+        progress: {type: number, minimum: 0, maximum: 1, description: 'The fraction of the planned work: tiles of one pass, or of a progressive job''s budget (time, max_spp, samples predicted for target_relmse).'}
         scene: {type: string}
+        width: {type: integer}
+        height: {type: integer}
+        spp: {type: integer, description: Samples per pixel of one round (X x Y).}
+        priority: {type: integer}
+        attempts: {type: integer}
+        max_attempts: {type: integer}
+        durable: {type: boolean, description: In the job store (survives a restart); false for POST /v1/render and --ephemeral.}
+        created_at: {type: number, description: Unix seconds.}
+        started_at: {type: number, nullable: true}
+        finished_at: {type: number, nullable: true}
+        passes: {type: integer, description: Passes finished by the current attempt.}
         batch: {type: string, nullable: true}
         queued_seconds: {type: number}
         running_seconds: {type: number}

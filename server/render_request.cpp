@@ -98,22 +98,45 @@ std::shared_ptr<const RgbImage> load_request_environment(const RenderConfig& cfg
   }
 }
 
+void parse_job_options(const Json& body, JobOptions& options, const std::string& field) {
+  auto integer = [&](const char* key, int lo, int hi, int& out) {
+    if (!body.contains(key)) return;
+    const Json& v = body[key];
+    const std::string f = join(field, key);
+    if (!v.is_number_integer() || v.get<int64_t>() < lo || v.get<int64_t>() > hi)
+      throw ApiError(422, "invalid", f + ": expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + v.dump(), f);
+    out = int(v.get<int64_t>());
+  };
+  integer("priority", JobOptions::kMinPriority, JobOptions::kMaxPriority, options.priority);
+  integer("max_attempts", 1, JobOptions::kMaxAttempts, options.max_attempts);
+}
+
+Json stored_request(const RenderRequest& r) {
+  Json j = Json::object();
+  j["scene"] = r.scene_spec;
+  j["config"] = Json::parse(r.config.to_json().dump());
+  return j;
+}
+
 RenderRequest parse_render_request(const Json& body, SceneLibrary& scenes, const ServerOptions& opt, const std::string& field) {
   const std::string where = field.empty() ? "body" : field;
   if (!body.is_object()) throw ApiError(422, "invalid", where + ": expected a JSON object {\"scene\", \"config\"}, got " + type_name(body), field);
   for (const auto& [k, v] : body.items()) {
     (void)v;
-    if (k != "scene" && k != "config")
-      throw ApiError(422, "invalid", join(field, k) + ": unknown key (allowed: scene, config)", join(field, k));
+    if (k != "scene" && k != "config" && k != "priority" && k != "max_attempts")
+      throw ApiError(422, "invalid", join(field, k) + ": unknown key (allowed: scene, config, priority, max_attempts)",
+                     join(field, k));
   }
   if (!body.contains("scene")) throw ApiError(422, "invalid", join(field, "scene") + ": required", join(field, "scene"));
   RenderRequest r;
+  parse_job_options(body, r.options, field);
   // The config first: it is cheap, and a request over the limits must not cost a scene load.
   const std::string cfield = join(field, "config");
   r.config = body.contains("config") ? parse_config(body["config"], cfield) : RenderConfig();
   check_limits(r.config, opt, cfield);
   try {
     r.scene = scenes.load(body["scene"], r.config.scene_index);
+    r.scene_spec = body["scene"];
   } catch (const ApiError& e) {
     if (field.empty()) throw;
     throw ApiError(e.status(), e.code(), field + "." + e.what(), e.field().empty() ? field : field + "." + e.field());

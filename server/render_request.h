@@ -10,9 +10,22 @@
 
 namespace tessera::server {
 
+/// A job's place in the queue, beside its scene and config in a job body:
+/// "priority" (-100…100, higher first) and "max_attempts" (1…10: renders
+/// started before a failure that is not the input's is final).
+struct JobOptions {
+  static constexpr int kMinPriority = -100, kMaxPriority = 100, kMaxAttempts = 10;
+  int priority = 0;
+  int max_attempts = 2;
+};
+
 struct RenderRequest {
   LoadedScene scene;
+  /// The SCENE object as sent: what the job database stores (once per
+  /// content) to load it again after a restart.
+  Json scene_spec;
   RenderConfig config;
+  JobOptions options;
   /// Config `reference`, read from the scene's folder at request time (so a
   /// missing or mis-sized file is a 4xx, not a failed job); null = none.
   std::shared_ptr<const RgbImage> reference;
@@ -42,7 +55,15 @@ void check_limits(const RenderConfig& cfg, const ServerOptions& opt, const std::
 [[nodiscard]] std::shared_ptr<const RgbImage> load_request_environment(const RenderConfig& cfg, const LoadedScene& scene,
                                                                        const std::string& field = "config");
 
-/// A whole {"scene", "config"} object (a POST /v1/render or /v1/jobs body,
+/// Reads "priority" and "max_attempts" of `body` (those present) into
+/// `options`; 422 naming `<field>.priority` out of range or not an integer.
+void parse_job_options(const Json& body, JobOptions& options, const std::string& field = {});
+
+/// {"scene", "config"} as the job database stores a request: the SCENE as
+/// sent, the config as parsed (every key), so it loads the same again.
+[[nodiscard]] Json stored_request(const RenderRequest& r);
+
+/// A whole {"scene", "config", "priority"?, "max_attempts"?} object (a POST /v1/render or /v1/jobs body,
 /// or one entry of a batch); `field` prefixes error fields ("jobs[2]").
 [[nodiscard]] RenderRequest parse_render_request(const Json& body, SceneLibrary& scenes, const ServerOptions& opt,
                                                  const std::string& field = {});

@@ -162,7 +162,34 @@ nlohmann::json job_links(const Job& j) {
           {"status_url", job_url(j.id())},
           {"image_url", job_url(j.id()) + "/image.exr"},
           {"image_png_url", job_url(j.id()) + "/image.png"},
-          {"preview_url", job_url(j.id()) + "/preview.png"}};
+          {"preview_url", job_url(j.id()) + "/preview.png"},
+          {"events_url", job_url(j.id()) + "/events"}};
+}
+
+/// An integer query parameter in [lo, hi]; `fallback` when absent; 422 naming it otherwise.
+int64_t query_integer(const Request& req, const char* name, int64_t lo, int64_t hi, int64_t fallback) {
+  if (!req.has_param(name)) return fallback;
+  const std::string v = req.get_param_value(name);
+  int64_t x = 0;
+  size_t digits = 0;
+  for (char c : v) {
+    if (c < '0' || c > '9' || ++digits > 18) {
+      digits = 0;
+      break;
+    }
+    x = x * 10 + (c - '0');
+  }
+  if (digits == 0 || x < lo || x > hi)
+    throw ApiError(422, "invalid",
+                   std::string(name) + ": expected an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) +
+                       "], got '" + v.substr(0, 40) + "'",
+                   name);
+  return x;
+}
+
+/// One Server-Sent Event: its name and the job's status as its data.
+std::string sse_event(const char* name, const nlohmann::json& data) {
+  return std::string("event: ") + name + "\ndata: " + dump_compact(data) + "\n\n";
 }
 
 /// A route's path as the regex cpp-httplib matches: "{id}" becomes the id
@@ -202,13 +229,17 @@ std::span<const RenderServer::Route> RenderServer::routes() {
       {"GET", "/v1/scenes", &S::get_scenes},
       {"POST", "/v1/render", nullptr, &S::post_render},
       {"POST", "/v1/jobs", nullptr, &S::post_job},
+      {"GET", "/v1/jobs", &S::get_jobs},
       {"GET", "/v1/jobs/{id}", &S::get_job},
+      {"PATCH", "/v1/jobs/{id}", nullptr, &S::patch_job},
       {"DELETE", "/v1/jobs/{id}", &S::delete_job},
+      {"GET", "/v1/jobs/{id}/events", &S::get_job_events},
       {"GET", "/v1/jobs/{id}/image.exr", &S::get_job_exr},
       {"GET", "/v1/jobs/{id}/image.png", &S::get_job_png},
       {"GET", "/v1/jobs/{id}/preview.png", &S::get_job_png},
       {"POST", "/v1/batches", nullptr, &S::post_batch},
       {"GET", "/v1/batches/{id}", &S::get_batch},
+      {"DELETE", "/v1/batches/{id}", &S::delete_batch},
   };
   return kRoutes;
 }
@@ -235,10 +266,15 @@ std::string RenderServer::route_label(const std::string& method, const std::stri
 RenderServer::RenderServer(ServerOptions opt)
     : opt_(std::move(opt)),
       scenes_(opt_.scenes_dir),
-      store_(size_t(std::max(1, opt_.jobs_kept))),
-      dispatcher_(metrics_, size_t(std::max(0, opt_.max_queue)), size_t(opt_.scene_cache_bytes)),
+      store_(RetentionLimits{size_t(std::max(1, opt_.keep_jobs)), opt_.keep_bytes},
+             opt_.data_dir.empty() ? nullptr : std::make_unique<DataDir>(opt_.data_dir)),
+      dispatcher_(
+          metrics_, store_, [this](const Json& body) { return parse_render_request(body, scenes_, opt_); },
+          size_t(std::max(0, opt_.max_queue)), size_t(opt_.scene_cache_bytes)),
       http_(std::make_unique<HttpServer>()) {
   install_routes();
+  (void)dispatcher_.submit(store_.recover(&metrics_), /*recovered=*/true);
+  store_.retain();  // limits lowered since the last run apply at once
 }
 
 RenderServer::~RenderServer() { shutdown(); }
@@ -310,16 +346,19 @@ void RenderServer::install_routes() {
   for (const Route& r : routes()) {
     const std::string pattern = route_pattern(r.path);
     if (r.body_handler) {
-      if (r.method != "POST") throw std::logic_error("route " + std::string(r.path) + ": a body only for a POST");
-      s.Post(pattern, guarded_body(max_body, [this, f = r.body_handler](const Request& q, const std::string& b, Response& res) {
-               (this->*f)(q, b, res);
-             }));
+      auto h = guarded_body(max_body, [this, f = r.body_handler](const Request& q, const std::string& b, Response& res) {
+        (this->*f)(q, b, res);
+      });
+      if (r.method == "POST") s.Post(pattern, h);
+      else if (r.method == "PATCH") s.Patch(pattern, h);
+      else throw std::logic_error("route " + std::string(r.path) + ": a body only for a POST or PATCH");
       continue;
     }
     const httplib::Server::Handler h = guarded([this, f = r.handler](const Request& q, Response& res) { (this->*f)(q, res); });
     if (r.method == "GET") s.Get(pattern, h);
     else if (r.method == "POST") s.Post(pattern, h);
     else if (r.method == "DELETE") s.Delete(pattern, h);
+    else if (r.method == "PATCH") s.Patch(pattern, h);
     else throw std::logic_error("route " + std::string(r.path) + ": method " + std::string(r.method) + " not served");
   }
 }
@@ -365,19 +404,34 @@ void RenderServer::shutdown() {
   for (int i = 0; i < 10000 && running_; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
 }
 
-std::shared_ptr<Job> RenderServer::make_job(RenderRequest request, const std::string& batch_id) {
-  return std::make_shared<Job>(store_.new_id('j'), std::move(request), &metrics_, batch_id);
+std::shared_ptr<Job> RenderServer::make_job(RenderRequest request, bool durable, const std::string& batch_id) {
+  JobMeta meta;
+  meta.id = store_.new_id('j');
+  meta.batch = batch_id;
+  meta.seq = store_.next_seq();
+  meta.priority = request.options.priority;
+  meta.max_attempts = request.options.max_attempts;
+  meta.created_at = unix_now();
+  meta.durable = durable && store_.durable();
+  return std::make_shared<Job>(std::move(meta), std::move(request), &metrics_, store_.data_dir());
 }
 
-void RenderServer::submit(const std::vector<std::shared_ptr<Job>>& jobs) {
-  if (draining_) throw ApiError(503, "shutting_down", "the server is shutting down");
-  switch (dispatcher_.submit(jobs)) {
-    case Dispatcher::Submit::Ok: return;
-    case Dispatcher::Submit::QueueFull:
-      throw ApiError(503, "queue_full",
-                     "the job queue is full (" + std::to_string(opt_.max_queue) + " jobs, --max-queue): retry later");
-    case Dispatcher::Submit::ShuttingDown: throw ApiError(503, "shutting_down", "the server is shutting down");
+void RenderServer::accept(const std::vector<std::shared_ptr<Job>>& jobs, const std::vector<Json>& requests,
+                          const std::shared_ptr<Batch>& batch) {
+  const ApiError full(503, "queue_full",
+                      "the job queue is full (" + std::to_string(opt_.max_queue) + " jobs, --max-queue): retry later");
+  const ApiError stopping(503, "shutting_down", "the server is shutting down");
+  if (draining_) throw stopping;
+  if (!dispatcher_.has_room(jobs.size())) throw full;  // before the durable write, which costs an fsync
+  try {
+    store_.add(jobs, requests, batch);
+  } catch (const StoreError& e) {
+    throw ApiError(503, "storage", std::string("the job could not be stored: ") + e.what());
   }
+  const Dispatcher::Submit s = dispatcher_.submit(jobs);
+  if (s == Dispatcher::Submit::Ok) return;
+  store_.remove(jobs);  // another request took the room meanwhile, or the server began to stop
+  throw s == Dispatcher::Submit::QueueFull ? full : stopping;
 }
 
 std::shared_ptr<Job> RenderServer::find_job(const Request& req) const {
@@ -395,9 +449,10 @@ void RenderServer::get_scenes(const Request&, Response& res) {
 
 void RenderServer::post_render(const Request& req, const std::string& text, Response& res) {
   const Json body = parse_json_body(text);
-  auto job = make_job(parse_render_request(body, scenes_, opt_));
-  submit({job});
-  store_.add(job);
+  // A synchronous render is not stored durably: its answer is the image,
+  // and no client would wait for it after a restart.
+  auto job = make_job(parse_render_request(body, scenes_, opt_), /*durable=*/false);
+  accept({job}, {Json()});
   // Wait for the job; if the client goes away meanwhile, cancel it so the
   // dispatcher moves on.
   const auto peer = PeerWatch::find(req.remote_addr, req.remote_port, req.local_addr, req.local_port);
@@ -411,7 +466,11 @@ void RenderServer::post_render(const Request& req, const std::string& text, Resp
     }
   }
   res.set_header("X-Tessera-Job", job->id());
-  if (s == JobState::Failed) throw ApiError(500, "render_failed", job->status_json()["error"]["message"].get<std::string>());
+  if (s == JobState::Failed) {
+    const nlohmann::json err = job->status_json()["error"];
+    const std::string code = err["code"].get<std::string>();
+    throw ApiError(code == "render_failed" ? 500 : 422, code, err["message"].get<std::string>());
+  }
   if (s == JobState::Cancelled) {
     if (draining_) throw ApiError(503, "shutting_down", "the job was cancelled: the server is shutting down");
     throw ApiError(409, "cancelled", "the job was cancelled (DELETE " + job_url(job->id()) + ")");
@@ -435,14 +494,97 @@ void RenderServer::post_render(const Request& req, const std::string& text, Resp
 
 void RenderServer::post_job(const Request&, const std::string& text, Response& res) {
   const Json body = parse_json_body(text);
-  auto job = make_job(parse_render_request(body, scenes_, opt_));
-  submit({job});
-  store_.add(job);
+  RenderRequest request = parse_render_request(body, scenes_, opt_);
+  const Json stored = stored_request(request);
+  auto job = make_job(std::move(request), /*durable=*/true);
+  accept({job}, {stored});
   res.set_header("Location", job_url(job->id()));
   send_json(res, 202, job_links(*job));
 }
 
 void RenderServer::get_job(const Request& req, Response& res) { send_json(res, 200, find_job(req)->status_json()); }
+
+void RenderServer::get_jobs(const Request& req, Response& res) {
+  JobFilter f;
+  if (req.has_param("state")) {
+    const std::string v = req.get_param_value("state");
+    f.state = parse_state(v);
+    if (!f.state)
+      throw ApiError(422, "invalid", "state: expected queued, running, done, failed or cancelled, got '" + v.substr(0, 40) + "'",
+                     "state");
+  }
+  if (req.has_param("batch")) {
+    f.batch = req.get_param_value("batch");
+    if (f.batch.empty() || f.batch.size() > 40) throw ApiError(422, "invalid", "batch: expected a batch id", "batch");
+  }
+  f.limit = size_t(query_integer(req, "limit", 1, 1000, 100));
+  if (req.has_param("after")) f.before = query_integer(req, "after", 1, int64_t(1) << 62, 0);
+  bool more = false;
+  const std::vector<std::shared_ptr<Job>> jobs = store_.list(f, &more);
+  nlohmann::json list = nlohmann::json::array();
+  for (const auto& j : jobs) list.push_back(j->status_json());
+  // The cursor is the last job's acceptance number: stable while jobs come and go.
+  const nlohmann::json next = more && !jobs.empty() ? nlohmann::json(std::to_string(jobs.back()->seq())) : nlohmann::json(nullptr);
+  send_json(res, 200, {{"jobs", list}, {"next", next}});
+}
+
+void RenderServer::patch_job(const Request& req, const std::string& text, Response& res) {
+  auto job = find_job(req);
+  const Json body = parse_json_body(text);
+  if (!body.is_object()) throw ApiError(422, "invalid", "body: expected {\"priority\": n}", {});
+  for (const auto& [k, v] : body.items()) {
+    (void)v;
+    if (k != "priority") throw ApiError(422, "invalid", k + ": unknown key (a job's priority is all that changes)", k);
+  }
+  if (!body.contains("priority")) throw ApiError(422, "invalid", "priority: required", "priority");
+  JobOptions o;
+  parse_job_options(body, o);
+  if (!dispatcher_.reprioritize(job, o.priority))
+    throw ApiError(409, "not_queued", "job " + job->id() + " is " + state_name(job->state()) + ": only a queued job's priority changes", "id");
+  send_json(res, 200, job->status_json());
+}
+
+void RenderServer::get_job_events(const Request& req, Response& res) {
+  auto job = find_job(req);
+  res.set_header("Cache-Control", "no-store");
+  struct Stream {
+    uint64_t seen = 0;
+    bool started = false;
+    std::string state;
+    uint64_t passes = 0;
+    Clock::time_point last_progress{};
+  };
+  auto st = std::make_shared<Stream>();
+  // One call per event: waits (at most a second) for the job to change, then
+  // writes what changed. A quiet second writes a comment line instead, so a
+  // client that went away is noticed within a second and costs nothing after.
+  res.set_chunked_content_provider("text/event-stream", [this, job, st](size_t, httplib::DataSink& sink) {
+    if (st->started) {
+      const uint64_t now = job->wait_change(st->seen, std::chrono::milliseconds(1000));
+      if (draining_) {
+        sink.done();
+        return true;
+      }
+      if (now == st->seen) return sink.write(": keep-alive\n\n", 14);
+      // At most ten progress events a second: wait out the rest of 100 ms, then report the latest.
+      const auto due = st->last_progress + std::chrono::milliseconds(100);
+      if (Clock::now() < due) std::this_thread::sleep_until(due);
+    }
+    st->seen = job->changes();
+    const nlohmann::json status = job->status_json();
+    const std::string state = status["state"].get<std::string>();
+    const uint64_t passes = status["passes"].get<uint64_t>();
+    const char* name = !st->started || state != st->state ? "state" : passes != st->passes ? "pass" : "progress";
+    st->started = true;
+    st->state = state;
+    st->passes = passes;
+    if (std::string_view(name) == "progress") st->last_progress = Clock::now();
+    const std::string ev = sse_event(name, status);
+    if (!sink.write(ev.data(), ev.size())) return false;
+    if (const std::optional<JobState> s = parse_state(state); s && is_final(*s)) sink.done();
+    return true;
+  });
+}
 
 void RenderServer::delete_job(const Request& req, Response& res) {
   auto job = find_job(req);
@@ -454,10 +596,13 @@ void RenderServer::delete_job(const Request& req, Response& res) {
 void RenderServer::get_job_image(const Request& req, Response& res, bool png) {
   auto job = find_job(req);
   const JobState s = job->state();
-  if (s != JobState::Done)
+  // preview.png shows a running job's tiles and passes so far too.
+  const bool live = png && req.path.size() >= 12 && req.path.compare(req.path.size() - 12, 12, "/preview.png") == 0;
+  const Bytes bytes = s == JobState::Done || (live && s == JobState::Running) ? (png ? job->preview_png() : job->exr()) : nullptr;
+  if (!bytes)
     throw ApiError(409, is_final(s) ? "no_image" : "not_ready",
                    "job " + job->id() + " is " + state_name(s) + (is_final(s) ? ": it has no image" : ": the image is not ready yet"), "id");
-  const Bytes bytes = png ? job->preview_png() : job->exr();
+  if (live && s != JobState::Done) res.set_header("Cache-Control", "no-store");
   if (!png) res.set_header("X-Tessera-Stats", stats_header(job->stats()));
   res.status = 200;
   res.set_content(reinterpret_cast<const char*>(bytes->data()), bytes->size(), png ? "image/png" : kExrType);
@@ -468,18 +613,30 @@ void RenderServer::post_batch(const Request&, const std::string& text, Response&
   std::vector<BatchEntry> entries = parse_batch(body, scenes_, opt_);
   auto batch = std::make_shared<Batch>();
   batch->id = store_.new_id('b');
+  batch->seq = store_.next_seq();
+  batch->created_at = unix_now();
   std::vector<std::shared_ptr<Job>> jobs;
+  std::vector<Json> stored;
   for (BatchEntry& e : entries) {
-    jobs.push_back(make_job(std::move(e.request), batch->id));
+    stored.push_back(stored_request(e.request));
+    jobs.push_back(make_job(std::move(e.request), /*durable=*/true, batch->id));
     batch->job_ids.push_back(jobs.back()->id());
     batch->labels.push_back(std::move(e.label));
   }
-  submit(jobs);
-  store_.add(batch, jobs);
+  accept(jobs, stored, batch);
   nlohmann::json links = nlohmann::json::array();
   for (const auto& j : jobs) links.push_back(job_links(*j));
   res.set_header("Location", "/v1/batches/" + batch->id);
   send_json(res, 202, {{"id", batch->id}, {"status_url", "/v1/batches/" + batch->id}, {"jobs", links}});
+}
+
+void RenderServer::delete_batch(const Request& req, Response& res) {
+  const std::string id = req.matches[1];
+  auto batch = store_.batch(id);
+  if (!batch) throw ApiError(404, "not_found", "no batch '" + id + "'", "id");
+  for (const std::string& job_id : batch->job_ids)
+    if (auto job = store_.job(job_id); job && !is_final(job->state())) dispatcher_.cancel(job);
+  send_json(res, 202, batch_report(*batch, store_));
 }
 
 void RenderServer::get_batch(const Request& req, Response& res) {

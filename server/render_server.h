@@ -2,7 +2,9 @@
 /// The HTTP render service: cpp-httplib's server, the routes of the API
 /// (see server/openapi.yaml), the job store and the dispatcher. HTTP worker
 /// threads parse and validate requests, queue jobs, wait for them and encode
-/// answers; the dispatcher's single thread renders.
+/// answers; the dispatcher's single thread renders. With a data directory
+/// the jobs of an earlier run are read back at construction: the unfinished
+/// ones queued again, in their order.
 #include "server/dispatcher.h"
 #include "server/job_store.h"
 #include "server/metrics.h"
@@ -27,6 +29,8 @@ class HttpServer;
 
 class RenderServer {
  public:
+  /// StoreError when opt.data_dir cannot be used (locked by another
+  /// server, corrupt, of another schema, unwritable).
   explicit RenderServer(ServerOptions opt);
   ~RenderServer();
   RenderServer(const RenderServer&) = delete;
@@ -49,12 +53,12 @@ class RenderServer {
   /// is the one list: the handlers are registered from it, a 405's Allow
   /// header and the metrics' route labels are looked up in it.
   struct Route {
-    std::string_view method;  ///< "GET", "POST" or "DELETE"
+    std::string_view method;  ///< "GET", "POST", "PATCH" or "DELETE"
     /// The path, "{id}" standing for a job or batch id: the route's metrics
     /// label, and (with {id} as its pattern) what a request path must match.
     std::string_view path;
     void (RenderServer::*handler)(const httplib::Request&, httplib::Response&) = nullptr;
-    /// Instead of `handler`, for a POST: gets the body, read under --max-body-bytes.
+    /// Instead of `handler`, for a POST or PATCH: gets the body, read under --max-body-bytes.
     void (RenderServer::*body_handler)(const httplib::Request&, const std::string& body, httplib::Response&) = nullptr;
   };
   [[nodiscard]] static std::span<const Route> routes();
@@ -70,17 +74,26 @@ class RenderServer {
   void get_metrics(const httplib::Request& req, httplib::Response& res);
   void post_render(const httplib::Request& req, const std::string& body, httplib::Response& res);
   void post_job(const httplib::Request& req, const std::string& body, httplib::Response& res);
+  void get_jobs(const httplib::Request& req, httplib::Response& res);
   void get_job(const httplib::Request& req, httplib::Response& res);
+  void patch_job(const httplib::Request& req, const std::string& body, httplib::Response& res);
+  void get_job_events(const httplib::Request& req, httplib::Response& res);
   void delete_job(const httplib::Request& req, httplib::Response& res);
   void get_job_image(const httplib::Request& req, httplib::Response& res, bool png);
   void get_job_exr(const httplib::Request& req, httplib::Response& res) { get_job_image(req, res, false); }
   void get_job_png(const httplib::Request& req, httplib::Response& res) { get_job_image(req, res, true); }
   void post_batch(const httplib::Request& req, const std::string& body, httplib::Response& res);
   void get_batch(const httplib::Request& req, httplib::Response& res);
+  void delete_batch(const httplib::Request& req, httplib::Response& res);
   void get_scenes(const httplib::Request& req, httplib::Response& res);
 
-  [[nodiscard]] std::shared_ptr<Job> make_job(RenderRequest request, const std::string& batch_id = {});
-  void submit(const std::vector<std::shared_ptr<Job>>& jobs);
+  /// `durable`: kept in the job database (asynchronous jobs with a data directory).
+  [[nodiscard]] std::shared_ptr<Job> make_job(RenderRequest request, bool durable, const std::string& batch_id = {});
+  /// Stores (durably first, where the store is) and queues jobs, all or
+  /// none; `requests` are their stored_request()s. ApiError 503 when the
+  /// queue is full or the server stopping.
+  void accept(const std::vector<std::shared_ptr<Job>>& jobs, const std::vector<Json>& requests,
+              const std::shared_ptr<Batch>& batch = nullptr);
   [[nodiscard]] std::shared_ptr<Job> find_job(const httplib::Request& req) const;
 
   ServerOptions opt_;

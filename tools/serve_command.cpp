@@ -1,7 +1,9 @@
 /// `tessera serve`: the HTTP render service (server/), until SIGINT or SIGTERM.
 #include "tools/cli_args.h"
 #include "tools/cli_common.h"
+#include "core/input_error.h"
 #include "server/render_server.h"
+#include "server/sqlite_db.h"
 
 #include <poll.h>
 #include <pthread.h>
@@ -9,6 +11,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <optional>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
@@ -35,11 +38,18 @@ options:
   --max-threads N       threads per job, 422 beyond (default: hardware threads)
   --max-depth N         config.max_depth limit (default 1024)
   --read-timeout S      seconds a connection may stall (default 5)
-  --jobs-kept N         finished jobs (and batches) kept for GET (default 256)
+  --data-dir DIR        where jobs and their images are kept, so accepted jobs
+                        survive a restart or a crash (default ./tessera-data)
+  --ephemeral           keep jobs in memory only: a restart loses them
+  --keep-jobs N         finished jobs kept, oldest forgotten first with their
+                        images (default 256); unfinished jobs always stay
+  --keep-bytes B        bytes of finished images kept, likewise (default 2^33)
   --scene-cache-bytes N built accels and light tables kept for later jobs on
                         the same scene, least recently used out (default 2^30;
                         0 = build for every job)
-  --on-shutdown MODE    cancel (default) or finish the queued and running jobs
+  --on-shutdown MODE    requeue (default: stored jobs stay queued for the next
+                        start, the rest are cancelled), cancel or finish the
+                        queued and running jobs
   --log                 one line per request on stderr
   -h, --help            this text
 )";
@@ -69,6 +79,8 @@ uint64_t parse_count(const std::string& flag, const std::string& v, uint64_t lo,
 
 int run_serve(int argc, char** argv) {
   server::ServerOptions opt;
+  opt.data_dir = "tessera-data";
+  bool ephemeral = false, data_dir_given = false;
   for (ArgCursor args(argc, argv, "serve"); args.next();) {
     const std::string& a = args.arg();
     auto count = [&](uint64_t lo, uint64_t hi) { return parse_count(a, args.value(), lo, hi); };
@@ -86,16 +98,25 @@ int run_serve(int argc, char** argv) {
     else if (a == "--max-threads") opt.max_threads = int(count(1, 1024));
     else if (a == "--max-depth") opt.max_depth = int(count(0, 100000));
     else if (a == "--read-timeout") opt.read_timeout_s = int(count(1, 3600));
-    else if (a == "--jobs-kept") opt.jobs_kept = int(count(1, 1 << 20));
+    else if (a == "--data-dir") {
+      opt.data_dir = args.value();
+      data_dir_given = true;
+      if (opt.data_dir.empty()) throw UsageError("--data-dir expects a directory");
+    } else if (a == "--ephemeral") ephemeral = true;
+    else if (a == "--keep-jobs") opt.keep_jobs = int(count(1, 1 << 24));
+    else if (a == "--keep-bytes") opt.keep_bytes = count(0, uint64_t(1) << 50);
     else if (a == "--scene-cache-bytes") opt.scene_cache_bytes = count(0, uint64_t(1) << 48);
     else if (a == "--on-shutdown") {
       const std::string m = args.value();
-      if (m == "cancel") opt.on_shutdown = server::ShutdownMode::Cancel;
+      if (m == "requeue") opt.on_shutdown = server::ShutdownMode::Requeue;
+      else if (m == "cancel") opt.on_shutdown = server::ShutdownMode::Cancel;
       else if (m == "finish") opt.on_shutdown = server::ShutdownMode::Finish;
-      else throw UsageError("--on-shutdown expects cancel or finish, got '" + m + "'");
+      else throw UsageError("--on-shutdown expects requeue, cancel or finish, got '" + m + "'");
     } else if (a == "--log") opt.log_requests = true;
     else args.unknown();
   }
+  if (ephemeral && data_dir_given) throw UsageError("--ephemeral and --data-dir exclude each other");
+  if (ephemeral) opt.data_dir.clear();
 
   // SIGINT and SIGTERM: a handler (not sigwait, since libraries such as
   // OpenBLAS start threads of their own that block nothing) writes the signal
@@ -116,10 +137,17 @@ int run_serve(int argc, char** argv) {
   sigaddset(&stop_signals, SIGTERM);
   pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
 
-  server::RenderServer srv(opt);
+  std::optional<server::RenderServer> made;
+  try {
+    made.emplace(opt);
+  } catch (const server::StoreError& e) {
+    throw InputError(InputError::Kind::Invalid, {}, e.what());  // the data directory is input: exit 2, one line
+  }
+  server::RenderServer& srv = *made;
   const int port = srv.bind();
-  std::printf("tessera serve: listening on http://%s:%d (scenes %s, %d threads per job at most)\n", opt.host.c_str(), port,
-              opt.scenes_dir.c_str(), opt.resolved_max_threads());
+  std::printf("tessera serve: listening on http://%s:%d (scenes %s, %d threads per job at most, jobs %s)\n",
+              opt.host.c_str(), port, opt.scenes_dir.c_str(), opt.resolved_max_threads(),
+              opt.data_dir.empty() ? "in memory only" : ("kept in " + opt.data_dir).c_str());
   std::fflush(stdout);
 
   std::atomic<bool> done{false};
@@ -131,7 +159,9 @@ int run_serve(int argc, char** argv) {
       unsigned char sig = 0;
       if (read(g_signal_pipe[0], &sig, 1) != 1) continue;
       std::fprintf(stderr, "tessera serve: %s, shutting down (%s jobs)\n", sig == SIGINT ? "SIGINT" : "SIGTERM",
-                   opt.on_shutdown == server::ShutdownMode::Cancel ? "cancelling" : "finishing");
+                   opt.on_shutdown == server::ShutdownMode::Cancel   ? "cancelling"
+                   : opt.on_shutdown == server::ShutdownMode::Finish ? "finishing"
+                                                                     : "keeping stored");
       srv.shutdown();
       return;
     }

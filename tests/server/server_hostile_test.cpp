@@ -190,7 +190,7 @@ TEST(ServerHostile, EveryRouteOfTheTableIsServedAndAllowsExactlyItsMethods) {
     std::string& a = allow[concrete(r.path)];
     a += (a.empty() ? "" : ", ") + std::string(r.method);
   }
-  EXPECT_EQ(allow["/v1/jobs/abc"], "GET, DELETE");
+  EXPECT_EQ(allow["/v1/jobs/abc"], "GET, PATCH, DELETE");
   TestServer s;
   auto c = s.client();
   for (const RenderServer::Route& r : RenderServer::routes()) {
@@ -201,6 +201,7 @@ TEST(ServerHostile, EveryRouteOfTheTableIsServedAndAllowsExactlyItsMethods) {
     // Served: its handler answers (a 404 of a handler names the id), not routing's 404 or 405.
     httplib::Result res = method == "GET"      ? c.Get(path.c_str())
                           : method == "DELETE" ? c.Delete(path.c_str())
+                          : method == "PATCH"  ? c.Patch(path.c_str(), "{}", "application/json")
                                                : c.Post(path.c_str(), "{}", "application/json");
     ASSERT_TRUE(res);
     EXPECT_NE(res->status, 405);
@@ -323,7 +324,8 @@ TEST(ServerHostile, ConfigRangesLimitsAndUnknownKeys) {
                    {"threads beyond the machine", render_body(box, cfg({{"threads", too_many_threads}})), 422, "limit_exceeded", "config.threads"},
                    {"depth over --max-depth", render_body(box, cfg({{"max_depth", 100000}})), 422, "limit_exceeded", "config.max_depth"},
                    {"unknown config key", render_body(box, cfg({{"bogus", 1}})), 422, "invalid", "config.bogus"},
-                   {"unknown body key", {{"scene", box}, {"config", tiny_config()}, {"priority", 9}}, 422, "invalid", "priority"},
+                   {"unknown body key", {{"scene", box}, {"config", tiny_config()}, {"urgency", 9}}, 422, "invalid", "urgency"},
+                   {"priority out of range", {{"scene", box}, {"config", tiny_config()}, {"priority", 101}}, 422, "invalid", "priority"},
                    {"unknown scene key", render_body({{"path", "/etc/hostname"}}), 422, "invalid", "scene.path"},
                });
   // The limit is named in the message, so a client knows which flag refused it.

@@ -1,89 +1,15 @@
 // `tessera serve` as a process: it prints where it listens, and SIGTERM or
-// SIGINT stops it with exit status 0 within seconds, cancelling (default)
-// or finishing (--on-shutdown finish) the job in flight.
+// SIGINT stops it with exit status 0 within seconds, cancelling the
+// synchronous job in flight (default) or finishing it (--on-shutdown finish).
+#include "support/serve_process.h"
 #include "support/server_fixture.h"
 
-#include <fcntl.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
-
 #include <future>
-
-extern char** environ;
 
 namespace tessera::test {
 namespace {
 
 using namespace std::chrono_literals;
-
-class ServeProcess {
- public:
-  explicit ServeProcess(const std::vector<std::string>& extra) {
-    int out[2];
-    EXPECT_EQ(pipe(out), 0);
-    std::vector<std::string> args = {TESSERA_BINARY, "serve", "--port", "0", "--scenes", source_path("scenes")};
-    args.insert(args.end(), extra.begin(), extra.end());
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_adddup2(&fa, out[1], STDOUT_FILENO);
-    posix_spawn_file_actions_addclose(&fa, out[0]);
-    EXPECT_EQ(posix_spawn(&pid_, argv[0], &fa, nullptr, argv.data(), environ), 0);
-    posix_spawn_file_actions_destroy(&fa);
-    close(out[1]);
-    out_ = out[0];
-    // "tessera serve: listening on http://127.0.0.1:PORT ..."
-    std::string line;
-    const auto end = std::chrono::steady_clock::now() + 20s;
-    while (line.find('\n') == std::string::npos && std::chrono::steady_clock::now() < end) {
-      pollfd p{out_, POLLIN, 0};
-      if (poll(&p, 1, 100) <= 0) continue;
-      char buf[256];
-      const ssize_t n = read(out_, buf, sizeof buf);
-      if (n <= 0) break;
-      line.append(buf, size_t(n));
-    }
-    const auto at = line.find("127.0.0.1:");
-    if (at != std::string::npos) port_ = std::atoi(line.c_str() + at + 10);
-  }
-  ~ServeProcess() {
-    if (pid_ > 0 && !exited_) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-    close(out_);
-  }
-  [[nodiscard]] int port() const { return port_; }
-  void signal(int sig) { kill(pid_, sig); }
-  /// The exit status, or −1 if it has not exited within `limit`.
-  int wait_exit(std::chrono::milliseconds limit) {
-    const auto end = std::chrono::steady_clock::now() + limit;
-    while (std::chrono::steady_clock::now() < end) {
-      int status = 0;
-      if (waitpid(pid_, &status, WNOHANG) == pid_) {
-        exited_ = true;
-        return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      }
-      std::this_thread::sleep_for(10ms);
-    }
-    return -1;
-  }
-  httplib::Client client() const {
-    httplib::Client c("127.0.0.1", port_);
-    c.set_connection_timeout(5, 0);
-    c.set_read_timeout(60, 0);
-    return c;
-  }
-
- private:
-  pid_t pid_ = -1;
-  int out_ = -1;
-  int port_ = -1;
-  bool exited_ = false;
-};
 
 bool wait_running(const ServeProcess& p) {
   auto c = p.client();
@@ -96,7 +22,7 @@ bool wait_running(const ServeProcess& p) {
 }
 
 TEST(ServerShutdown, SigtermCancelsTheRunningJobAndExitsZero) {
-  ServeProcess p({});
+  ServeProcess p({"--ephemeral", "--scenes", source_path("scenes")});
   ASSERT_GT(p.port(), 0) << "tessera serve did not say where it listens";
   // A waiting render that would take many seconds.
   auto waiting = std::async(std::launch::async, [&] {
@@ -114,7 +40,7 @@ TEST(ServerShutdown, SigtermCancelsTheRunningJobAndExitsZero) {
 }
 
 TEST(ServerShutdown, SigintWithFinishRendersTheJobInFlight) {
-  ServeProcess p({"--on-shutdown", "finish"});
+  ServeProcess p({"--ephemeral", "--scenes", source_path("scenes"), "--on-shutdown", "finish"});
   ASSERT_GT(p.port(), 0);
   auto waiting = std::async(std::launch::async, [&] {
     auto c = p.client();
