@@ -70,7 +70,10 @@ bool Dispatcher::cancel(const std::shared_ptr<Job>& job) {
     }
     cancelled = job->cancel_queued();
   }
-  if (cancelled) persist(*job);
+  if (cancelled) {
+    persist(*job);
+    store_.finished(job);
+  }
   return cancelled;
 }
 
@@ -178,6 +181,7 @@ void Dispatcher::run_job(const std::shared_ptr<Job>& job) {
     if (!retry) job->fail("render_failed", e.what());
   }
   persist(*job);
+  if (is_final(job->state())) store_.finished(job);
   try {
     store_.retain();
   } catch (const std::exception& e) {

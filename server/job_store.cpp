@@ -158,35 +158,31 @@ void JobStore::persist_priority(const Job& job) {
   if (db_ && job.durable()) db_->set_priority(job.id(), job.priority());
 }
 
+void JobStore::finished(const std::shared_ptr<Job>& job) {
+  std::lock_guard lock(mu_);
+  finished_.push_back(job);
+  finished_bytes_ += uint64_t(job->image_bytes());
+}
+
 void JobStore::retain() {
   std::vector<std::shared_ptr<Job>> gone;
   {
     std::lock_guard lock(mu_);
-    size_t finished = 0;
-    uint64_t bytes = 0;
-    for (const auto& [seq, j] : by_seq_) {
-      if (is_final(j->state())) {
-        ++finished;
-        bytes += uint64_t(j->image_bytes());
-      }
-    }
-    for (auto it = by_seq_.begin(); it != by_seq_.end() && (finished > limits_.keep_jobs || bytes > limits_.keep_bytes);) {
-      const std::shared_ptr<Job> j = it->second;
-      if (!is_final(j->state())) {
-        ++it;
-        continue;
-      }
-      --finished;
-      bytes -= uint64_t(j->image_bytes());
-      jobs_.erase(j->id());
-      it = by_seq_.erase(it);
-      gone.push_back(j);
+    while (!finished_.empty() && (finished_.size() > limits_.keep_jobs || finished_bytes_ > limits_.keep_bytes)) {
+      std::shared_ptr<Job> j = std::move(finished_.front());
+      finished_.pop_front();
+      finished_bytes_ -= uint64_t(j->image_bytes());
+      if (jobs_.erase(j->id()) == 0) continue;  // taken back by remove()
+      by_seq_.erase(j->seq());
+      gone.push_back(std::move(j));
     }
     // A batch goes with the last of its jobs.
-    for (auto b = batches_.begin(); b != batches_.end();) {
+    for (const auto& j : gone) {
+      auto b = batches_.find(j->batch_id());
+      if (b == batches_.end()) continue;
       bool any = false;
       for (const std::string& id : b->second->job_ids) any = any || jobs_.count(id);
-      b = any ? std::next(b) : batches_.erase(b);
+      if (!any) batches_.erase(b);
     }
   }
   if (gone.empty()) return;
@@ -236,6 +232,10 @@ std::vector<std::shared_ptr<Job>> JobStore::recover(Metrics* metrics) {
     std::lock_guard lock(mu_);
     index(job);
     seq_ = std::max(seq_, row.seq);
+    if (is_final(job->state())) {
+      finished_.push_back(job);
+      finished_bytes_ += uint64_t(job->image_bytes());
+    }
   }
   for (const BatchRow& row : db_->batches()) {
     auto b = std::make_shared<Batch>();

@@ -4,12 +4,13 @@
 /// (JobDatabase rows, image files), so accepted jobs outlive the process.
 /// Ids are 128 random bits from the OS's CSPRNG, so one client cannot guess
 /// another's. Finished jobs beyond --keep-jobs, or whose images pass
-/// --keep-bytes, are forgotten oldest first, rows and files with them; an
-/// unfinished job never is.
+/// --keep-bytes, are forgotten oldest first (in the order they finished),
+/// rows and files with them; an unfinished job never is.
 #include "server/data_dir.h"
 #include "server/job.h"
 #include "server/job_database.h"
 
+#include <deque>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -76,6 +77,9 @@ class JobStore {
   /// Writes the job's state to its row (durable jobs only).
   void persist(const Job& job);
   void persist_priority(const Job& job);
+  /// The job reached a final state: it joins the finished, in the order
+  /// they finished, which retain() forgets from the oldest.
+  void finished(const std::shared_ptr<Job>& job);
   /// Forgets finished jobs past the retention limits, oldest first.
   void retain();
 
@@ -95,6 +99,8 @@ class JobStore {
   std::map<std::string, std::shared_ptr<Job>> jobs_;
   std::map<int64_t, std::shared_ptr<Job>> by_seq_;
   std::map<std::string, std::shared_ptr<Batch>> batches_;
+  std::deque<std::shared_ptr<Job>> finished_;  ///< in finishing order; retain() pops the front
+  uint64_t finished_bytes_ = 0;
 };
 
 }  // namespace tessera::server
