@@ -1,5 +1,7 @@
 #include "server/scene_source.h"
 
+#include "server/content_hash.h"
+
 #include "server/api_error.h"
 #include "server/base64.h"
 #include "io/gltf_loader.h"
@@ -89,22 +91,47 @@ LoadedScene SceneLibrary::load(const Json& spec, int scene_index) {
   if (key == "gltf") {
     if (!value.is_object()) throw ApiError(422, "invalid", "scene.gltf: expected a glTF JSON object, got " + type_name(value), "scene.gltf");
     const std::string text = value.dump();
-    out.scene = std::make_shared<const Scene>(load_or_throw([&] { return load_gltf_memory(as_bytes(text), "scene.gltf", lo); }, "scene.gltf"));
     out.label = "inline glTF";
+    const CacheKey ck{"gltf:" + sha256_hex(text), scene_index};
+    if ((out.scene = cached(ck, {}, 0))) return out;
+    out.scene = std::make_shared<const Scene>(load_or_throw([&] { return load_gltf_memory(as_bytes(text), "scene.gltf", lo); }, "scene.gltf"));
+    remember(ck, {}, 0, out.scene);
   } else if (key == "glb_base64") {
     if (!value.is_string()) throw ApiError(422, "invalid", "scene.glb_base64: expected a base64 string, got " + type_name(value), "scene.glb_base64");
-    auto bytes = base64_decode(value.get_ref<const std::string&>());
+    const std::string& text = value.get_ref<const std::string&>();
+    out.label = "inline GLB";
+    const CacheKey ck{"glb:" + sha256_hex(text), scene_index};
+    if ((out.scene = cached(ck, {}, 0))) return out;
+    auto bytes = base64_decode(text);
     if (!bytes) throw ApiError(400, "malformed", "scene.glb_base64: not valid base64", "scene.glb_base64");
     if (bytes->size() < 4 || std::memcmp(bytes->data(), "glTF", 4) != 0)
       throw ApiError(400, "malformed", "scene.glb_base64: not a GLB (the magic 'glTF' is missing)", "scene.glb_base64");
     check_json_depth(glb_json_chunk(*bytes), "scene.glb_base64");
     out.scene = std::make_shared<const Scene>(load_or_throw([&] { return load_gltf_memory(*bytes, "scene.glb_base64", lo); }, "scene.glb_base64"));
-    out.label = "inline GLB";
+    remember(ck, {}, 0, out.scene);
   } else {
     throw ApiError(422, "invalid", "scene." + key + ": unknown key (expected \"name\", \"gltf\" or \"glb_base64\")", "scene." + key);
   }
   out.load_seconds = seconds_since(t0);
   return out;
+}
+
+std::shared_ptr<const Scene> SceneLibrary::cached(const CacheKey& key, fs::file_time_type mtime, uint64_t size) {
+  std::lock_guard lock(mu_);
+  auto it = cache_.find(key);
+  if (it == cache_.end() || it->second.mtime != mtime || it->second.size != size) return nullptr;
+  it->second.last_use = ++use_clock_;
+  return it->second.scene;
+}
+
+void SceneLibrary::remember(const CacheKey& key, fs::file_time_type mtime, uint64_t size, std::shared_ptr<const Scene> scene) {
+  std::lock_guard lock(mu_);
+  if (cache_.size() >= kCacheEntries && !cache_.count(key)) {
+    auto oldest = std::min_element(cache_.begin(), cache_.end(),
+                                   [](const auto& a, const auto& b) { return a.second.last_use < b.second.last_use; });
+    cache_.erase(oldest);
+  }
+  cache_[key] = Cached{mtime, size, std::move(scene), ++use_clock_};
 }
 
 LoadedScene SceneLibrary::load_named(const std::string& name, int scene_index) {
@@ -122,28 +149,15 @@ LoadedScene SceneLibrary::load_named(const std::string& name, int scene_index) {
     throw ApiError(403, "forbidden", "scene.name: '" + name + "' lies outside the scene folder", "scene.name");
   const auto mtime = fs::last_write_time(real, ec);
   const uint64_t size = fs::file_size(real, ec);
-  const auto key = std::make_pair(name, scene_index);
-  {
-    std::lock_guard lock(mu_);
-    auto it = cache_.find(key);
-    if (it != cache_.end() && it->second.mtime == mtime && it->second.size == size) {
-      it->second.last_use = ++use_clock_;
-      return {it->second.scene, name, 0.0, root};
-    }
-  }
+  const CacheKey key{"name:" + name, scene_index};
+  if (auto scene = cached(key, mtime, size)) return {scene, name, 0.0, root};
   // Loaded outside the lock: two first requests may both load; both results are equal.
   const auto t0 = Clock::now();
   LoadOptions lo;
   lo.scene_index = scene_index;
   auto scene = std::make_shared<const Scene>(load_or_throw([&] { return load_gltf_file(path, lo); }, "scene.name"));
   const double load_seconds = seconds_since(t0);
-  std::lock_guard lock(mu_);
-  if (cache_.size() >= kCacheEntries && !cache_.count(key)) {
-    auto oldest = std::min_element(cache_.begin(), cache_.end(),
-                                   [](const auto& a, const auto& b) { return a.second.last_use < b.second.last_use; });
-    cache_.erase(oldest);
-  }
-  cache_[key] = Cached{mtime, size, scene, ++use_clock_};
+  remember(key, mtime, size, scene);
   return {scene, name, load_seconds, root};
 }
 

@@ -3,7 +3,10 @@
 /// scene folder), {"gltf": {...}} (a whole glTF document inline, buffers as
 /// data: URIs) or {"glb_base64": "..."}. Named scenes may read only files in
 /// the scene folder; inline scenes may read no file at all (core's sandboxed
-/// loader). Named scenes are cached, keyed by file, size and time.
+/// loader). Loaded scenes are cached, named ones keyed by file, size and
+/// time, inline ones by the SHA-256 of what was sent: a scene sent again is
+/// the same scene object, so the jobs on it also share its built accel
+/// (the dispatcher's prepared-scene cache).
 #include "server/json_body.h"
 #include "scene/scene.h"
 
@@ -46,6 +49,11 @@ class SceneLibrary {
 
  private:
   LoadedScene load_named(const std::string& name, int scene_index);
+  /// "name:N", "gltf:SHA256" or "glb:SHA256", and the scene index.
+  using CacheKey = std::pair<std::string, int>;
+  /// The cached scene of `key` if its file still has `mtime` and `size` (both default for inline scenes).
+  std::shared_ptr<const Scene> cached(const CacheKey& key, std::filesystem::file_time_type mtime, uint64_t size);
+  void remember(const CacheKey& key, std::filesystem::file_time_type mtime, uint64_t size, std::shared_ptr<const Scene> scene);
 
   std::filesystem::path dir_;
   struct Cached {
@@ -55,7 +63,7 @@ class SceneLibrary {
     uint64_t last_use = 0;
   };
   std::mutex mu_;
-  std::map<std::pair<std::string, int>, Cached> cache_;
+  std::map<CacheKey, Cached> cache_;
   uint64_t use_clock_ = 0;
   static constexpr size_t kCacheEntries = 8;
 };

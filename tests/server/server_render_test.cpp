@@ -208,5 +208,23 @@ TEST(ServerRender, RepeatedJobsOnANamedSceneReuseItsBuildWithTheSameImage) {
   EXPECT_GT(metric(m->body, "tessera_scene_cache_bytes"), 0.0) << m->body;
 }
 
+TEST(ServerRender, AnInlineSceneSentAgainIsLoadedAndBuiltOnce) {
+  TestServer s;
+  auto c = s.client();
+  const nlohmann::json box = inline_box();
+  nlohmann::json other = box;
+  other["gltf"]["asset"]["generator"] = "a different document";  // same geometry, other bytes
+  for (const nlohmann::json& scene : {box, box, other}) {
+    auto r = post_json(c, "/v1/render", render_body(scene, tiny_config(16, 1)));
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 200) << r->body;
+  }
+  auto m = c.Get("/metrics");
+  ASSERT_TRUE(m);
+  // The second is the first scene object again (content hash), so its build is reused; the third is new.
+  EXPECT_EQ(metric(m->body, "tessera_scene_cache_hits_total"), 1.0) << m->body;
+  EXPECT_EQ(metric(m->body, "tessera_scene_cache_misses_total"), 2.0) << m->body;
+}
+
 }  // namespace
 }  // namespace tessera::test
