@@ -146,6 +146,21 @@ bool is_chunked(std::string te) {
   return a != std::string::npos && te.substr(a, b - a + 1) == "chunked";
 }
 
+/// Why the request's Content-Length headers cannot be trusted, or "": more
+/// than one with different values, or one that is not a decimal number.
+std::string content_length_problem(const Request& req) {
+  const size_t n = req.get_header_value_count("Content-Length");
+  std::string first;
+  for (size_t i = 0; i < n; ++i) {
+    const std::string v = req.get_header_value("Content-Length", i);
+    if (v.empty() || v.size() > 19 || v.find_first_not_of("0123456789") != std::string::npos)
+      return "Content-Length '" + v.substr(0, 32) + "' is not a length (a decimal number of bytes)";
+    if (i == 0) first = v;
+    else if (v != first) return "two Content-Length headers with different values ('" + first + "', '" + v.substr(0, 32) + "')";
+  }
+  return "";
+}
+
 bool wants_json(const Request& req) {
   return req.get_header_value("Accept").find(kJsonType) != std::string::npos;
 }
@@ -295,6 +310,13 @@ void RenderServer::install_routes() {
   // the POST routes under the body limit (guarded_body); any other transfer
   // coding has no length cpp-httplib could read, so it is refused.
   s.set_pre_routing_handler([](const Request& req, Response& res) {
+    // A length a proxy and this server could read differently (RFC 9112
+    // 6.3: a request smuggling vector) is refused before the body is read.
+    if (const std::string bad = content_length_problem(req); !bad.empty()) {
+      res.set_header("Connection", "close");
+      send_json(res, 400, error_body(400, "bad_request", bad, "Content-Length"));
+      return httplib::Server::HandlerResponse::Handled;
+    }
     if (req.has_header("Transfer-Encoding") && !is_chunked(req.get_header_value("Transfer-Encoding"))) {
       res.set_header("Connection", "close");
       send_json(res, 411,
