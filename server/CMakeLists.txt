@@ -28,3 +28,18 @@ add_library(tessera_server
   sqlite_db.cpp
 )
 target_link_libraries(tessera_server PUBLIC tessera_scheduler PkgConfig::HTTPLIB SQLite::SQLite3 PRIVATE OpenSSL::Crypto)
+
+# The web page (server/web/) compiled in: web_assets.cpp is generated from
+# the folder's files and rebuilt when one changes, or when one is added or
+# removed (the glob is rechecked at every build).
+file(GLOB TESSERA_WEB_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/web/*)
+list(SORT TESSERA_WEB_FILES)
+string(JOIN "|" web_files_arg ${TESSERA_WEB_FILES})
+add_custom_command(
+  OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp
+  COMMAND ${CMAKE_COMMAND} -DFILES=${web_files_arg} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_web_assets.cmake
+  DEPENDS ${TESSERA_WEB_FILES} ${CMAKE_CURRENT_SOURCE_DIR}/embed_web_assets.cmake
+  COMMENT "Embedding server/web/ into web_assets.cpp"
+  VERBATIM)
+target_sources(tessera_server PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/web_assets.cpp)

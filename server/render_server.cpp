@@ -6,6 +6,7 @@
 #include "server/json_body.h"
 #include "server/peer_watch.h"
 #include "server/render_request.h"
+#include "server/web_assets.h"
 
 #include <httplib.h>
 #include <sys/socket.h>
@@ -208,14 +209,19 @@ std::string sse_event(const char* name, const nlohmann::json& data) {
 }
 
 /// A route's path as the regex cpp-httplib matches: "{id}" becomes the id
-/// (captured: req.matches[1]), everything else stands for itself.
+/// (captured: req.matches[1]), "{file}" a file name, everything else stands
+/// for itself.
 std::string route_pattern(std::string_view path) {
   static const std::string kId = "([0-9a-z]{1,40})";
+  static const std::string kFile = "([A-Za-z0-9_-][A-Za-z0-9._-]{0,63})";
   std::string re;
   for (size_t i = 0; i < path.size(); ++i) {
     if (path.substr(i, 4) == "{id}") {
       re += kId;
       i += 3;
+    } else if (path.substr(i, 6) == "{file}") {
+      re += kFile;
+      i += 5;
     } else {
       if (std::string_view(".[]{}()\\*+?^$|").find(path[i]) != std::string_view::npos) re += '\\';
       re += path[i];
@@ -239,6 +245,8 @@ const std::vector<std::regex>& route_regexes() {
 std::span<const RenderServer::Route> RenderServer::routes() {
   using S = RenderServer;
   static constexpr Route kRoutes[] = {
+      {"GET", "/", &S::get_web_asset},
+      {"GET", "/ui/{file}", &S::get_web_asset},
       {"GET", "/healthz", &S::get_healthz},
       {"GET", "/metrics", &S::get_metrics},
       {"GET", "/v1/scenes", &S::get_scenes},
@@ -388,6 +396,19 @@ void RenderServer::install_routes() {
 void RenderServer::get_healthz(const Request&, Response& res) {
   if (draining_) throw ApiError(503, "shutting_down", "the server is shutting down");
   send_json(res, 200, {{"status", "ok"}, {"queue_length", dispatcher_.queue_length()}});
+}
+
+void RenderServer::get_web_asset(const Request& req, Response& res) {
+  const WebAsset* a = find_web_asset(req.path);
+  if (!a) throw ApiError(404, "not_found", "no file " + req.path.substr(0, 80) + " in the web page");
+  // Revalidated on every load, so a rebuilt server's page is the one shown.
+  res.set_header("Cache-Control", "no-cache");
+  res.set_header("X-Content-Type-Options", "nosniff");
+  // The page may load and call only this server, whatever it is sent.
+  res.set_header("Content-Security-Policy",
+                 "default-src 'self'; img-src 'self' data:; object-src 'none'; base-uri 'none'; frame-ancestors 'none'");
+  res.status = 200;
+  res.set_content(a->body.data(), a->body.size(), std::string(a->content_type).c_str());
 }
 
 void RenderServer::get_metrics(const Request&, Response& res) {

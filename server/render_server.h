@@ -54,8 +54,9 @@ class RenderServer {
   /// header and the metrics' route labels are looked up in it.
   struct Route {
     std::string_view method;  ///< "GET", "POST", "PATCH" or "DELETE"
-    /// The path, "{id}" standing for a job or batch id: the route's metrics
-    /// label, and (with {id} as its pattern) what a request path must match.
+    /// The path, "{id}" standing for a job or batch id and "{file}" for a
+    /// file name: the route's metrics label, and (with those as patterns)
+    /// what a request path must match.
     std::string_view path;
     void (RenderServer::*handler)(const httplib::Request&, httplib::Response&) = nullptr;
     /// Instead of `handler`, for a POST or PATCH: gets the body, read under --max-body-bytes.
@@ -70,6 +71,7 @@ class RenderServer {
 
  private:
   void install_routes();
+  void get_web_asset(const httplib::Request& req, httplib::Response& res);
   void get_healthz(const httplib::Request& req, httplib::Response& res);
   void get_metrics(const httplib::Request& req, httplib::Response& res);
   void post_render(const httplib::Request& req, const std::string& body, httplib::Response& res);

@@ -182,6 +182,7 @@ TEST(ServerHostile, EveryRouteOfTheTableIsServedAndAllowsExactlyItsMethods) {
   const auto concrete = [](std::string_view path) {
     std::string p(path);
     if (const size_t i = p.find("{id}"); i != std::string::npos) p.replace(i, 4, "abc");
+    if (const size_t i = p.find("{file}"); i != std::string::npos) p.replace(i, 6, "app.js");
     return p;
   };
   // Each path's Allow: the methods of its routes, in the table's order.
@@ -539,7 +540,7 @@ TEST(ServerHostile, NamedScenesReadOnlyTheirFolder) {
 TEST(ServerHostile, UnknownRoutesAndMethods) {
   TestServer s;
   auto c = s.client();
-  for (const char* path : {"/", "/v1", "/v1/jobs/../../etc/passwd", "/v1/jobs/UPPER", "/etc/hostname"}) {
+  for (const char* path : {"/ui", "/v1", "/v1/jobs/../../etc/passwd", "/ui/../../etc/passwd", "/v1/jobs/UPPER", "/etc/hostname"}) {
     auto r = c.Get(path);
     ASSERT_TRUE(r) << path;
     EXPECT_EQ(r->status, 404) << path;
@@ -554,7 +555,7 @@ TEST(ServerHostile, UnknownRoutesAndMethods) {
   auto m = c.Get("/metrics");
   ASSERT_TRUE(m);
   EXPECT_EQ(m->body.find("etc"), std::string::npos);
-  EXPECT_GE(metric(m->body, "tessera_http_requests_total{route=\"other\",code=\"404\"}"), 5.0);
+  EXPECT_GE(metric(m->body, "tessera_http_requests_total{route=\"other\",code=\"404\"}"), 6.0);
 }
 
 }  // namespace
