@@ -40,3 +40,14 @@ add_test(NAME layering COMMAND Python3::Interpreter ${CMAKE_CURRENT_SOURCE_DIR}/
 
 # An install into a temporary prefix works without the source tree.
 add_test(NAME install COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/tools/install_test.sh ${PROJECT_BINARY_DIR})
+
+# The web page in headless Chromium (labelled "browser"). Debian's
+# python3-selenium is importable by Debian's own interpreter only.
+find_program(TESSERA_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT TESSERA_SYSTEM_PYTHON3)
+  set(TESSERA_SYSTEM_PYTHON3 ${Python3_EXECUTABLE})
+endif()
+add_test(NAME web_page
+  COMMAND ${TESSERA_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/server/web_page_test.py
+          $<TARGET_FILE:tessera> ${PROJECT_SOURCE_DIR} --screenshot ${CMAKE_CURRENT_BINARY_DIR}/web-page.png)
+set_tests_properties(web_page PROPERTIES LABELS browser TIMEOUT 300)

@@ -13,11 +13,13 @@ mode="${1:-render}"
 
 # What `tessera` needs to build and run, and what the test suite adds
 # (GoogleTest, Embree for the traversal benchmark's comparison, the plot
-# scripts' matplotlib and numpy, curl for the server tests).
+# scripts' matplotlib and numpy, curl for the server tests, Chromium and
+# Selenium for the web page's browser test).
 PRODUCT_PACKAGES=(cmake ninja-build g++ pkg-config
   libtbb-dev libglm-dev libtinygltf-dev libopenimageio-dev openimageio-tools
   libcpp-httplib-dev nlohmann-json3-dev libsqlite3-dev libssl-dev python3)
-TEST_PACKAGES=(libgtest-dev libembree-dev python3-matplotlib python3-numpy curl)
+TEST_PACKAGES=(libgtest-dev libembree-dev python3-matplotlib python3-numpy curl
+  chromium chromium-driver python3-selenium)
 
 install_packages() {
   local missing=()
