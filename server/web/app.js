@@ -252,6 +252,7 @@ function renderList(jobs) {
 
 let shownJobId = null;
 let events = null;
+let eventsMissing = false;
 
 function summaryRows(job) {
   const rows = [
@@ -349,9 +350,11 @@ function closeEvents() {
 // a server or a proxy that has none.
 function followEvents(id) {
   closeEvents();
-  if (!("EventSource" in window)) return;
+  if (!("EventSource" in window) || eventsMissing) return;
   const src = new EventSource(`/v1/jobs/${id}/events`);
+  let heard = false;
   const onStatus = (ev) => {
+    heard = true;
     let job;
     try {
       job = JSON.parse(ev.data);
@@ -363,8 +366,12 @@ function followEvents(id) {
     if (FINAL.has(job.state)) closeEvents();
   };
   for (const name of ["state", "progress", "pass"]) src.addEventListener(name, onStatus);
+  // Closed for good (not reconnecting): a refused stream that never said
+  // anything means this server has none, so it is not asked again.
   src.onerror = () => {
-    if (src.readyState === EventSource.CLOSED && events === src) events = null;
+    if (src.readyState !== EventSource.CLOSED) return;
+    if (!heard) eventsMissing = true;
+    if (events === src) events = null;
   };
   events = src;
 }
@@ -481,7 +488,8 @@ async function refresh() {
   refreshing = true;
   try {
     if (shownJobId) {
-      await refreshJob(shownJobId);
+      // An open event stream keeps the page current by itself.
+      if (!(events && events.readyState === EventSource.OPEN)) await refreshJob(shownJobId);
     } else {
       renderList(await fetchJobs());
       setServerStatus(true);
