@@ -22,7 +22,9 @@ import sys
 import tempfile
 import threading
 import time
+import urllib.error
 import urllib.parse
+import urllib.request
 
 WAIT_S = 60  # the longest any one step may take
 NETWORK_SCHEMES = {"http", "https", "ws", "wss", "ftp"}
@@ -51,6 +53,15 @@ try:
     from selenium.webdriver.support.ui import Select, WebDriverWait
 except ImportError as e:
     fail(f"Selenium is not importable by {sys.executable} ({e}): install python3-selenium")
+
+
+def http_status(url):
+    """The status of a GET (its body unread: a stream would not end)."""
+    try:
+        with urllib.request.urlopen(url, timeout=10) as r:
+            return r.status
+    except urllib.error.HTTPError as e:
+        return e.code
 
 
 def start_server(binary, source_dir, data_dir):
@@ -215,10 +226,32 @@ def check_page(page, screenshot):
     else:
         print("web_page_test: note: the server's statuses have no priority; re-prioritising not exercised")
 
-    # Cancel from the list: the queued job, then the running one.
-    for job in (queued, long_job):
-        page.find(f"tr[data-job-id='{job}'] button.cancel").click()
-        page.wait_state(job, {"cancelled"})
+    # The running job's page: its preview and its event stream, where the
+    # server has them; then cancelled from there.
+    page.js("location.hash = arguments[0];", f"#/jobs/{long_job}")
+    page.wait("the running job's page", lambda: page.find("#job-view").get_attribute("data-state") == "running")
+    if http_status(f"{page.base}/v1/jobs/{long_job}/preview.png") == 200:
+        page.wait("the running job's preview", lambda: page.js(
+            "const i = document.querySelector('#job-image'); return i.complete && i.naturalWidth === 256;"))
+    else:
+        print("web_page_test: note: the server has no preview while a job runs")
+    if http_status(f"{page.base}/v1/jobs/{first}/events") == 200:
+        start = float(page.js("return document.querySelector('#job-summary .progress').dataset.value;"))
+        page.wait("progress on the job page", lambda: float(page.js(
+            "return document.querySelector('#job-summary .progress').dataset.value;")) > start)
+        page.collect_requests()
+        if f"{page.base}/v1/jobs/{long_job}/events" not in page.requested:
+            fail("the running job's page did not follow its event stream")
+    else:
+        print("web_page_test: note: the server has no event streams")
+    page.find("button#job-cancel").click()
+    page.wait("the job page to say cancelled", lambda: page.find("#job-view").get_attribute("data-state") == "cancelled")
+    page.find("a#back").click()
+    page.wait_state(long_job, {"cancelled"})
+
+    # Cancel from the list.
+    page.find(f"tr[data-job-id='{queued}'] button.cancel").click()
+    page.wait_state(queued, {"cancelled"})
 
     # The job page: summary, stats, image.
     page.find(f"tr[data-job-id='{first}'] td.id a").click()
