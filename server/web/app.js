@@ -180,6 +180,11 @@ function thumbnail() {
   return img;
 }
 
+// Ids are long random strings; their start tells jobs apart in a list.
+function shortId(id) {
+  return id.length > 14 ? `${id.slice(0, 12)}…` : id;
+}
+
 function newRow(job) {
   const id = job.id;
   const up = el("button", { type: "button", className: "prio-up", title: `priority +${PRIORITY_STEP}` }, "▲");
@@ -189,7 +194,7 @@ function newRow(job) {
   const cancel = el("button", { type: "button", className: "cancel" }, "Cancel");
   cancel.addEventListener("click", () => cancelJob(id));
   return el("tr", { dataset: { jobId: id } },
-    el("td", { className: "id" }, el("a", { href: `#/jobs/${id}` }, id)),
+    el("td", { className: "id" }, el("a", { href: `#/jobs/${id}`, title: id }, shortId(id))),
     el("td", { className: "scene" }),
     el("td", { className: "size" }),
     el("td", { className: "spp" }),
