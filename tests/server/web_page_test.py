@@ -204,7 +204,7 @@ def check_page(page, screenshot):
     # A second small job, then a long one (running) and one behind it (queued).
     second = page.submit(64, 48, (2, 2), max_depth=4)
     page.wait_state(second, {"done"})
-    long_job = page.submit(256, 256, (8, 8), tile_size=8)
+    long_job = page.submit(256, 256, (16, 16), tile_size=8)  # tens of seconds: still running when cancelled
     queued = page.submit(128, 128, (4, 4))
     page.wait_state(long_job, {"running"})
     page.wait_state(queued, {"queued"})
