@@ -73,20 +73,12 @@ function unixTime(t) {
   return t === null || t === undefined ? "" : new Date(t * 1000).toLocaleString();
 }
 
-// A status carries width, height, spp and priority; a server that leaves
-// them out still has them in the effective config of a finished job.
-function jobConfig(job) {
-  return (job.stats && job.stats.config) || {};
-}
 function jobSize(job) {
-  const c = jobConfig(job);
-  const w = job.width ?? c.width, h = job.height ?? c.height;
-  return w && h ? `${w}×${h}` : "";
+  return `${job.width}×${job.height}`;
 }
+// Samples per pixel (the config's X × Y strata are on the job's page).
 function jobSpp(job) {
-  const spp = job.spp ?? jobConfig(job).spp;
-  if (Array.isArray(spp)) return `${spp[0]}×${spp[1]}`;
-  return spp === undefined || spp === null ? "" : String(spp);
+  return String(job.spp);
 }
 function jobTime(job) {
   if (job.state === "queued") return `queued ${seconds(job.queued_seconds)}`;
@@ -141,34 +133,9 @@ async function setPriority(id, priority) {
 
 // ---- the job list ----
 
-// Ids submitted from this page, newest last: what the list shows when the
-// server has no job listing (GET /v1/jobs) to ask.
-const submitted = JSON.parse(sessionStorage.getItem("tessera.jobs") || "[]");
-let listingMissing = false;
-
-function remember(id) {
-  submitted.push(id);
-  sessionStorage.setItem("tessera.jobs", JSON.stringify(submitted.slice(-100)));
-}
-
+// The newest jobs, newest first.
 async function fetchJobs() {
-  if (!listingMissing) {
-    try {
-      return (await api("GET", "/v1/jobs?limit=100")).jobs;
-    } catch (e) {
-      if (!(e instanceof ApiError) || (e.status !== 404 && e.status !== 405)) throw e;
-      listingMissing = true;
-    }
-  }
-  const jobs = [];
-  for (const id of [...submitted].reverse()) {
-    try {
-      jobs.push(await api("GET", `/v1/jobs/${id}`));
-    } catch (e) {
-      if (!(e instanceof ApiError) || e.status !== 404) throw e;
-    }
-  }
-  return jobs;
+  return (await api("GET", "/v1/jobs?limit=100")).jobs;
 }
 
 // A preview the server cannot give yet (409 before the first pass) is
@@ -215,10 +182,10 @@ function updateRow(tr, job) {
   tr.querySelector(".spp").textContent = jobSpp(job);
   const queued = job.state === "queued";
   const prio = tr.querySelector(".priority");
-  prio.querySelector(".value").textContent = job.priority ?? "";
+  prio.querySelector(".value").textContent = job.priority;
   for (const b of prio.querySelectorAll("button")) {
-    b.hidden = !queued || job.priority === undefined;
-    b.dataset.priority = String(job.priority ?? 0);
+    b.hidden = !queued;
+    b.dataset.priority = String(job.priority);
   }
   const state = tr.querySelector(".state");
   state.textContent = job.state;
@@ -250,14 +217,12 @@ function renderList(jobs) {
   }
   for (const tr of rows.values()) tr.remove();
   $("#jobs-empty").hidden = jobs.length > 0;
-  $("#jobs-note").textContent = listingMissing ? "(this server lists no jobs: those submitted from this page)" : "";
 }
 
 // ---- the job page ----
 
 let shownJobId = null;
 let events = null;
-let eventsMissing = false;
 
 function summaryRows(job) {
   const rows = [
@@ -267,7 +232,7 @@ function summaryRows(job) {
     ["Samples per pixel", jobSpp(job)],
     ["Priority", job.priority],
     ["Batch", job.batch],
-    ["Attempts", job.attempts !== undefined ? `${job.attempts} of ${job.max_attempts}` : undefined],
+    ["Attempts", `${job.attempts} of ${job.max_attempts}`],
     ["Created", unixTime(job.created_at)],
     ["Started", unixTime(job.started_at)],
     ["Finished", unixTime(job.finished_at)],
@@ -308,8 +273,8 @@ function renderJob(job) {
   const queued = job.state === "queued";
   // Only a queued job can be re-prioritised, only an unfinished one cancelled.
   const input = $("#job-priority");
-  if (document.activeElement !== input) input.value = job.priority ?? "";
-  input.parentElement.hidden = !queued || job.priority === undefined;
+  if (document.activeElement !== input) input.value = job.priority;
+  input.parentElement.hidden = !queued;
   $("#set-priority").hidden = input.parentElement.hidden;
   $("#job-cancel").hidden = FINAL.has(job.state);
 
@@ -351,15 +316,13 @@ function closeEvents() {
   events = null;
 }
 
-// A running or queued job's page follows its event stream; polling covers
-// a server or a proxy that has none.
+// A running or queued job's page follows its event stream; polling takes
+// over while the stream is not open (a proxy that buffers, a reconnect).
 function followEvents(id) {
   closeEvents();
-  if (!("EventSource" in window) || eventsMissing) return;
+  if (!("EventSource" in window)) return;
   const src = new EventSource(`/v1/jobs/${id}/events`);
-  let heard = false;
   const onStatus = (ev) => {
-    heard = true;
     let job;
     try {
       job = JSON.parse(ev.data);
@@ -371,12 +334,9 @@ function followEvents(id) {
     if (FINAL.has(job.state)) closeEvents();
   };
   for (const name of ["state", "progress", "pass"]) src.addEventListener(name, onStatus);
-  // Closed for good (not reconnecting): a refused stream that never said
-  // anything means this server has none, so it is not asked again.
+  // Closed for good (not reconnecting): the next poll opens a new one.
   src.onerror = () => {
-    if (src.readyState !== EventSource.CLOSED) return;
-    if (!heard) eventsMissing = true;
-    if (events === src) events = null;
+    if (src.readyState === EventSource.CLOSED && events === src) events = null;
   };
   events = src;
 }
@@ -439,9 +399,7 @@ function formBody() {
     Object.assign(config, more);
   }
   const body = { scene: { name: $("#scene").value }, config };
-  // The default priority is left out: a server without priorities then
-  // still takes the job.
-  if ($("#priority").value !== "" && num("#priority") !== 0) body.priority = num("#priority");
+  if ($("#priority").value !== "") body.priority = num("#priority");
   return body;
 }
 
@@ -451,7 +409,6 @@ async function onSubmit(ev) {
   button.disabled = true;
   try {
     const links = await api("POST", "/v1/jobs", formBody());
-    remember(links.id);
     clearError();
     $("#submit-form").dataset.lastJob = links.id;
     await refresh();

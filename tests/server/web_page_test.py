@@ -22,9 +22,7 @@ import sys
 import tempfile
 import threading
 import time
-import urllib.error
 import urllib.parse
-import urllib.request
 
 WAIT_S = 60  # the longest any one step may take
 NETWORK_SCHEMES = {"http", "https", "ws", "wss", "ftp"}
@@ -55,22 +53,10 @@ except ImportError as e:
     fail(f"Selenium is not importable by {sys.executable} ({e}): install python3-selenium")
 
 
-def http_status(url):
-    """The status of a GET (its body unread: a stream would not end)."""
-    try:
-        with urllib.request.urlopen(url, timeout=10) as r:
-            return r.status
-    except urllib.error.HTTPError as e:
-        return e.code
-
-
 def start_server(binary, source_dir, data_dir):
     """`tessera serve` on a free loopback port; returns (process, base URL)."""
     cmd = [binary, "serve", "--host", "127.0.0.1", "--port", "0", "--scenes", str(source_dir / "scenes"),
-           "--max-pixels", str(MAX_PIXELS)]
-    # A server that keeps its jobs on disk gets a folder of its own.
-    if "--data-dir" in subprocess.run([binary, "serve", "--help"], capture_output=True, text=True).stdout:
-        cmd += ["--data-dir", str(data_dir)]
+           "--max-pixels", str(MAX_PIXELS), "--data-dir", str(data_dir)]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, text=True)
     deadline = time.monotonic() + WAIT_S
     while time.monotonic() < deadline:
@@ -188,8 +174,6 @@ def check_page(page, screenshot):
     page.wait("the first job's thumbnail to load", lambda: page.js(
         "const i = document.querySelector(`tr[data-job-id='${arguments[0]}'] img.thumb`);"
         "return i && !i.hidden && i.complete && i.naturalWidth === 32;", first))
-    if page.row_value(first, "td.size") != "32×32":
-        fail(f"size cell shows {page.row_value(first, 'td.size')!r}")
     if page.row_value(first, ".progress .pct") != "100%":
         fail(f"progress of a done job shows {page.row_value(first, '.progress .pct')!r}")
 
@@ -204,6 +188,9 @@ def check_page(page, screenshot):
     # A second small job, then a long one (running) and one behind it (queued).
     second = page.submit(64, 48, (2, 2), max_depth=4)
     page.wait_state(second, {"done"})
+    cells = [page.row_value(second, c) for c in ("td.scene", "td.size", "td.spp", "td.priority .value")]
+    if cells != ["cornell-bunny", "64×48", "4", "0"]:
+        fail(f"the second job's scene, size, samples and priority cells show {cells}")
     long_job = page.submit(256, 256, (16, 16), tile_size=8)  # tens of seconds: still running when cancelled
     queued = page.submit(128, 128, (4, 4))
     page.wait_state(long_job, {"running"})
@@ -219,31 +206,23 @@ def check_page(page, screenshot):
             fail(f"cannot write the screenshot {screenshot}")
         print(f"web_page_test: screenshot {screenshot}")
 
-    # Re-prioritising needs a server whose statuses carry a priority.
-    if page.row_value(queued, "td.priority .value") not in (None, ""):
-        page.find(f"tr[data-job-id='{queued}'] button.prio-up").click()
-        page.wait("the raised priority", lambda: page.row_value(queued, "td.priority .value") == "10")
-    else:
-        print("web_page_test: note: the server's statuses have no priority; re-prioritising not exercised")
+    # Re-prioritised from the list (PATCH), while queued.
+    page.find(f"tr[data-job-id='{queued}'] button.prio-up").click()
+    page.wait("the raised priority", lambda: page.row_value(queued, "td.priority .value") == "10")
 
-    # The running job's page: its preview and its event stream, where the
-    # server has them; then cancelled from there.
+    # The running job's page: its preview so far, progress through its event
+    # stream; then cancelled from there.
     page.js("location.hash = arguments[0];", f"#/jobs/{long_job}")
     page.wait("the running job's page", lambda: page.find("#job-view").get_attribute("data-state") == "running")
-    if http_status(f"{page.base}/v1/jobs/{long_job}/preview.png") == 200:
-        page.wait("the running job's preview", lambda: page.js(
-            "const i = document.querySelector('#job-image'); return i.complete && i.naturalWidth === 256;"))
-    else:
-        print("web_page_test: note: the server has no preview while a job runs")
-    if http_status(f"{page.base}/v1/jobs/{first}/events") == 200:
-        start = float(page.js("return document.querySelector('#job-summary .progress').dataset.value;"))
-        page.wait("progress on the job page", lambda: float(page.js(
-            "return document.querySelector('#job-summary .progress').dataset.value;")) > start)
-        page.collect_requests()
-        if f"{page.base}/v1/jobs/{long_job}/events" not in page.requested:
-            fail("the running job's page did not follow its event stream")
-    else:
-        print("web_page_test: note: the server has no event streams")
+    page.wait("the running job's preview", lambda: page.js(
+        "const i = document.querySelector('#job-image'); return i.complete && i.naturalWidth === 256 && "
+        "i.getAttribute('src').includes('/preview.png');"))
+    progress = "return Number(document.querySelector('#job-summary .progress').dataset.value);"
+    start = page.js(progress)
+    page.wait("progress on the job page", lambda: page.js(progress) > start)
+    page.collect_requests()
+    if f"{page.base}/v1/jobs/{long_job}/events" not in page.requested:
+        fail("the running job's page did not follow its event stream")
     page.find("button#job-cancel").click()
     page.wait("the job page to say cancelled", lambda: page.find("#job-view").get_attribute("data-state") == "cancelled")
     page.find("a#back").click()
