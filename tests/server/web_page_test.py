@@ -191,12 +191,12 @@ def check_page(page, screenshot):
     cells = [page.row_value(second, c) for c in ("td.scene", "td.size", "td.spp", "td.priority .value")]
     if cells != ["cornell-bunny", "64×48", "4", "0"]:
         fail(f"the second job's scene, size, samples and priority cells show {cells}")
-    long_job = page.submit(256, 256, (16, 16), tile_size=8)  # tens of seconds: still running when cancelled
+    long_job = page.submit(256, 256, (16, 16), tile_size=8, tile_order="spiral")  # tens of seconds: still running when cancelled
     queued = page.submit(128, 128, (4, 4))
     page.wait_state(long_job, {"running"})
     page.wait_state(queued, {"queued"})
     page.wait("the long job's progress", lambda: float(page.js(
-        "return document.querySelector(`tr[data-job-id='${arguments[0]}'] .progress`).dataset.value;", long_job)) > 0.02)
+        "return document.querySelector(`tr[data-job-id='${arguments[0]}'] .progress`).dataset.value;", long_job)) > 0.06)
     rows = page.js("return [...document.querySelectorAll('#jobs tbody tr')].map(r => r.dataset.jobId);")
     if rows[:4] != [queued, long_job, second, first]:
         fail(f"rows are not newest first: {rows}")
