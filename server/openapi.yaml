@@ -16,6 +16,22 @@ info:
 servers:
   - url: http://127.0.0.1:8080
 paths:
+  /:
+    get:
+      summary: The web page (HTML; its script and style under /ui/)
+      responses:
+        '200':
+          description: The page, compiled into the server.
+          content: {text/html: {schema: {type: string}}}
+  /ui/{file}:
+    parameters:
+      - {name: file, in: path, required: true, schema: {type: string}}
+    get:
+      summary: The web page's script and style sheet
+      responses:
+        '200':
+          description: The file.
+        '404': {$ref: '#/components/responses/NotFound'}
   /v1/render:
     post:
       summary: Render and wait for the image

@@ -329,6 +329,9 @@ TEST(ServerFarm, OldFinishedJobsAreForgottenWithTheirImages) {
     ASSERT_EQ(wait_job(s, ids.back())["state"], "done");
   }
   auto c = s.client();
+  // The dispatcher forgets right after a job's final state is visible: wait for it (boundedly).
+  for (int i = 0; i < 500 && c.Get(("/v1/jobs/" + ids[1]).c_str())->status != 404; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   for (int i = 0; i < 4; ++i) {
     auto r = c.Get(("/v1/jobs/" + ids[size_t(i)]).c_str());
     ASSERT_TRUE(r);
