@@ -36,3 +36,9 @@ target_compile_definitions(variant_bench PRIVATE TESSERA_SOURCE_DIR="${PROJECT_S
 add_executable(tessera_peer_bench peer_bench.cpp)
 target_link_libraries(tessera_peer_bench PRIVATE tessera_scheduler)
 target_compile_definitions(tessera_peer_bench PRIVATE TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# The job store: accept latency with the durable commit, listing, restart time,
+# and many jobs through two restarts.
+add_executable(tessera_job_store_bench job_store_bench.cpp)
+target_link_libraries(tessera_job_store_bench PRIVATE tessera_server)
+target_compile_definitions(tessera_job_store_bench PRIVATE TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
