@@ -9,6 +9,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <mutex>
 #include <set>
 #include <string_view>
@@ -69,19 +70,27 @@ TEST(TileScheduler, ArenaHasExactlyTheRequestedSlots) {
     tbb::task_arena& a = pool().get(threads);
     EXPECT_EQ(a.max_concurrency(), threads);
     EXPECT_EQ(&a, &pool().get(threads)) << "one long-lived arena per thread count";
-    // At most `threads` tiles in flight at once.
+  }
+}
+
+// Exactly `threads` tiles in flight at once, on `threads` slots: each tile
+// sleeps 5 ms, long enough for every slot to pick one up, and there are six
+// tiles per slot, so a scheduler that ran them one at a time (or on fewer
+// slots) shows a lower peak and fewer threads used.
+TEST(TileScheduler, AllRequestedSlotsRunTilesConcurrently) {
+  for (int threads : {1, 2}) {
     std::atomic<int> in_flight{0}, peak{0};
     TileScheduler sched(pool());
-    sched.run(64, threads, [&](size_t, TraceCounters&) {
+    const ScheduleResult r = sched.run(size_t(6 * threads), threads, [&](size_t, TraceCounters&) {
       const int now = ++in_flight;
       int p = peak.load();
       while (now > p && !peak.compare_exchange_weak(p, now)) {
       }
-      std::this_thread::sleep_for(std::chrono::microseconds(200));
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
       --in_flight;
     });
-    EXPECT_LE(peak.load(), threads);
-    EXPECT_GE(peak.load(), 1);
+    EXPECT_EQ(peak.load(), threads);
+    EXPECT_EQ(r.threads_used, threads);
   }
 }
 
