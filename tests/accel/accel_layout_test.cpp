@@ -162,20 +162,16 @@ TEST(AccelLayouts, SameImageAsBvh2) {
     const RenderResult r = render_scene(pool, scene, cfg);
     EXPECT_EQ(r.stats.accel.accel, t);
     EXPECT_EQ(r.stats.counters.rays(), ref.stats.counters.rays()) << accel_type_name(t);
-    size_t differ = 0;
-    for (size_t i = 0; i < ref.film.pixels().size(); ++i)
-      for (int c = 0; c < 3; ++c) {
-        const double a = ref.film.pixels()[i].mean(c), b = r.film.pixels()[i].mean(c);
-        if (std::abs(a - b) > 1e-6 * std::max(1.0, std::abs(a))) {
-          ++differ;
-          break;
-        }
-      }
-    const dvec3 m_ref = ref.film.mean_rgb(), m = r.film.mean_rgb();
-    // The hits are bit-identical; only a tie between two triangles at the
-    // same distance could send a path elsewhere.
-    EXPECT_LE(differ, ref.film.pixels().size() / 200) << accel_type_name(t);
-    for (int c = 0; c < 3; ++c) EXPECT_NEAR(m[c] / m_ref[c], 1.0, 1e-4) << accel_type_name(t);
+    // The hits are bit-identical, so every path and every pixel sum is too.
+    ASSERT_EQ(r.film.pixels().size(), ref.film.pixels().size());
+    size_t differ = 0, first = ref.film.pixels().size();
+    for (size_t i = 0; i < ref.film.pixels().size(); ++i) {
+      const FilmPixel &p = ref.film.pixels()[i], &q = r.film.pixels()[i];
+      bool same = p.n == q.n && p.opaque == q.opaque;
+      for (int c = 0; c < 3; ++c) same = same && p.sum[c] == q.sum[c] && p.sum_sq[c] == q.sum_sq[c];
+      if (!same && differ++ == 0) first = i;
+    }
+    EXPECT_EQ(differ, 0u) << accel_type_name(t) << ": first differing pixel " << first;
   }
 }
 
