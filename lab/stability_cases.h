@@ -49,6 +49,7 @@ struct ClosedMeshResult {
   uint64_t self_hits = 0;       ///< spawned rays (any) that hit the triangle they left
   uint64_t vertex_spawned = 0;  ///< secondary rays spawned at hits exactly on a vertex
   uint64_t vertex_spawned_misses = 0;  ///< of those, rays that escaped (grazing a neighbour face)
+  uint64_t prim_sum = 0;  ///< sum of the primitive ids hit, first and spawned rays: a checksum of the random streams
   double seconds = 0.0;
   [[nodiscard]] bool pass() const { return misses == 0 && spawned_misses == 0 && self_hits == 0; }
   [[nodiscard]] Row row() const;

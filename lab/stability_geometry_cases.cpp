@@ -93,10 +93,14 @@ ClosedMeshResult closed_mesh_rays(float scale, uint64_t rays, uint64_t seed) {
         if (!(glm::dot(w, n_in) > 0.0f)) w = n_in;
         Ray next(offset_ray_origin(si.p, si.p_error, n_in, w), w);
         SurfaceHit h2;
+        r.prim_sum += hit.prim;
         const bool from_vertex = kind == 1;
         ++(from_vertex ? r.vertex_spawned : r.spawned);
         if (!accel.intersect(next, h2, c)) ++(from_vertex ? r.vertex_spawned_misses : r.spawned_misses);
-        else if (h2.prim == hit.prim) ++r.self_hits;
+        else {
+          r.prim_sum += h2.prim;
+          if (h2.prim == hit.prim) ++r.self_hits;
+        }
       }
     });
   });
@@ -110,6 +114,7 @@ ClosedMeshResult closed_mesh_rays(float scale, uint64_t rays, uint64_t seed) {
     r.self_hits += p.self_hits;
     r.vertex_spawned += p.vertex_spawned;
     r.vertex_spawned_misses += p.vertex_spawned_misses;
+    r.prim_sum += p.prim_sum;
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return r;

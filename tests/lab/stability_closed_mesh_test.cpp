@@ -3,6 +3,8 @@
 // the triangle they left nor escape.
 #include "support/stability_report.h"
 
+#include <tbb/global_control.h>
+
 namespace tessera::stability {
 namespace {
 
@@ -23,12 +25,25 @@ INSTANTIATE_TEST_SUITE_P(Scales, StabilityClosedMesh, ::testing::Values(1.0f, 1e
                          [](const auto& info) { return info.index == 0 ? "radius_1" : info.index == 1 ? "radius_1e_4" : "radius_1e4"; });
 
 TEST(StabilityClosedMesh, ResultDoesNotDependOnThreadChunking) {
-  // Two runs over the same seed: identical counts (the chunks own their streams).
-  const ClosedMeshResult a = closed_mesh_rays(1.0f, 100'000, 9);
-  const ClosedMeshResult b = closed_mesh_rays(1.0f, 100'000, 9);
-  EXPECT_EQ(a.misses, b.misses);
-  EXPECT_EQ(a.spawned, b.spawned);
-  EXPECT_EQ(a.vertex_spawned, b.vertex_spawned);
+  // The same seed on one thread (the process may use no TBB worker, so the
+  // 2-slot arena runs every chunk in order on the calling thread) and on two:
+  // identical counts and the same primitives hit (the chunks own their
+  // streams; the counts alone hardly depend on the streams).
+  const auto run = [] { return closed_mesh_rays(1.0f, 100'000, 9); };
+  const ClosedMeshResult two = run();
+  ClosedMeshResult one;
+  {
+    const tbb::global_control serial(tbb::global_control::max_allowed_parallelism, 1);
+    one = run();
+  }
+  EXPECT_EQ(one.rays, two.rays);
+  EXPECT_EQ(one.misses, two.misses);
+  EXPECT_EQ(one.spawned, two.spawned);
+  EXPECT_EQ(one.spawned_misses, two.spawned_misses);
+  EXPECT_EQ(one.self_hits, two.self_hits);
+  EXPECT_EQ(one.vertex_spawned, two.vertex_spawned);
+  EXPECT_EQ(one.vertex_spawned_misses, two.vertex_spawned_misses);
+  EXPECT_EQ(one.prim_sum, two.prim_sum);
 }
 
 }  // namespace
