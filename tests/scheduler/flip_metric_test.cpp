@@ -36,7 +36,8 @@ TEST(FlipMetric, ZeroForEqualImagesAndGrowsWithErrorOrSaysWhyNot) {
     // Without the optional module the value is absent and the note says how to get it.
     EXPECT_FALSE(same.value.has_value());
     EXPECT_NE(same.note.find("tools/bootstrap.sh flip"), std::string::npos) << same.note;
-    return;
+    GTEST_SKIP() << "flip_evaluator is not importable by " << python_interpreter()
+                 << " (tools/bootstrap.sh flip installs it); only the note was checked";
   }
   ASSERT_TRUE(same.value.has_value()) << same.note;
   EXPECT_NEAR(*same.value, 0.0, 1e-6);
