@@ -9,8 +9,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
+#include <string>
 #include <string_view>
+#include <thread>
 #include <vector>
 
 namespace tessera {
@@ -40,9 +43,10 @@ void expect_rejected(const std::string& key, const std::string& value_text, cons
   EXPECT_THROW(c.set(key, json::parse(value_text)), InputError) << key << "=" << value_text;
 }
 
-void expect_accepted(const std::string& key, const std::string& value_text) {
+RenderConfig expect_accepted(const std::string& key, const std::string& value_text) {
   RenderConfig c;
   EXPECT_NO_THROW(c.set(key, json::parse(value_text))) << key << "=" << value_text;
+  return c;
 }
 
 TEST(RenderConfig, DefaultsAreTheSeedSetup) {
@@ -89,19 +93,24 @@ TEST(RenderConfig, EveryKeyRoundTripsThroughJson) {
 }
 
 TEST(RenderConfig, ValidValuesAreAccepted) {
-  expect_accepted("width", "1");
-  expect_accepted("width", "640.0");  // an integral float is an integer
-  expect_accepted("spp", "[1, 1]");
-  expect_accepted("spp", "4");
-  expect_accepted("threads", "0");
-  expect_accepted("max_depth", "0");
-  expect_accepted("rr_depth", "0");
-  expect_accepted("scene_index", "-1");
-  expect_accepted("seed", "18446744073709551615");
-  expect_accepted("clamp", "0");
-  expect_accepted("clamp", "2.5");
-  for (const char* s : {"\"halton-none\"", "\"halton-permute\"", "\"halton-owen\"", "\"independent\""})
-    expect_accepted("sampler", s);
+  EXPECT_EQ(expect_accepted("width", "1").width, 1);
+  EXPECT_EQ(expect_accepted("width", "640.0").width, 640);  // an integral float is an integer
+  EXPECT_EQ(expect_accepted("spp", "[1, 1]").spp, (std::array<int, 2>{1, 1}));
+  EXPECT_EQ(expect_accepted("spp", "[2, 5]").spp, (std::array<int, 2>{2, 5}));
+  EXPECT_EQ(expect_accepted("spp", "4").spp, (std::array<int, 2>{4, 1}));  // a number is N samples on one axis
+  // 0 is kept as given and resolves to the hardware threads when rendering.
+  const RenderConfig t0 = expect_accepted("threads", "0");
+  EXPECT_EQ(t0.threads, 0);
+  EXPECT_EQ(t0.resolved_threads(), std::max(1, int(std::thread::hardware_concurrency())));
+  EXPECT_EQ(expect_accepted("threads", "3").resolved_threads(), 3);
+  EXPECT_EQ(expect_accepted("max_depth", "0").max_depth, 0);
+  EXPECT_EQ(expect_accepted("rr_depth", "0").rr_depth, 0);
+  EXPECT_EQ(expect_accepted("scene_index", "-1").scene_index, -1);
+  EXPECT_EQ(expect_accepted("seed", "18446744073709551615").seed, 18446744073709551615ull);
+  EXPECT_EQ(expect_accepted("clamp", "0").clamp, 0.0f);
+  EXPECT_EQ(expect_accepted("clamp", "2.5").clamp, 2.5f);
+  for (const NamedValue<SamplerType>& s : kSamplers)
+    EXPECT_EQ(expect_accepted("sampler", "\"" + std::string(s.name) + "\"").sampler, s.value) << s.name;
   for (const char* s : {"\"off\"", "\"on\"", "\"auto\""}) expect_accepted("tlas", s);
   for (const char* s : {"\"bvh2\"", "\"bvh4\"", "\"bvh8\""}) expect_accepted("accel", s);
   for (const char* s : {"\"row-major\"", "\"morton\"", "\"spiral\""}) expect_accepted("tile_order", s);
