@@ -92,7 +92,7 @@ TEST(Determinism, ThreadsTileSizesAndOrdersGiveBitIdenticalImages) {
 // dimension): one thread with big tiles vs two threads with odd tiles.
 TEST(Determinism, EverySamplerIsScheduleIndependent) {
   for (SamplerType s : {SamplerType::HaltonNone, SamplerType::HaltonPermute, SamplerType::HaltonOwen,
-                        SamplerType::Independent}) {
+                        SamplerType::SobolOwen, SamplerType::Independent}) {
     RenderConfig a = small_config();
     a.width = 40;
     a.height = 24;  // not a multiple of any tile size
