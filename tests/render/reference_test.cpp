@@ -2,7 +2,7 @@
 // (scenes/refs/cornell-bunny-500-d10.exr, 2048 spp, depth 10 in our
 // convention). We render the same scene cheaply (500x500, 2x2 spp, 2
 // threads) and require
-//   1. each channel's image mean within 1% of the reference's, and
+//   1. each channel's image mean within 4 standard errors of the reference's, and
 //   2. the per-pixel squared error consistent with our own variance
 //      estimate (a chi-square-like ratio close to 1; see below).
 #include "io/exr_io.h"
@@ -74,26 +74,36 @@ dvec3 image_mean(const RgbImage& img) {
 }
 
 // 1. The image mean. Our mean's standard error over 250,000 pixels at 4 spp
-// is ~0.06-0.08% of the mean here (printed below; an upper bound for the
-// stratified default sampler), so 1% is a bias check at more than 10
-// standard errors, for the default sampler and for i.i.d. samples.
+// is ~0.06-0.07% of the mean here (printed below; an upper bound for the
+// stratified default sampler); the reference's, at 2048 spp with about the
+// same per-sample variance, is ~0.003%. The measured deviation is at most
+// 0.05%. The bound is 4 combined standard errors (~0.25-0.3%): a bias of a
+// few tenths of a percent fails.
 /// Checks the image mean of `film` against the reference, channel by channel.
-void expect_mean_within_one_percent(const Film& film, const char* name) {
+void expect_mean_matches_reference(const Film& film, const char* name) {
   const dvec3 ref_mean = image_mean(fixture().ref);
   const dvec3 mean = film.mean_rgb();
-  dvec3 var(0.0);
-  for (const FilmPixel& p : film.pixels()) var += dvec3(p.variance_of_mean(0), p.variance_of_mean(1), p.variance_of_mean(2));
+  dvec3 var(0.0), var_ref(0.0);
+  for (const FilmPixel& p : film.pixels())
+    for (int c = 0; c < 3; ++c) {
+      var[c] += p.variance_of_mean(c);
+      var_ref[c] += p.sample_variance(c) / kReferenceSpp;
+    }
   const double n = double(film.pixels().size());
   for (int c = 0; c < 3; ++c) {
     const double se = std::sqrt(var[c]) / n;  // an upper bound for stratified samples
-    std::printf("%s channel %d: ours %.6f ref %.6f (%+.3f%%), standard error %.3f%%\n", name, c, mean[c], ref_mean[c],
-                100.0 * (mean[c] / ref_mean[c] - 1.0), 100.0 * se / ref_mean[c]);
-    EXPECT_NEAR(mean[c] / ref_mean[c], 1.0, 0.01) << name << " channel " << c;
-    EXPECT_LT(se, 0.002 * ref_mean[c]) << "the 1% bound would not be a sharp test";
+    const double se_ref = std::sqrt(var_ref[c]) / n;
+    const double tol = 4.0 * std::sqrt(se * se + se_ref * se_ref) / ref_mean[c];
+    std::printf("%s channel %d: ours %.6f ref %.6f (%+.3f%%), standard error %.3f%% (ref %.4f%%), bound %.3f%%\n", name,
+                c, mean[c], ref_mean[c], 100.0 * (mean[c] / ref_mean[c] - 1.0), 100.0 * se / ref_mean[c],
+                100.0 * se_ref / ref_mean[c], 100.0 * tol);
+    EXPECT_NEAR(mean[c] / ref_mean[c], 1.0, tol) << name << " channel " << c;
+    EXPECT_GT(se, 0.0) << name << " channel " << c << ": no variance estimate, so no bound";
+    EXPECT_LT(tol, 0.005) << "the bound would not be a sharp test";
   }
 }
 
-TEST(Reference, ImageMeanWithinOnePercentOfMitsuba) {
+TEST(Reference, ImageMeanMatchesMitsubaWithinFourStandardErrors) {
   const RgbImage& ref = fixture().ref;
   ASSERT_EQ(ref.width, 500);
   ASSERT_EQ(ref.height, 500);
@@ -102,7 +112,7 @@ TEST(Reference, ImageMeanWithinOnePercentOfMitsuba) {
   EXPECT_NEAR(ref_mean.x, 0.369638, 1e-5);
   EXPECT_NEAR(ref_mean.y, 0.238714, 1e-5);
   EXPECT_NEAR(ref_mean.z, 0.069629, 1e-5);
-  expect_mean_within_one_percent(default_render(), "halton-owen 2x2");
+  expect_mean_matches_reference(default_render(), "halton-owen 2x2");
 }
 
 // 2. Per-pixel errors against our own variance estimate, with i.i.d.
@@ -175,7 +185,7 @@ TEST(Reference, PerPixelErrorsMatchOurVarianceEstimate) {
   ASSERT_EQ(ref.width, film.width());
   ASSERT_EQ(ref.height, film.height());
   for (const FilmPixel& p : film.pixels()) ASSERT_EQ(p.n, 4u);
-  expect_mean_within_one_percent(film, "independent 4x1");
+  expect_mean_matches_reference(film, "independent 4x1");
   for (int c = 0; c < 3; ++c) {
     const ErrorRatio e = error_ratio(film, ref, c);
     std::printf("channel %d: weighted sum (ours-ref)^2 / sum variance = %.4f, standard error %.4f\n", c, e.ratio, e.se);
