@@ -12,6 +12,7 @@ add_library(tessera_server
   api_error.cpp
   base64.cpp
   batch.cpp
+  batch_summary.cpp
   content_hash.cpp
   data_dir.cpp
   dispatcher.cpp
@@ -26,6 +27,7 @@ add_library(tessera_server
   render_server.cpp
   scene_source.cpp
   sqlite_db.cpp
+  text_table.cpp
 )
 target_link_libraries(tessera_server PUBLIC tessera_scheduler PkgConfig::HTTPLIB SQLite::SQLite3 PRIVATE OpenSSL::Crypto)
 

@@ -1,8 +1,7 @@
 #include "server/batch.h"
 
 #include "server/api_error.h"
-
-#include <cstdio>
+#include "server/batch_summary.h"
 
 namespace tessera::server {
 namespace {
@@ -81,32 +80,6 @@ std::vector<BatchEntry> parse_sweep(const Json& body, SceneLibrary& scenes, cons
   return out;
 }
 
-std::string fixed(double v, int digits) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
-  return buf;
-}
-
-/// Columns padded to their widest cell, for people reading the JSON.
-std::string text_table(const std::vector<std::vector<std::string>>& rows) {
-  std::vector<size_t> width;
-  for (const auto& r : rows)
-    for (size_t c = 0; c < r.size(); ++c) {
-      if (width.size() <= c) width.push_back(0);
-      width[c] = std::max(width[c], r[c].size());
-    }
-  std::string out;
-  for (const auto& r : rows) {
-    std::string line;
-    for (size_t c = 0; c < r.size(); ++c) {
-      line += r[c];
-      if (c + 1 < r.size()) line += std::string(width[c] - r[c].size() + 2, ' ');
-    }
-    out += line + "\n";
-  }
-  return out;
-}
-
 }  // namespace
 
 std::vector<BatchEntry> parse_batch(const Json& body, SceneLibrary& scenes, const ServerOptions& opt) {
@@ -137,67 +110,27 @@ std::vector<BatchEntry> parse_batch(const Json& body, SceneLibrary& scenes, cons
 
 nlohmann::json batch_report(const Batch& batch, const JobStore& store) {
   using nlohmann::json;
-  json jobs = json::array(), rows = json::array();
-  std::vector<std::vector<std::string>> table;
-  std::vector<std::string> head = {"#"};
-  if (!batch.labels.empty())
-    for (const auto& [k, v] : batch.labels[0].items()) {
-      (void)v;
-      head.push_back(k);
-    }
-  for (const char* h : {"state", "seconds", "speed-up", "efficiency"}) head.push_back(h);
-  table.push_back(head);
-
-  double t0 = 0.0;
-  int threads0 = 0;
-  size_t queued = 0, running = 0, done = 0, other = 0;
+  json jobs = json::array();
+  std::vector<SummaryJob> summary;
+  size_t queued = 0, running = 0, done = 0;
   for (size_t i = 0; i < batch.job_ids.size(); ++i) {
     const std::shared_ptr<Job> job = store.job(batch.job_ids[i]);
-    json row = {{"index", i}, {"id", batch.job_ids[i]}, {"label", json(batch.labels[i])}};
-    std::vector<std::string> cells = {std::to_string(i)};
-    for (const auto& [k, v] : batch.labels[i].items()) {
-      (void)k;
-      cells.push_back(v.is_string() ? v.get<std::string>() : v.dump());
+    SummaryJob s{batch.job_ids[i], batch.labels[i], {{"id", batch.job_ids[i]}, {"state", "expired"}}, std::nullopt};
+    if (job) {
+      s.status = job->status_json();
+      s.config = job->config();
     }
-    if (!job) {
-      jobs.push_back({{"id", batch.job_ids[i]}, {"state", "expired"}});
-      row.update({{"state", "expired"}, {"render_seconds", nullptr}, {"speedup", nullptr}, {"efficiency", nullptr}});
-      for (const char* c : {"expired", "-", "-", "-"}) cells.push_back(c);
-      ++other;
-    } else {
-      const JobState s = job->state();
-      queued += s == JobState::Queued;
-      running += s == JobState::Running;
-      done += s == JobState::Done;
-      other += s == JobState::Failed || s == JobState::Cancelled;
-      jobs.push_back(job->status_json());
-      const double t = s == JobState::Done ? job->render_seconds() : 0.0;
-      const int threads = job->config().resolved_threads();
-      if (i == 0 && s == JobState::Done) {
-        t0 = t;
-        threads0 = threads;
-      }
-      row["state"] = state_name(s);
-      cells.push_back(state_name(s));
-      if (s == JobState::Done && t0 > 0.0 && t > 0.0) {
-        const double speedup = t0 / t;
-        const double efficiency = speedup / (double(threads) / double(threads0));
-        row.update({{"render_seconds", t}, {"speedup", speedup}, {"efficiency", efficiency}});
-        cells.insert(cells.end(), {fixed(t, 4), fixed(speedup, 2), fixed(efficiency, 2)});
-      } else {
-        row.update({{"render_seconds", s == JobState::Done ? json(t) : json(nullptr)}, {"speedup", nullptr}, {"efficiency", nullptr}});
-        cells.insert(cells.end(), {s == JobState::Done ? fixed(t, 4) : "-", "-", "-"});
-      }
-    }
-    rows.push_back(row);
-    table.push_back(cells);
+    // Counted from the status itself, so the state agrees with the rows.
+    const std::string st = s.status["state"];
+    queued += st == "queued";
+    running += st == "running";
+    done += st == "done";
+    jobs.push_back(s.status);
+    summary.push_back(std::move(s));
   }
   const size_t n = batch.job_ids.size();
   const char* state = done == n ? "done" : (queued + running == 0 ? "partial" : (queued == n ? "queued" : "running"));
-  return {{"id", batch.id},
-          {"state", state},
-          {"jobs", jobs},
-          {"summary", {{"baseline", "entry 0"}, {"rows", rows}, {"table", text_table(table)}}}};
+  return {{"id", batch.id}, {"state", state}, {"jobs", jobs}, {"summary", batch_summary(summary)}};
 }
 
 }  // namespace tessera::server

@@ -3,8 +3,8 @@
 /// config}, ...]} or as a sweep {"scene", "config", "sweep": {"threads": [1,
 /// 2, 4], "sampler": [...]}} — the cartesian product of the swept config
 /// keys, in the order written, the last key varying fastest. The summary
-/// compares every job with the first: speed-up t0 / t and efficiency
-/// speed-up / (threads / threads0).
+/// (batch_summary.h) compares only jobs of one scene whose configs differ in
+/// `threads` alone, and gives each job's error beside its time.
 #include "server/job_store.h"
 #include "server/render_request.h"
 

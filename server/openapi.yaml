@@ -299,7 +299,16 @@ paths:
           content: {application/json: {schema: {type: object}}}
         '404': {$ref: '#/components/responses/NotFound'}
     get:
-      summary: Every job of a batch and a summary table against the first entry
+      summary: Every job of a batch and a summary that compares like with like
+      description: |
+        Speed-up and efficiency compare only jobs of the same scene whose
+        configs differ in `threads` alone (a group); each is measured against
+        the group's job with the fewest threads (its baseline; a failed or
+        cancelled job is passed over). A sweep renders one scene; in a listed
+        batch a named scene is the same scene as another entry of that name,
+        and every inline scene is its own. Jobs in no group, or whose
+        baseline is not done yet, have null speed-up and efficiency ("–" in
+        the table).
       responses:
         '200':
           description: The batch.
@@ -316,7 +325,7 @@ paths:
                   summary:
                     type: object
                     properties:
-                      baseline: {type: string, example: entry 0}
+                      baseline: {type: string, description: How each row's baseline is chosen, in words.}
                       rows:
                         type: array
                         items:
@@ -325,10 +334,19 @@ paths:
                             index: {type: integer}
                             id: {type: string}
                             label: {type: object, description: 'The sweep values, or {"entry": i}'}
+                            scene: {type: string, nullable: true, example: cornell-bunny, description: 'The scene''s label ("inline glTF" for an inline one); null once the job expired.'}
+                            width: {type: integer, nullable: true}
+                            height: {type: integer, nullable: true}
+                            spp: {type: number, nullable: true, description: Samples per pixel rendered (the config's X·Y until done).}
+                            threads: {type: integer, nullable: true}
                             state: {type: string}
-                            render_seconds: {type: number, nullable: true, description: The tile loop's wall time.}
-                            speedup: {type: number, nullable: true, description: render_seconds of entry 0 / this entry's.}
-                            efficiency: {type: number, nullable: true, description: speedup / (threads / threads of entry 0).}
+                            render_seconds: {type: number, nullable: true, description: The tile loop's wall time, once done.}
+                            group: {type: integer, nullable: true, description: 'Jobs with the same group differ in threads alone; null: in no group.'}
+                            baseline: {type: integer, nullable: true, description: The index of the row this one is compared with.}
+                            speedup: {type: number, nullable: true, description: 'Samples per second over the baseline''s: render_seconds of the baseline / this row''s at equal spp.'}
+                            efficiency: {type: number, nullable: true, description: speedup / (threads / the baseline's threads).}
+                            est_relmse: {type: number, nullable: true, description: The render's own relMSE estimate (null below 2 spp).}
+                            relmse: {type: number, nullable: true, description: relMSE against the config's reference; null without one.}
                       table: {type: string, description: The same as aligned text.}
         '404': {$ref: '#/components/responses/NotFound'}
   /v1/scenes:

@@ -1,5 +1,5 @@
 // Asynchronous jobs and batches: lifecycle, cancellation (DELETE and a
-// client that hangs up), the thread sweep and its summary, a full queue.
+// client that hangs up), the thread × sampler sweep and its summary, a full queue.
 #include "support/server_fixture.h"
 
 namespace tessera::test {
@@ -148,22 +148,33 @@ TEST(ServerJobs, ThreadAndSamplerSweepWithSummary) {
   // Written order, the last key fastest: (1, owen), (1, independent), (2, owen), (2, independent).
   const int threads[] = {1, 1, 2, 2};
   const char* samplers[] = {"halton-owen", "independent", "halton-owen", "independent"};
+  // Speed-ups only within a sampler: each sampler's 1-thread job is its baseline.
+  const size_t baseline[] = {0, 1, 0, 1};
   for (size_t i = 0; i < 4; ++i) {
     EXPECT_EQ(rows[i]["label"]["threads"], threads[i]);
     EXPECT_EQ(rows[i]["label"]["sampler"], samplers[i]);
     EXPECT_EQ(rep["jobs"][i]["stats"]["config"]["threads"], threads[i]);
     EXPECT_EQ(rep["jobs"][i]["stats"]["threads"], threads[i]);
     EXPECT_EQ(rep["jobs"][i]["stats"]["config"]["sampler"], samplers[i]);
+    EXPECT_EQ(rows[i]["scene"], "cornell-bunny");
+    EXPECT_EQ(rows[i]["width"], 32);
+    EXPECT_EQ(rows[i]["height"], 32);
+    EXPECT_EQ(rows[i]["spp"], 2);
+    EXPECT_EQ(rows[i]["est_relmse"], rep["jobs"][i]["stats"]["est_relmse"]);
+    EXPECT_GT(rows[i]["est_relmse"].get<double>(), 0.0);
+    EXPECT_TRUE(rows[i]["relmse"].is_null());  // no reference
+    ASSERT_EQ(rows[i]["baseline"], baseline[i]) << rows[i].dump();
     const double t = rows[i]["render_seconds"];
-    const double t0 = rows[0]["render_seconds"];
-    EXPECT_DOUBLE_EQ(rows[i]["speedup"].get<double>(), t0 / t);
-    EXPECT_DOUBLE_EQ(rows[i]["efficiency"].get<double>(), (t0 / t) / threads[i]);
+    const double t0 = rows[baseline[i]]["render_seconds"];
+    EXPECT_DOUBLE_EQ(rows[i]["speedup"].get<double>(), t0 / t) << i;
+    EXPECT_DOUBLE_EQ(rows[i]["efficiency"].get<double>(), (t0 / t) / threads[i]) << i;
   }
   EXPECT_DOUBLE_EQ(rows[0]["speedup"].get<double>(), 1.0);
+  EXPECT_DOUBLE_EQ(rows[1]["speedup"].get<double>(), 1.0);
   const std::string table = rep["summary"]["table"];
   std::printf("%s", table.c_str());
-  EXPECT_NE(table.find("speed-up"), std::string::npos) << table;
-  EXPECT_NE(table.find("independent"), std::string::npos) << table;
+  for (const char* word : {"speed-up", "independent", "cornell-bunny", "32×32", "est_relmse"})
+    EXPECT_NE(table.find(word), std::string::npos) << word << "\n" << table;
 }
 
 TEST(ServerJobs, ListedBatchAndAFullQueue) {
@@ -179,7 +190,16 @@ TEST(ServerJobs, ListedBatchAndAFullQueue) {
   for (const auto& j : b["jobs"]) EXPECT_EQ(wait_job(s, j["id"])["state"], "done");
   auto g = c.Get(("/v1/batches/" + b["id"].get<std::string>()).c_str());
   ASSERT_TRUE(g);
-  EXPECT_EQ(nlohmann::json::parse(g->body)["summary"]["rows"][1]["label"]["entry"], 1);
+  const nlohmann::json rows = nlohmann::json::parse(g->body)["summary"]["rows"];
+  EXPECT_EQ(rows[1]["label"]["entry"], 1);
+  // Two scenes: nothing to compare, so no speed-up (even with equal configs).
+  EXPECT_EQ(rows[0]["scene"], "inline glTF");
+  EXPECT_EQ(rows[1]["scene"], "cornell-bunny");
+  for (const auto& row : rows) {
+    EXPECT_TRUE(row["speedup"].is_null()) << row.dump();
+    EXPECT_TRUE(row["efficiency"].is_null()) << row.dump();
+    EXPECT_GT(row["render_seconds"].get<double>(), 0.0) << row.dump();
+  }
 
   // Three more than fit: one slow job runs, two wait, the next is refused.
   std::vector<std::string> ids;

@@ -140,6 +140,7 @@ TEST_F(ServerReference, BatchEntriesAndSweepsCheckTheirOwnReference) {
   }
   ASSERT_EQ(st["state"], "done") << st.dump();
   for (const auto& j : st["jobs"]) EXPECT_EQ(j["stats"]["mse"].get<double>(), 0.0) << j.dump();
+  for (const auto& row : st["summary"]["rows"]) EXPECT_EQ(row["relmse"].get<double>(), 0.0) << row.dump();
 }
 
 }  // namespace
