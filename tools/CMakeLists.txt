@@ -1,5 +1,5 @@
 # Thin front ends: argument parsing and printing; the logic lives in the libraries.
-add_library(tessera_cli STATIC cli_common.cpp cli_main.cpp)
+add_library(tessera_cli STATIC cli_common.cpp cli_main.cpp config_flags.cpp)
 target_link_libraries(tessera_cli PUBLIC tessera_scheduler)
 target_compile_definitions(tessera_cli PRIVATE TESSERA_VERSION="${PROJECT_VERSION}")
 

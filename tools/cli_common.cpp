@@ -14,37 +14,40 @@
 
 namespace tessera::cli {
 
+nlohmann::json read_config_file(const std::string& path) {
+  std::ifstream f(path);
+  if (!f) throw InputError(InputError::Kind::NotFound, path, "cannot read the config file");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  try {
+    return nlohmann::json::parse(ss.str());
+  } catch (const nlohmann::json::parse_error& e) {
+    throw InputError(InputError::Kind::Malformed, path, std::string("invalid JSON: ") + e.what());
+  }
+}
+
+std::pair<std::string, nlohmann::json> parse_set(const std::string& s) {
+  const auto eq = s.find('=');
+  if (eq == std::string::npos || eq == 0) throw UsageError("--set expects key=JSON, got '" + s + "'");
+  const std::string text = s.substr(eq + 1);
+  nlohmann::json v;
+  try {
+    v = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error&) {
+    v = text;  // a bare word such as halton-none is taken as a string
+  }
+  return {s.substr(0, eq), v};
+}
+
 RenderConfig load_config(const std::string& config_path, const std::vector<std::string>& sets) {
   RenderConfig cfg;
-  if (!config_path.empty()) {
-    std::ifstream f(config_path);
-    if (!f) throw InputError(InputError::Kind::NotFound, config_path, "cannot read the config file");
-    std::stringstream ss;
-    ss << f.rdbuf();
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(ss.str());
-    } catch (const nlohmann::json::parse_error& e) {
-      throw InputError(InputError::Kind::Malformed, config_path, std::string("invalid JSON: ") + e.what());
-    }
-    cfg = RenderConfig::from_json(j);
-  }
+  if (!config_path.empty()) cfg = RenderConfig::from_json(read_config_file(config_path));
   for (const std::string& s : sets) {
-    const auto eq = s.find('=');
-    if (eq == std::string::npos || eq == 0) throw UsageError("--set expects key=JSON, got '" + s + "'");
-    const std::string key = s.substr(0, eq);
-    const std::string text = s.substr(eq + 1);
-    nlohmann::json v;
-    try {
-      v = nlohmann::json::parse(text);
-    } catch (const nlohmann::json::parse_error&) {
-      v = text;  // a bare word such as halton-none is taken as a string
-    }
-    cfg.set(key, v);
+    const auto [key, value] = parse_set(s);
+    cfg.set(key, value);
   }
   return cfg;
 }
-
 
 std::vector<std::string> split_list(const std::string& text, const std::string& option) {
   std::vector<std::string> out;

@@ -9,6 +9,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace tessera::cli {
@@ -20,6 +21,10 @@ struct UsageError : std::runtime_error {
 
 /// Reads --config FILE (a JSON object) and applies each --set key=JSON in order.
 [[nodiscard]] RenderConfig load_config(const std::string& config_path, const std::vector<std::string>& sets);
+/// The JSON of a --config file, unchecked; InputError naming the file.
+[[nodiscard]] nlohmann::json read_config_file(const std::string& path);
+/// One --set key=JSON; a value that is not JSON is taken as a string.
+[[nodiscard]] std::pair<std::string, nlohmann::json> parse_set(const std::string& text);
 
 /// A progress bar on stderr, drawn only when stderr is a terminal.
 class ProgressBar {

@@ -2,6 +2,7 @@
 #include "scheduler/arena_pool.h"
 #include "tools/cli_args.h"
 #include "tools/cli_common.h"
+#include "tools/config_flags.h"
 #include "render/error_metrics.h"
 #include "scheduler/flip_metric.h"
 #include "io/gltf_loader.h"
@@ -38,10 +39,9 @@ options:
   --tonemap NAME        PNG/JPEG: the tone curve before sRGB:
                           clamp  clip to [0, 1] (default)
                           aces   filmic ACES curve (Hill's RRT+ODT fit)
-  --config FILE         a JSON object of config keys (see README)
-  --set KEY=JSON        override one config key, e.g. --set spp=[4,4]
-                        --set sampler=independent (repeatable, applied in order)
-  --stats FILE          also write the stats as JSON
+)";
+
+constexpr const char* kRenderHelpTail = R"(  --stats FILE          also write the stats as JSON
   --reference REF.exr   compare against this image (same size): stats mse,
                         relmse and flip (HDR-FLIP, if flip-evaluator is
                         installed: tools/bootstrap.sh flip). The config key
@@ -94,17 +94,20 @@ void print_summary(const RenderStats& st, const std::string& out) {
 }  // namespace
 
 int run_render(int argc, char** argv) {
-  std::string scene_path, config_path, reference_path;
+  std::string scene_path, reference_path;
   RenderOutputs outputs;
-  std::vector<std::string> sets;
+  ConfigFlags config_flags;
   bool quiet = false, flip = true;
   std::string display_option;  // the first of --exposure / --tonemap given
   for (ArgCursor args(argc, argv, "render"); args.next();) {
     const std::string& a = args.arg();
     if (args.help()) {
       std::fputs(kRenderHelp, stdout);
+      std::fputs(kConfigFlagsHelp, stdout);
+      std::fputs(kRenderHelpTail, stdout);
       return 0;
-    } else if (a == "-o" || a == "--output") outputs.image = args.value();
+    } else if (config_flags.take(args)) continue;
+    else if (a == "-o" || a == "--output") outputs.image = args.value();
     else if (a == "--exposure") {
       outputs.display.exposure = parse_number(args.value(), a);
       check_exposure(outputs.display.exposure, a);
@@ -113,8 +116,6 @@ int run_render(int argc, char** argv) {
       outputs.display.tonemap = tonemap_from_name(args.value(), a);
       if (display_option.empty()) display_option = a;
     }
-    else if (a == "--config") config_path = args.value();
-    else if (a == "--set") sets.push_back(args.value());
     else if (a == "--stats") outputs.stats = args.value();
     else if (a == "--reference") reference_path = args.value();
     else if (a == "--no-flip") flip = false;
@@ -127,7 +128,7 @@ int run_render(int argc, char** argv) {
   if (!display_option.empty() && image_format_of(outputs.image) == ImageFormat::Exr)
     throw UsageError(display_option + " applies to .png, .jpg and .jpeg outputs only (an EXR keeps the linear values)");
 
-  const RenderConfig cfg = load_config(config_path, sets);
+  const RenderConfig cfg = config_flags.config();
   const auto t0 = std::chrono::steady_clock::now();
   LoadOptions lo;
   lo.scene_index = cfg.scene_index;
