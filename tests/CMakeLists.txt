@@ -14,7 +14,7 @@ target_compile_definitions(tessera_test_support PUBLIC
 foreach(src ${TESSERA_TEST_SOURCES})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE tessera_test_support tessera_lab tessera_server GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE tessera_test_support tessera_lab tessera_server tessera_client GTest::gtest_main)
   add_dependencies(${name} tessera tessera-lab)
   # *_slow_test.cpp: tests of tens of seconds, labelled "slow" (ctest -LE slow skips them).
   set(labels "")

@@ -3,6 +3,12 @@ add_library(tessera_cli STATIC cli_common.cpp cli_main.cpp config_flags.cpp)
 target_link_libraries(tessera_cli PUBLIC tessera_scheduler)
 target_compile_definitions(tessera_cli PRIVATE TESSERA_VERSION="${PROJECT_VERSION}")
 
+# The HTTP API's client side (submit, jobs): cpp-httplib's client, and the
+# server's base64 and text table, so both ends write them alike.
+add_library(tessera_client STATIC api_client.cpp event_stream.cpp gltf_pack.cpp job_follow.cpp progress_line.cpp
+  scene_arg.cpp server_url.cpp)
+target_link_libraries(tessera_client PUBLIC tessera_cli tessera_server)
+
 # The product: render and serve.
 add_executable(tessera tessera.cpp render_command.cpp serve_command.cpp)
 target_link_libraries(tessera PRIVATE tessera_cli tessera_server)

@@ -1,0 +1,43 @@
+#include "tools/scene_arg.h"
+
+#include "core/input_error.h"
+#include "server/base64.h"
+#include "server/scene_source.h"
+#include "tools/cli_common.h"
+#include "tools/gltf_pack.h"
+
+#include <cctype>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace tessera::cli {
+namespace {
+
+std::string lower_extension(const std::string& arg) {
+  std::string ext = std::filesystem::path(arg).extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  return ext;
+}
+
+}  // namespace
+
+bool is_batch_file(const std::string& arg) { return lower_extension(arg) == ".json"; }
+
+nlohmann::json scene_object(const std::string& arg) {
+  const std::string ext = lower_extension(arg);
+  if (ext == ".gltf") return {{"gltf", pack_gltf(arg)}};
+  if (ext == ".glb") {
+    std::ifstream f(arg, std::ios::binary);
+    if (!f) throw InputError(InputError::Kind::NotFound, arg, "cannot read the scene file");
+    std::stringstream ss;
+    ss << f.rdbuf();
+    const std::string bytes = ss.str();
+    return {{"glb_base64", server::base64_encode(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size())}};
+  }
+  if (!server::SceneLibrary::valid_name(arg))
+    throw UsageError("SCENE '" + arg + "' is neither a scene name ([A-Za-z0-9._-]) nor a .gltf, .glb or batch .json file");
+  return {{"name", arg}};
+}
+
+}  // namespace tessera::cli
