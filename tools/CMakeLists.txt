@@ -9,9 +9,9 @@ add_library(tessera_client STATIC api_client.cpp event_stream.cpp gltf_pack.cpp 
   scene_arg.cpp server_url.cpp)
 target_link_libraries(tessera_client PUBLIC tessera_cli tessera_server)
 
-# The product: render and serve.
-add_executable(tessera tessera.cpp render_command.cpp serve_command.cpp)
-target_link_libraries(tessera PRIVATE tessera_cli tessera_server)
+# The product: render and serve, and the client commands.
+add_executable(tessera tessera.cpp render_command.cpp serve_command.cpp submit_command.cpp jobs_command.cpp)
+target_link_libraries(tessera PRIVATE tessera_cli tessera_client tessera_server)
 
 # The lab commands, which `tessera` runs through this executable.
 add_executable(tessera-lab tessera_lab.cpp bench_command.cpp bench_sampler_command.cpp converge_command.cpp

@@ -57,6 +57,8 @@ void draw_plot(const std::string& script, const std::string& csv, const std::str
 
 int run_render(int argc, char** argv);
 int run_serve(int argc, char** argv);
+int run_submit(int argc, char** argv);
+int run_jobs(int argc, char** argv);
 int run_converge(int argc, char** argv);
 int run_scale(int argc, char** argv);
 int run_stability(int argc, char** argv);

@@ -16,9 +16,11 @@ struct CommandInfo {
   Binary binary;
 };
 
-inline constexpr std::array<CommandInfo, 6> kCommands = {{
+inline constexpr std::array<CommandInfo, 8> kCommands = {{
     {"render", "render one scene to an EXR        (tessera render --help)", Binary::Product},
     {"serve", "the HTTP render service           (tessera serve --help)", Binary::Product},
+    {"submit", "send a render to a server         (tessera submit --help)", Binary::Product},
+    {"jobs", "list a server's jobs              (tessera jobs --help)", Binary::Product},
     {"converge", "error against time per sampler    (tessera converge --help)", Binary::Lab},
     {"scale", "thread scaling and its projection (tessera scale --help)", Binary::Lab},
     {"bench", "benchmarks: traverse, build, render, tlas-model, sampler (tessera bench --help)", Binary::Lab},

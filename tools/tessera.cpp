@@ -1,4 +1,5 @@
-/// `tessera`: the product's command line (render, serve). The lab commands
+/// `tessera`: the product's command line (render, serve, and the client
+/// commands submit and jobs). The lab commands
 /// (tools/commands.h) run in `tessera-lab`, found beside this executable.
 #include "tools/cli_common.h"
 #include "tools/cli_main.h"
@@ -16,6 +17,8 @@ namespace {
 tessera::cli::CommandFn product_command(std::string_view name) {
   if (name == "render") return tessera::cli::run_render;
   if (name == "serve") return tessera::cli::run_serve;
+  if (name == "submit") return tessera::cli::run_submit;
+  if (name == "jobs") return tessera::cli::run_jobs;
   return nullptr;
 }
 
