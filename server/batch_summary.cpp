@@ -176,7 +176,9 @@ nlohmann::json batch_summary(const std::vector<SummaryJob>& jobs) {
     rows.push_back(std::move(row));
     table.push_back(std::move(cells));
   }
-  return {{"baseline", "per group of jobs on the same scene whose configs differ in threads alone: its finished job with the fewest threads"},
+  return {{"baseline",
+           "per group of jobs on one scene whose configs differ in threads alone: its job with the fewest threads, "
+           "passing over failed and cancelled ones"},
           {"rows", rows},
           {"table", text_table(table)}};
 }
