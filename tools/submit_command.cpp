@@ -86,7 +86,8 @@ nlohmann::ordered_json read_batch(const std::string& path) {
   ss << f.rdbuf();
   nlohmann::ordered_json body = nlohmann::ordered_json::parse(ss.str(), nullptr, false);
   if (body.is_discarded() || !body.is_object())
-    throw InputError(InputError::Kind::Malformed, path, "not a JSON object (a batch is {\"jobs\": [...]} or {\"scene\", \"config\", \"sweep\"})");
+    throw InputError(InputError::Kind::Malformed, path,
+                     "not a JSON object (a batch is {\"jobs\": [...]} or {\"scene\", \"config\", \"sweep\"})");
   return body;
 }
 
