@@ -84,14 +84,9 @@ TEST_F(ClientCli, SubmitWritesAPngWhenAskedAndPrintsTheIdWithoutWait) {
 }
 
 TEST_F(ClientCli, JobsListsTheSubmittedJob) {
-  const CliOutcome sub = run("submit cornell-bunny --wait" + tiny_flags());
+  const CliOutcome sub = run("submit cornell-bunny --wait --priority 7" + tiny_flags());
   ASSERT_EQ(sub.code, 0) << sub.out << sub.err;
   const std::string id = done_id(sub.out);
-  auto c = server_.client();
-  auto probe = c.Get("/v1/jobs");
-  ASSERT_TRUE(probe);
-  if (probe->status == 404 || probe->status == 405) GTEST_SKIP() << "this server has no GET /v1/jobs yet";
-
   CliOutcome r = run("jobs");
   ASSERT_EQ(r.code, 0) << r.out << r.err;
   EXPECT_NE(r.out.find("id"), std::string::npos) << r.out;
@@ -99,7 +94,9 @@ TEST_F(ClientCli, JobsListsTheSubmittedJob) {
   const size_t line = r.out.find(id);
   ASSERT_NE(line, std::string::npos) << r.out;
   const std::string row = r.out.substr(line, r.out.find('\n', line) - line);
-  for (const char* cell : {"done", "100%", "cornell-bunny", "16×16"}) EXPECT_NE(row.find(cell), std::string::npos) << cell << ": " << row;
+  // id, state, progress, scene, size, priority, created (a date and a time).
+  const std::regex cells(id + "  +done  +100%  +cornell-bunny  +16×16  +7  +\\d{4}-\\d\\d-\\d\\d \\d\\d:\\d\\d:\\d\\d");
+  EXPECT_TRUE(std::regex_match(row, cells)) << row;
 
   r = run("jobs --state queued");
   ASSERT_EQ(r.code, 0) << r.out << r.err;
