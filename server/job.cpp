@@ -88,6 +88,10 @@ void Job::changed() {
 
 void Job::set_state(JobState to) {
   if (metrics_) metrics_->job_state(state_, to);
+  if (state_ == JobState::Running && to != JobState::Running) {
+    std::lock_guard p(preview_mu_);
+    preview_ = {};  // a live preview is of a running attempt only
+  }
   state_ = to;
   if (is_final(to)) {
     finished_ = std::chrono::steady_clock::now();
@@ -224,10 +228,6 @@ void Job::finish(RenderResult&& r, std::optional<StoredImages> stored) {
     }
     progress_ = 1.0;
   }
-  {
-    std::lock_guard p(preview_mu_);
-    preview_ = {};
-  }
   set_state(r.stats.cancelled ? JobState::Cancelled : JobState::Done);
 }
 
@@ -235,10 +235,6 @@ void Job::fail(const std::string& code, const std::string& message) {
   std::lock_guard lock(mu_);
   error_code_ = code;
   error_ = message;
-  {
-    std::lock_guard p(preview_mu_);
-    preview_ = {};
-  }
   set_state(JobState::Failed);
 }
 
@@ -248,10 +244,6 @@ void Job::requeue(bool count_attempt) {
   if (!count_attempt) --meta_.attempts;
   started_at_.reset();
   progress_ = 0.0;
-  {
-    std::lock_guard p(preview_mu_);
-    preview_ = {};
-  }
   set_state(JobState::Queued);
 }
 
