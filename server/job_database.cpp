@@ -105,17 +105,12 @@ void JobDatabase::insert(const std::vector<JobRow>& jobs, const BatchRow* batch)
       scene.bind(1, last_hash).bind(2, j.scene).run();
     }
     job.bind(1, j.id).bind(2, j.seq);
-    j.batch.empty() ? job.bind(3, std::nullopt) : job.bind(3, j.batch);
+    job.bind_text_or_null(3, j.batch);
     job.bind(4, j.priority).bind(5, j.attempts).bind(6, j.max_attempts).bind(7, j.state).bind(8, j.progress);
     job.bind(9, last_hash).bind(10, j.config).bind(11, j.scene_label).bind(12, j.created_at);
     job.bind(13, j.started_at).bind(14, j.finished_at);
-    auto text_or_null = [&](int i, const std::string& v) { v.empty() ? job.bind(i, std::nullopt) : job.bind(i, v); };
-    text_or_null(15, j.stats);
-    text_or_null(16, j.error_code);
-    text_or_null(17, j.error_message);
-    text_or_null(18, j.image);
-    text_or_null(19, j.preview);
-    job.bind(20, j.image_bytes).run();
+    job.bind_text_or_null(15, j.stats).bind_text_or_null(16, j.error_code).bind_text_or_null(17, j.error_message);
+    job.bind_text_or_null(18, j.image).bind_text_or_null(19, j.preview).bind(20, j.image_bytes).run();
   }
   if (batch) {
     Statement b(db_, "INSERT INTO batches(id, seq, created_at, job_ids, labels) VALUES(?,?,?,?,?)");
@@ -130,13 +125,8 @@ void JobDatabase::update(const std::string& id, const JobUpdate& u) {
               "UPDATE jobs SET state=?, progress=?, attempts=?, started_at=?, finished_at=?, stats=?, error_code=?,"
               " error_message=?, image=?, preview=?, image_bytes=? WHERE id=?");
   s.bind(1, u.state).bind(2, u.progress).bind(3, u.attempts).bind(4, u.started_at).bind(5, u.finished_at);
-  auto text_or_null = [&](int i, const std::string& v) { v.empty() ? s.bind(i, std::nullopt) : s.bind(i, v); };
-  text_or_null(6, u.stats);
-  text_or_null(7, u.error_code);
-  text_or_null(8, u.error_message);
-  text_or_null(9, u.image);
-  text_or_null(10, u.preview);
-  s.bind(11, u.image_bytes).bind(12, id).run();
+  s.bind_text_or_null(6, u.stats).bind_text_or_null(7, u.error_code).bind_text_or_null(8, u.error_message);
+  s.bind_text_or_null(9, u.image).bind_text_or_null(10, u.preview).bind(11, u.image_bytes).bind(12, id).run();
 }
 
 void JobDatabase::set_priority(const std::string& id, int priority) {

@@ -40,6 +40,8 @@ class Statement {
   Statement& bind(int i, int v) { return bind(i, int64_t(v)); }
   Statement& bind(int i, const char* v) { return bind(i, std::string_view(v)); }
   Statement& bind(int i, const std::string& v) { return bind(i, std::string_view(v)); }
+  /// Text, or NULL when it is empty: for the columns where "" means none.
+  Statement& bind_text_or_null(int i, std::string_view v) { return v.empty() ? bind(i, std::nullopt) : bind(i, v); }
 
   /// Runs to the next row: true while there is one, false when done.
   bool step();
