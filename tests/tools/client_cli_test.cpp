@@ -5,10 +5,10 @@
 // config and requests the server refuses, 1 for an unreachable server.
 #include "support/cli_run.h"
 #include "support/server_fixture.h"
+#include "support/temp_dir.h"
 
 #include <unistd.h>
 
-#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <regex>
@@ -20,16 +20,6 @@ namespace fs = std::filesystem;
 
 class ClientCli : public ::testing::Test {
  protected:
-  void SetUp() override {
-    static std::atomic<int> counter{0};
-    dir_ = fs::temp_directory_path() / ("tessera-client-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-
   [[nodiscard]] std::string url() const { return "http://127.0.0.1:" + std::to_string(server_.port()); }
   [[nodiscard]] std::string path(const std::string& name) const { return (dir_ / name).string(); }
   /// `tessera ARGS --server URL` (args already shell-quoted where needed).
@@ -45,7 +35,8 @@ class ClientCli : public ::testing::Test {
   }
 
   TestServer server_;
-  fs::path dir_;
+  TempDir tmp_{"tessera-client-test"};
+  const fs::path& dir_ = tmp_.path();
 };
 
 TEST_F(ClientCli, SubmitANamedSceneWaitAndDownloadTheJobsExr) {
