@@ -75,8 +75,9 @@ void JobStore::add(const std::vector<std::shared_ptr<Job>>& jobs, const std::vec
     }
     BatchRow b;
     if (batch) {
-      nlohmann::json ids = batch->job_ids, labels = nlohmann::json::array();
-      for (const auto& l : batch->labels) labels.push_back(nlohmann::json::parse(l.dump()));
+      // Labels keep their key order (the sweep's): they are read back in it.
+      const nlohmann::json ids = batch->job_ids;
+      const nlohmann::ordered_json labels = batch->labels;
       b = {batch->id, batch->seq, batch->created_at, ids.dump(), labels.dump()};
     }
     if (!rows.empty()) db_->insert(rows, batch ? &b : nullptr);

@@ -344,6 +344,33 @@ TEST(ServerFarm, OldFinishedJobsAreForgottenWithTheirImages) {
   EXPECT_EQ(n.int64(0), 2);
 }
 
+TEST(ServerFarm, ABatchReadBackKeepsItsSweepOrder) {
+  TempDir dir;
+  // Written as text: nlohmann::json would sort the sweep's keys before sending.
+  const std::string body = R"({"scene": )" + inline_box().dump() + R"(, "config": )" + tiny_config().dump() +
+                           R"(, "sweep": {"seed": [1, 2], "max_depth": [2]}})";
+  std::string id;
+  {
+    TestServer a(durable_options(dir));
+    auto c = a.client();
+    auto r = c.Post("/v1/batches", body, "application/json");
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 202) << r->body;
+    id = json_of(r)["id"].get<std::string>();
+  }
+  TestServer b(durable_options(dir));
+  auto c = b.client();
+  auto g = c.Get(("/v1/batches/" + id).c_str());
+  ASSERT_TRUE(g);
+  ASSERT_EQ(g->status, 200) << g->body;
+  // The summary's columns in the order the sweep was written (seed before max_depth), not sorted.
+  const std::string table = json_of(g)["summary"]["table"].get<std::string>();
+  const std::string head = table.substr(0, table.find('\n'));
+  ASSERT_NE(head.find("seed"), std::string::npos) << table;
+  ASSERT_NE(head.find("max_depth"), std::string::npos) << table;
+  EXPECT_LT(head.find("seed"), head.find("max_depth")) << table;
+}
+
 TEST(ServerFarm, RestartKeepsFinishedJobsAndRunsTheUnfinished) {
   TempDir dir;
   std::string done, blocker;
