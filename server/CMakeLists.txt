@@ -4,24 +4,27 @@
 # with them or the ABI breaks.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 # The job database; OpenSSL's libcrypto for the SHA-256 that stores a scene
-# once however many jobs send it (libssl-dev: cpp-httplib's headers need it too).
+# once however many jobs send it and the constant-time token compare (libssl-dev: cpp-httplib's headers need it too).
 find_package(SQLite3 REQUIRED)
 find_package(OpenSSL REQUIRED COMPONENTS Crypto)
 
 add_library(tessera_server
+  access_tokens.cpp
   api_error.cpp
   base64.cpp
   batch.cpp
   batch_summary.cpp
+  connection_pool.cpp
+  connection_stream.cpp
   content_hash.cpp
   data_dir.cpp
   dispatcher.cpp
+  http_server.cpp
   job.cpp
   job_database.cpp
   job_store.cpp
   json_body.cpp
   metrics.cpp
-  peer_watch.cpp
   preview_png.cpp
   render_request.cpp
   render_server.cpp

@@ -17,6 +17,16 @@ void Metrics::job_state(std::optional<JobState> from, JobState to) {
   jobs_[size_t(to)].fetch_add(1, std::memory_order_relaxed);
 }
 
+void Metrics::authorized(const std::string& token_name) {
+  std::lock_guard lock(mu_);
+  ++authorized_[token_name];
+}
+
+void Metrics::unauthorized() {
+  std::lock_guard lock(mu_);
+  ++unauthorized_;
+}
+
 void Metrics::render(uint64_t rays, double seconds) {
   std::lock_guard lock(mu_);
   rays_ += rays;
@@ -26,7 +36,8 @@ void Metrics::render(uint64_t rays, double seconds) {
 
 uint64_t Metrics::jobs_in(JobState s) const { return uint64_t(std::max<int64_t>(0, jobs_[size_t(s)].load(std::memory_order_relaxed))); }
 
-std::string Metrics::prometheus_text(size_t queue_length, const PreparedSceneCache::Stats& cache) const {
+std::string Metrics::prometheus_text(size_t queue_length, const PreparedSceneCache::Stats& cache,
+                                     const ConnectionCounts& connections) const {
   std::ostringstream o;
   std::lock_guard lock(mu_);
   o << "# HELP tessera_http_requests_total HTTP requests answered, by route pattern and status code.\n"
@@ -71,6 +82,21 @@ std::string Metrics::prometheus_text(size_t queue_length, const PreparedSceneCac
        "# TYPE tessera_scene_cache_bytes gauge\n"
        "tessera_scene_cache_bytes "
     << cache.bytes << "\n";
+  o << "# HELP tessera_token_requests_total Requests that presented a valid token, by the token's name.\n"
+       "# TYPE tessera_token_requests_total counter\n";
+  for (const auto& [name, n] : authorized_) o << "tessera_token_requests_total{token=\"" << name << "\"} " << n << "\n";
+  o << "# HELP tessera_unauthorized_requests_total Requests refused 401: no token or a wrong one.\n"
+       "# TYPE tessera_unauthorized_requests_total counter\n"
+       "tessera_unauthorized_requests_total "
+    << unauthorized_ << "\n";
+  o << "# HELP tessera_http_connections_open Client connections open now.\n"
+       "# TYPE tessera_http_connections_open gauge\n"
+       "tessera_http_connections_open "
+    << connections.open << "\n"
+    << "# HELP tessera_http_connections_refused_total Connections answered 503 at once: past --max-connections or --max-client-connections.\n"
+       "# TYPE tessera_http_connections_refused_total counter\n"
+       "tessera_http_connections_refused_total "
+    << connections.refused << "\n";
   return o.str();
 }
 

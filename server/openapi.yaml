@@ -13,6 +13,15 @@ info:
 
     Every error answers `{"error": {"code", "message", "field"}}`; bad input
     is always a 4xx, never a 500.
+
+    With `--token-file`, every /v1 path and the web page need a bearer token
+    (401 `unauthorized` otherwise; the page also takes it from the cookie
+    `tessera_token`, set by `GET /?token=TOKEN`); /healthz and /metrics stay
+    open. Any request may get 408 `timeout` (headers later than
+    --header-timeout, a body slower than --min-body-rate), 431
+    `headers_too_large` (past --max-header-bytes or --max-header-lines) or,
+    at connect, 503 `too_many_connections` (past --max-connections or
+    --max-client-connections).
 servers:
   - url: http://127.0.0.1:8080
 paths:
@@ -390,12 +399,23 @@ paths:
         "other" for anything else), tessera_jobs{state} (jobs accepted since
         start, by the state they are in now), tessera_queue_length,
         tessera_rays_traced_total, tessera_render_seconds_total,
-        tessera_renders_total.
+        tessera_renders_total, tessera_scene_cache_{hits,misses,evictions}_total,
+        tessera_scene_cache_bytes, tessera_token_requests_total{token} (by the
+        token's name), tessera_unauthorized_requests_total,
+        tessera_http_connections_open, tessera_http_connections_refused_total.
       responses:
         '200':
           description: The metrics.
           content: {text/plain: {schema: {type: string}}}
+security:
+  - {}
+  - bearer: []
 components:
+  securitySchemes:
+    bearer:
+      type: http
+      scheme: bearer
+      description: One of the tokens of `tessera serve --token-file`, when it is given.
   schemas:
     RenderRequest:
       type: object

@@ -3,8 +3,8 @@
 #include "server/api_error.h"
 #include "server/base64.h"
 #include "server/batch.h"
+#include "server/http_server.h"
 #include "server/json_body.h"
-#include "server/peer_watch.h"
 #include "server/render_request.h"
 #include "server/web_assets.h"
 
@@ -20,14 +20,6 @@
 #include <thread>
 
 namespace tessera::server {
-
-/// cpp-httplib's server with the listen backlog raised: Debian's compiled
-/// 0.11.4 listens with a backlog of 5, so a burst of clients would see
-/// dropped SYNs and second-long retries.
-class HttpServer : public httplib::Server {
- public:
-  void raise_backlog(int n) { ::listen(svr_sock_, n); }
-};
 
 namespace {
 
@@ -54,6 +46,7 @@ void send_error(Response& res, const ApiError& e) {
 const char* reason_code(int status) {
   switch (status) {
     case 400: return "bad_request";
+    case 401: return "unauthorized";
     case 404: return "not_found";
     case 405: return "method_not_allowed";
     case 408: return "timeout";
@@ -114,6 +107,9 @@ httplib::Server::HandlerWithContentReader guarded_body(size_t max_bytes, F f) {
         r.set_header("Connection", "close");
         if (!q.has_header("Content-Length") && !q.has_header("Transfer-Encoding"))
           throw ApiError(411, "length_required", "a POST needs a body: send a Content-Length (or Transfer-Encoding: chunked)");
+        if (const ConnectionStream* c = ConnectionStream::current())
+          if (const auto a = fault_answer(c->fault(), c->limits()); a && a->status == 408)
+            throw ApiError(408, a->code, "the request body could not be read: " + a->message);
         throw ApiError(400, "malformed", "the request body could not be read (bad chunked encoding or a cut-off body)");
       }
       f(q, body, r);
@@ -240,6 +236,35 @@ const std::vector<std::regex>& route_regexes() {
   return res;
 }
 
+/// The name of the token the request on this thread presented ("" for
+/// none), for the request log.
+thread_local std::string t_token_name;
+
+constexpr const char* kTokenCookie = "tessera_token";
+
+/// The API and the web page need a token; /healthz and /metrics stay open
+/// to load balancers and scrapers.
+bool needs_token(const std::string& path) {
+  return path == "/" || path.rfind("/v1/", 0) == 0 || path == "/v1" || path.rfind("/ui/", 0) == 0;
+}
+
+HttpLimits http_limits(const ServerOptions& opt) {
+  using std::chrono::milliseconds;
+  HttpLimits l;
+  l.stream.header_timeout = milliseconds(int64_t(opt.header_timeout_s * 1000));
+  l.stream.body_grace = l.stream.header_timeout;
+  l.stream.max_header_bytes = opt.max_header_bytes;
+  l.stream.max_header_lines = opt.max_header_lines;
+  l.stream.min_body_bytes_per_s = opt.min_body_bytes_per_s;
+  l.stream.read_timeout = milliseconds(int64_t(opt.read_timeout_s) * 1000);
+  l.stream.write_timeout = l.stream.read_timeout;
+  l.stream.idle_timeout = milliseconds(int64_t(std::min(opt.read_timeout_s, 5)) * 1000);
+  l.warm_threads = size_t(std::max(1, opt.http_threads));
+  l.max_connections = size_t(std::max(1, opt.max_connections));
+  l.max_client_connections = size_t(std::max(1, opt.max_client_connections));
+  return l;
+}
+
 }  // namespace
 
 std::span<const RenderServer::Route> RenderServer::routes() {
@@ -288,13 +313,14 @@ std::string RenderServer::route_label(const std::string& method, const std::stri
 
 RenderServer::RenderServer(ServerOptions opt)
     : opt_(std::move(opt)),
+      tokens_(opt_.token_file.empty() ? AccessTokens() : AccessTokens::load(opt_.token_file)),
       scenes_(opt_.scenes_dir),
       store_(RetentionLimits{size_t(std::max(1, opt_.keep_jobs)), opt_.keep_bytes},
              opt_.data_dir.empty() ? nullptr : std::make_unique<DataDir>(opt_.data_dir)),
       dispatcher_(
           metrics_, store_, [this](const Json& body) { return parse_render_request(body, scenes_, opt_); },
           size_t(std::max(0, opt_.max_queue)), size_t(opt_.scene_cache_bytes)),
-      http_(std::make_unique<HttpServer>()) {
+      http_(std::make_unique<HttpServer>(http_limits(opt_))) {
   install_routes();
   (void)dispatcher_.submit(store_.recover(&metrics_), /*recovered=*/true);
   store_.retain();  // limits lowered since the last run apply at once
@@ -302,14 +328,14 @@ RenderServer::RenderServer(ServerOptions opt)
 
 RenderServer::~RenderServer() { shutdown(); }
 
+std::string RenderServer::answer_bytes(std::string_view requests) { return http_->answer_bytes(requests); }
+
 void RenderServer::install_routes() {
   HttpServer& s = *http_;
-  const size_t threads = size_t(std::max(1, opt_.http_threads));
-  s.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
   s.set_payload_max_length(opt_.max_body_bytes);
   s.set_read_timeout(opt_.read_timeout_s, 0);
   s.set_write_timeout(opt_.read_timeout_s, 0);
-  s.set_keep_alive_timeout(std::min(opt_.read_timeout_s, 5));
+  s.set_keep_alive_timeout(std::min(opt_.read_timeout_s, 5));  // announced in Keep-Alive; ConnectionStream enforces it
   // Headers and body go out in separate writes: without TCP_NODELAY, Nagle
   // and the peer's delayed ACK add ~40 ms to every answer.
   s.set_tcp_nodelay(true);
@@ -317,7 +343,9 @@ void RenderServer::install_routes() {
   // Before routing, so before any body is read. Chunked bodies are read by
   // the POST routes under the body limit (guarded_body); any other transfer
   // coding has no length cpp-httplib could read, so it is refused.
-  s.set_pre_routing_handler([](const Request& req, Response& res) {
+  s.set_pre_routing_handler([this](const Request& req, Response& res) {
+    t_token_name.clear();
+    if (refuse_unauthorized(req, res)) return httplib::Server::HandlerResponse::Handled;
     // A length a proxy and this server could read differently (RFC 9112
     // 6.3: a request smuggling vector) is refused before the body is read.
     if (const std::string bad = content_length_problem(req); !bad.empty()) {
@@ -349,6 +377,13 @@ void RenderServer::install_routes() {
   // Statuses cpp-httplib sets itself (413, 400, 404 ...) get the JSON error body too.
   s.set_error_handler(httplib::Server::HandlerWithResponse([](const Request& req, Response& res) {
     if (!res.body.empty()) return httplib::Server::HandlerResponse::Unhandled;
+    // Headers cut off by a bound of the connection (cpp-httplib says 400).
+    if (const ConnectionStream* c = ConnectionStream::current())
+      if (const auto a = fault_answer(c->fault(), c->limits())) {
+        res.set_header("Connection", "close");
+        send_json(res, a->status, error_body(a->status, a->code, a->message));
+        return httplib::Server::HandlerResponse::Handled;
+      }
     // A known path asked with the wrong method is a 405 naming the right ones, not a 404.
     if (res.status == 404) {
       if (const std::string allow = allowed_methods(req.path); !allow.empty()) {
@@ -368,8 +403,9 @@ void RenderServer::install_routes() {
   s.set_logger([this](const Request& req, const Response& res) {
     metrics_.request(route_label(req.method, req.path), res.status);
     if (opt_.log_requests)
-      std::fprintf(stderr, "%s:%d %s %s %d %zu\n", req.remote_addr.c_str(), req.remote_port, req.method.c_str(),
-                   req.path.substr(0, 200).c_str(), res.status, res.body.size());
+      std::fprintf(stderr, "%s:%d %s %s %s %d %zu\n", req.remote_addr.c_str(), req.remote_port,
+                   t_token_name.empty() ? "-" : t_token_name.c_str(), req.method.c_str(), req.path.substr(0, 200).c_str(),
+                   res.status, res.body.size());
   });
 
   const size_t max_body = opt_.max_body_bytes;
@@ -393,6 +429,43 @@ void RenderServer::install_routes() {
   }
 }
 
+bool RenderServer::refuse_unauthorized(const Request& req, Response& res) {
+  if (tokens_.empty() || !needs_token(req.path)) return false;
+  // Views into these: they must outlive `presented`.
+  const std::string authorization = req.get_header_value("Authorization"), cookie = req.get_header_value("Cookie");
+  std::string_view presented = bearer_token(authorization);
+  if (presented.empty()) presented = cookie_value(cookie, kTokenCookie);
+  if (const std::optional<std::string> name = tokens_.match(presented)) {
+    t_token_name = *name;
+    metrics_.authorized(*name);
+    return false;
+  }
+  // The web page's link "/?token=T": the browser keeps the token in a cookie
+  // its own fetches, event streams and images send, and the address bar
+  // loses it.
+  if (req.method == "GET" && req.path == "/" && req.has_param("token")) {
+    const std::string t = req.get_param_value("token");
+    if (const std::optional<std::string> name = tokens_.match(t)) {
+      t_token_name = *name;
+      metrics_.authorized(*name);
+      res.status = 303;
+      res.set_header("Location", "/");
+      res.set_header("Cache-Control", "no-store");
+      res.set_header("Set-Cookie", std::string(kTokenCookie) + "=" + t + "; Path=/; HttpOnly; SameSite=Strict");
+      return true;
+    }
+  }
+  metrics_.unauthorized();
+  res.set_header("WWW-Authenticate", "Bearer realm=\"tessera\"");
+  res.set_header("Connection", "close");  // a body it may have sent is not read
+  send_json(res, 401,
+            error_body(401, "unauthorized",
+                       presented.empty() ? "this server needs a token: send Authorization: Bearer TOKEN"
+                                         : "the token is not one of this server's (--token-file)",
+                       "Authorization"));
+  return true;
+}
+
 void RenderServer::get_healthz(const Request&, Response& res) {
   if (draining_) throw ApiError(503, "shutting_down", "the server is shutting down");
   send_json(res, 200, {{"status", "ok"}, {"queue_length", dispatcher_.queue_length()}});
@@ -412,7 +485,8 @@ void RenderServer::get_web_asset(const Request& req, Response& res) {
 }
 
 void RenderServer::get_metrics(const Request&, Response& res) {
-  res.set_content(metrics_.prometheus_text(dispatcher_.queue_length(), dispatcher_.scene_cache_stats()),
+  res.set_content(metrics_.prometheus_text(dispatcher_.queue_length(), dispatcher_.scene_cache_stats(),
+                                           {http_->open_connections(), http_->refused_connections()}),
                   "text/plain; version=0.0.4");
 }
 
@@ -434,17 +508,19 @@ void RenderServer::run() {
   running_ = false;
 }
 
-void RenderServer::shutdown() {
+bool RenderServer::shutdown(std::chrono::milliseconds grace) {
   std::lock_guard lock(shutdown_mu_);
-  if (shut_down_) return;
+  if (shut_down_) return !running_;
   shut_down_ = true;
   draining_ = true;  // new work is refused from here on
   // run() may be between its start and cpp-httplib's listen loop; stop()
   // only reaches a running loop, so wait (boundedly) for it.
   for (int i = 0; i < 2000 && running_ && !http_->is_running(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
   dispatcher_.shutdown(opt_.on_shutdown);  // waiting requests see their jobs end
-  http_->stop();
-  for (int i = 0; i < 10000 && running_; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  http_->stop_serving();
+  const auto end = Clock::now() + grace;
+  while (running_ && Clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  return !running_;
 }
 
 std::shared_ptr<Job> RenderServer::make_job(RenderRequest request, bool durable, const std::string& batch_id) {
@@ -498,7 +574,7 @@ void RenderServer::post_render(const Request& req, const std::string& text, Resp
   accept({job}, {Json()});
   // Wait for the job; if the client goes away meanwhile, cancel it so the
   // dispatcher moves on.
-  const auto peer = PeerWatch::find(req.remote_addr, req.remote_port, req.local_addr, req.local_port);
+  const ConnectionStream* peer = ConnectionStream::current();
   JobState s = job->state();
   while (!is_final(s = job->wait(std::chrono::milliseconds(20)))) {
     if (peer && peer->peer_closed()) {
@@ -596,19 +672,26 @@ void RenderServer::get_job_events(const Request& req, Response& res) {
     std::string state;
     uint64_t passes = 0;
     Clock::time_point last_progress{};
+    Clock::time_point last_write = Clock::now();
   };
   auto st = std::make_shared<Stream>();
-  // One call per event: waits (at most a second) for the job to change, then
-  // writes what changed. A quiet second writes a comment line instead, so a
-  // client that went away is noticed within a second and costs nothing after.
+  // One call per event: waits (a fifth of a second at most) for the job to
+  // change, then writes what changed. A quiet second writes a comment line
+  // instead, so a client that went away is noticed within a second and costs
+  // nothing after.
   res.set_chunked_content_provider("text/event-stream", [this, job, st](size_t, httplib::DataSink& sink) {
     if (st->started) {
-      const uint64_t now = job->wait_change(st->seen, std::chrono::milliseconds(1000));
+      // Short waits, so a stopping server ends the stream at once.
+      const uint64_t now = job->wait_change(st->seen, std::chrono::milliseconds(200));
       if (draining_) {
         sink.done();
         return true;
       }
-      if (now == st->seen) return sink.write(": keep-alive\n\n", 14);
+      if (now == st->seen) {
+        if (Clock::now() < st->last_write + std::chrono::seconds(1)) return true;
+        st->last_write = Clock::now();
+        return sink.write(": keep-alive\n\n", 14);
+      }
       // At most ten progress events a second: wait out the rest of 100 ms, then report the latest.
       const auto due = st->last_progress + std::chrono::milliseconds(100);
       if (Clock::now() < due) std::this_thread::sleep_until(due);
@@ -623,6 +706,7 @@ void RenderServer::get_job_events(const Request& req, Response& res) {
     st->passes = passes;
     if (std::string_view(name) == "progress") st->last_progress = Clock::now();
     const std::string ev = sse_event(name, status);
+    st->last_write = Clock::now();
     if (!sink.write(ev.data(), ev.size())) return false;
     if (const std::optional<JobState> s = parse_state(state); s && is_final(*s)) sink.done();
     return true;

@@ -5,6 +5,7 @@
 /// answers; the dispatcher's single thread renders. With a data directory
 /// the jobs of an earlier run are read back at construction: the unfinished
 /// ones queued again, in their order.
+#include "server/access_tokens.h"
 #include "server/dispatcher.h"
 #include "server/job_store.h"
 #include "server/metrics.h"
@@ -12,6 +13,7 @@
 #include "server/server_options.h"
 
 #include <atomic>
+#include <chrono>
 #include <memory>
 #include <mutex>
 #include <span>
@@ -42,8 +44,15 @@ class RenderServer {
   /// Serves until shutdown(); call after bind(), on a thread of its own.
   void run();
   /// Stops accepting, cancels or finishes jobs (opt.on_shutdown), and makes
-  /// run() return. Safe from any thread, more than once.
-  void shutdown();
+  /// run() return once the requests being handled are done; waits for that
+  /// at most `grace`, and says whether it happened (a request still being
+  /// parsed may take longer; the job store is consistent either way). Safe
+  /// from any thread, more than once.
+  bool shutdown(std::chrono::milliseconds grace = std::chrono::seconds(10));
+
+  /// The answers to raw request bytes, as a connection would get them, with
+  /// no socket (HttpServer::answer_bytes): for the fuzzer.
+  [[nodiscard]] std::string answer_bytes(std::string_view requests);
 
   [[nodiscard]] int port() const { return port_; }
   [[nodiscard]] const ServerOptions& options() const { return opt_; }
@@ -98,7 +107,12 @@ class RenderServer {
               const std::shared_ptr<Batch>& batch = nullptr);
   [[nodiscard]] std::shared_ptr<Job> find_job(const httplib::Request& req) const;
 
+  /// The 401 (or, for the web page's ?token= link, the cookie and redirect)
+  /// a request without a valid token gets; false when it may go on.
+  bool refuse_unauthorized(const httplib::Request& req, httplib::Response& res);
+
   ServerOptions opt_;
+  AccessTokens tokens_;  ///< empty: no token needed
   Metrics metrics_;
   SceneLibrary scenes_;
   JobStore store_;

@@ -16,14 +16,20 @@ struct ServerOptions {
   std::string host = "127.0.0.1";  ///< loopback unless asked otherwise
   int port = 8080;                 ///< 0: any free port (see RenderServer::port())
   std::string scenes_dir = "scenes";
-  int http_threads = 16;           ///< HTTP workers: parse, validate, wait, encode; never render
+  int http_threads = 16;           ///< connection threads made at start (more are made as connections come)
+  int max_connections = 256;       ///< connections open at once, a thread each; more → 503
+  int max_client_connections = 32; ///< connections open at once from one address; more → 503
   int max_queue = 64;              ///< jobs waiting (not running); more → 503
   uint64_t max_pixels = 4096ull * 4096ull;       ///< width × height
   uint64_t max_samples = 1ull << 32;             ///< width × height × spp
   uint64_t max_body_bytes = 64ull << 20;         ///< request bodies (Content-Length)
   int max_threads = 0;             ///< per-job threads; 0: the machine's hardware threads
   int max_depth = 1024;            ///< config.max_depth
-  int read_timeout_s = 5;          ///< per read on a connection (slow clients)
+  int read_timeout_s = 5;          ///< per read or write on a connection that moves no byte
+  double header_timeout_s = 10.0;  ///< a request's line and headers, from their first byte; 408 past it
+  uint64_t max_header_bytes = 64ull << 10;  ///< request line and headers; 431 past it
+  int max_header_lines = 100;      ///< request line and header lines; 431 past it
+  uint64_t min_body_bytes_per_s = 16ull << 10;  ///< a body's rate once header_timeout_s has passed; 408 below it
   /// The data directory (job database and images): accepted jobs outlive
   /// the process. "" keeps everything in memory (tessera serve --ephemeral).
   std::string data_dir;
@@ -32,6 +38,9 @@ struct ServerOptions {
   uint64_t scene_cache_bytes = 1ull << 30;  ///< built accels and light tables kept for reuse across jobs
   ShutdownMode on_shutdown = ShutdownMode::Requeue;
   bool log_requests = false;       ///< one line per request on stderr
+  /// Bearer tokens (AccessTokens' file format) every /v1 route and the web
+  /// page need; "" serves them to anyone who can connect.
+  std::string token_file;
 
   /// max_threads with 0 resolved to the machine.
   [[nodiscard]] int resolved_max_threads() const;

@@ -2,6 +2,7 @@
 
 #include "core/input_error.h"
 
+#include <cstdlib>
 #include <stdexcept>
 
 namespace tessera::cli {
@@ -37,6 +38,8 @@ ApiClient::ApiClient(ServerUrl url) : url_(std::move(url)), http_(url_.text()) {
   http_.set_connection_timeout(5, 0);
   http_.set_read_timeout(60, 0);  // a long render is waited for by polling or a stream, never one read
   http_.set_write_timeout(60, 0);
+  // A server started with --token-file wants one of its tokens.
+  if (const char* token = std::getenv("TESSERA_TOKEN"); token && *token) http_.set_bearer_token_auth(token);
 }
 
 void ApiClient::fail(const httplib::Result& r, const std::string& what) const {

@@ -18,6 +18,7 @@ progress, scene, image size, priority and when it was created (local time).
 
 options:
   --server URL          the server (default: $TESSERA_SERVER, else http://127.0.0.1:8080)
+                        ($TESSERA_TOKEN: the token a server with --token-file wants)
   --state S             only jobs in state S: queued, running, done, failed or cancelled
   --batch ID            only the jobs of batch ID
   --limit N             at most N jobs, 1..1000 (default 100)

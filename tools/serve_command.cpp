@@ -5,12 +5,15 @@
 #include "server/render_server.h"
 #include "server/sqlite_db.h"
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
 #include <poll.h>
 #include <pthread.h>
 #include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <chrono>
 #include <optional>
 #include <cstdio>
 #include <stdexcept>
@@ -27,17 +30,35 @@ SIGINT or SIGTERM. Jobs run one at a time, each with exactly the threads its
 config asks for; HTTP threads only parse, validate, queue and answer.
 
 options:
-  --host ADDR           address to listen on (default 127.0.0.1: loopback only)
+  --host ADDR           address to listen on (default 127.0.0.1: loopback only);
+                        any other address needs --token-file (or --insecure)
+  --token-file FILE     bearer tokens, one per line ("TOKEN [NAME]"): every
+                        /v1 route and the web page then need
+                        "Authorization: Bearer TOKEN" (401 otherwise); the
+                        page is opened once as /?token=TOKEN
+  --insecure            serve a non-loopback address without tokens (anyone
+                        who can connect may read, submit and delete jobs)
   --port N              TCP port (default 8080; 0 = any free port, printed)
   --scenes DIR          folder of named scenes: DIR/NAME.gltf or .glb (default scenes)
-  --http-threads N      HTTP worker threads (default 16)
+  --http-threads N      connection threads made at start; more are made as
+                        connections arrive, one per connection (default 16)
+  --max-connections N   connections open at once; more get a 503 (default 256)
+  --max-client-connections N
+                        connections open at once from one address; more get
+                        a 503 (default 32)
   --max-queue N         jobs waiting to render; beyond it 503 (default 64)
   --max-pixels N        width x height per job (default 16777216)
   --max-samples N       width x height x spp per job (default 4294967296)
   --max-body-bytes N    request body limit, 413 beyond (default 67108864)
   --max-threads N       threads per job, 422 beyond (default: hardware threads)
   --max-depth N         config.max_depth limit (default 1024)
-  --read-timeout S      seconds a connection may stall (default 5)
+  --read-timeout S      seconds a read or write may move no byte (default 5)
+  --header-timeout S    seconds for a request's line and headers (default 10);
+                        a body must then come at --min-body-rate; else 408
+  --max-header-bytes N  request line and headers, 431 beyond (default 65536)
+  --max-header-lines N  request line and header lines, 431 beyond (default 100)
+  --min-body-rate B     bytes/s a body must keep up once --header-timeout has
+                        passed (default 16384; 0 = no minimum)
   --data-dir DIR        where jobs and their images are kept, so accepted jobs
                         survive a restart or a crash (default ./tessera-data)
   --ephemeral           keep jobs in memory only: a restart loses them
@@ -61,6 +82,15 @@ extern "C" void on_stop_signal(int sig) {
   [[maybe_unused]] const ssize_t n = write(g_signal_pipe[1], &b, 1);  // async-signal-safe
 }
 
+/// Only this machine can connect: 127.0.0.0/8, ::1 or "localhost".
+bool is_loopback(const std::string& host) {
+  in_addr a4{};
+  if (inet_pton(AF_INET, host.c_str(), &a4) == 1) return (ntohl(a4.s_addr) >> 24) == 127;
+  in6_addr a6{};
+  if (inet_pton(AF_INET6, host.c_str(), &a6) == 1) return IN6_IS_ADDR_LOOPBACK(&a6);
+  return host == "localhost";
+}
+
 uint64_t parse_count(const std::string& flag, const std::string& v, uint64_t lo, uint64_t hi) {
   size_t pos = 0;
   unsigned long long x = 0;
@@ -80,7 +110,7 @@ uint64_t parse_count(const std::string& flag, const std::string& v, uint64_t lo,
 int run_serve(int argc, char** argv) {
   server::ServerOptions opt;
   opt.data_dir = "tessera-data";
-  bool ephemeral = false, data_dir_given = false;
+  bool ephemeral = false, data_dir_given = false, insecure = false;
   for (ArgCursor args(argc, argv, "serve"); args.next();) {
     const std::string& a = args.arg();
     auto count = [&](uint64_t lo, uint64_t hi) { return parse_count(a, args.value(), lo, hi); };
@@ -98,6 +128,12 @@ int run_serve(int argc, char** argv) {
     else if (a == "--max-threads") opt.max_threads = int(count(1, 1024));
     else if (a == "--max-depth") opt.max_depth = int(count(0, 100000));
     else if (a == "--read-timeout") opt.read_timeout_s = int(count(1, 3600));
+    else if (a == "--header-timeout") opt.header_timeout_s = double(count(1, 3600));
+    else if (a == "--max-header-bytes") opt.max_header_bytes = count(1024, uint64_t(1) << 24);
+    else if (a == "--max-header-lines") opt.max_header_lines = int(count(2, 10000));
+    else if (a == "--min-body-rate") opt.min_body_bytes_per_s = count(0, uint64_t(1) << 40);
+    else if (a == "--max-connections") opt.max_connections = int(count(1, 100000));
+    else if (a == "--max-client-connections") opt.max_client_connections = int(count(1, 100000));
     else if (a == "--data-dir") {
       opt.data_dir = args.value();
       data_dir_given = true;
@@ -113,10 +149,19 @@ int run_serve(int argc, char** argv) {
       else if (m == "finish") opt.on_shutdown = server::ShutdownMode::Finish;
       else throw UsageError("--on-shutdown expects requeue, cancel or finish, got '" + m + "'");
     } else if (a == "--log") opt.log_requests = true;
+    else if (a == "--token-file") opt.token_file = args.value();
+    else if (a == "--insecure") insecure = true;
     else args.unknown();
   }
   if (ephemeral && data_dir_given) throw UsageError("--ephemeral and --data-dir exclude each other");
   if (ephemeral) opt.data_dir.clear();
+  if (!is_loopback(opt.host) && opt.token_file.empty()) {
+    if (!insecure)
+      throw UsageError("--host " + opt.host +
+                       " is reachable from other machines: give --token-file FILE (or --insecure to serve without tokens)");
+    std::fprintf(stderr, "tessera serve: warning: serving %s without tokens (--insecure): anyone who can connect may "
+                         "read, submit and delete jobs\n", opt.host.c_str());
+  }
 
   // SIGINT and SIGTERM: a handler (not sigwait, since libraries such as
   // OpenBLAS start threads of their own that block nothing) writes the signal
@@ -162,7 +207,14 @@ int run_serve(int argc, char** argv) {
                    opt.on_shutdown == server::ShutdownMode::Cancel   ? "cancelling"
                    : opt.on_shutdown == server::ShutdownMode::Finish ? "finishing"
                                                                      : "keeping stored");
-      srv.shutdown();
+      // A signal is honoured within a second: jobs are requeued or
+      // cancelled first, then a request still being parsed is cut off
+      // rather than waited for (it was never accepted, or it is stored).
+      if (!srv.shutdown(std::chrono::milliseconds(500))) {
+        std::fprintf(stderr, "tessera serve: stopped (requests still being read or parsed were cut off)\n");
+        std::fflush(stderr);
+        _exit(0);
+      }
       return;
     }
   });

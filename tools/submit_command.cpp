@@ -35,6 +35,7 @@ posted as it is (server/README.md); --wait then prints the batch summary.
 
 options:
   --server URL          the server (default: $TESSERA_SERVER, else http://127.0.0.1:8080)
+                        ($TESSERA_TOKEN: the token a server with --token-file wants)
   --wait                follow the job (or batch) until it ends
   -o, --output FILE     wait, then write the job's image: .exr (linear, the
                         stats in its header) or .png (8-bit sRGB)

@@ -23,7 +23,8 @@ namespace tessera::test {
 class ServeProcess {
  public:
   /// Starts TESSERA_BINARY serve --port 0 `args...` and waits (at most 20 s)
-  /// for its "listening on" line; port() is -1 when it never came.
+  /// for its "listening on" line; port() is -1 when it never came. The
+  /// client talks to it on loopback, whatever --host it listens on.
   explicit ServeProcess(const std::vector<std::string>& args) {
     int out[2];
     if (::pipe(out) != 0) return;
@@ -51,7 +52,8 @@ class ServeProcess {
       if (n <= 0) break;
       text.append(buf, size_t(n));
     }
-    if (const size_t at = text.find("127.0.0.1:"); at != std::string::npos) port_ = std::atoi(text.c_str() + at + 10);
+    if (const size_t at = text.find("listening on http://"); at != std::string::npos)
+      if (const size_t colon = text.find(':', at + 20); colon != std::string::npos) port_ = std::atoi(text.c_str() + colon + 1);
     first_line_ = text.substr(0, text.find('\n'));
   }
   ~ServeProcess() {

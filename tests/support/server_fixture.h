@@ -158,8 +158,16 @@ inline double wait_metric(const TestServer& s, const std::string& series, double
 /// A raw TCP connection to the server, for bytes no polite client sends.
 class RawConnection {
  public:
-  explicit RawConnection(int port) {
+  /// Connects to the server's port on loopback, from `from` (another
+  /// loopback address such as 127.0.0.2 stands for another client) if given.
+  explicit RawConnection(int port, const char* from = nullptr) {
     fd_ = ::socket(AF_INET, SOCK_STREAM, 0);
+    if (from) {
+      sockaddr_in b{};
+      b.sin_family = AF_INET;
+      inet_pton(AF_INET, from, &b.sin_addr);
+      if (::bind(fd_, reinterpret_cast<sockaddr*>(&b), sizeof b) != 0) return;
+    }
     sockaddr_in a{};
     a.sin_family = AF_INET;
     a.sin_port = htons(uint16_t(port));
