@@ -329,8 +329,16 @@ TEST(ServerFarm, OldFinishedJobsAreForgottenWithTheirImages) {
     ASSERT_EQ(wait_job(s, ids.back())["state"], "done");
   }
   auto c = s.client();
-  // The dispatcher forgets right after a job's final state is visible: wait for it (boundedly).
-  for (int i = 0; i < 500 && c.Get(("/v1/jobs/" + ids[1]).c_str())->status != 404; ++i)
+  server::SqliteDb db((dir / "data/jobs.db").string());
+  auto rows = [&] {
+    server::Statement n(db, "SELECT count(*) FROM jobs");
+    return n.step() ? n.int64(0) : -1;
+  };
+  // The dispatcher forgets right after a job's final state is visible, the
+  // index first, then the files and rows: wait for all three (boundedly).
+  for (int i = 0; i < 500 && (c.Get(("/v1/jobs/" + ids[1]).c_str())->status != 404 || rows() != 2 ||
+                              std::filesystem::exists(dir / ("data/images/" + ids[1] + ".exr")));
+       ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   for (int i = 0; i < 4; ++i) {
     auto r = c.Get(("/v1/jobs/" + ids[size_t(i)]).c_str());
@@ -338,10 +346,7 @@ TEST(ServerFarm, OldFinishedJobsAreForgottenWithTheirImages) {
     EXPECT_EQ(r->status, i < 2 ? 404 : 200) << i;
     EXPECT_EQ(std::filesystem::exists(dir / ("data/images/" + ids[size_t(i)] + ".exr")), i >= 2) << i;
   }
-  server::SqliteDb db((dir / "data/jobs.db").string());
-  server::Statement n(db, "SELECT count(*) FROM jobs");
-  ASSERT_TRUE(n.step());
-  EXPECT_EQ(n.int64(0), 2);
+  EXPECT_EQ(rows(), 2);
 }
 
 TEST(ServerFarm, ABatchReadBackKeepsItsSweepOrder) {
