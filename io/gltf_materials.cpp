@@ -125,7 +125,11 @@ Material MaterialConverter::convert(const tinygltf::Material& g, const std::stri
 
   float strength = 1.0f;
   bool has_ior = false, has_transmission = false, has_specular = false;
-  for (const auto& [ext, v] : g.extensions) {
+  // Named references, not a structured binding: lambdas below capture them
+  // (clang before 16 cannot capture a binding).
+  for (const auto& entry : g.extensions) {
+    const std::string& ext = entry.first;
+    const tinygltf::Value& v = entry.second;
     const std::string ef = f + ".extensions." + ext;
     auto number = [&](const char* key, double def) {
       if (!v.IsObject() || !v.Has(key)) return def;
@@ -229,7 +233,9 @@ TextureSlot MaterialConverter::slot(int index, int texcoord, const std::map<std:
     return s;
   }
   if (t.source >= int(m_.images.size())) fail(tf + ".source", "image index " + std::to_string(t.source) + " out of range");
-  for (const auto& [e, v] : ext) {
+  for (const auto& entry : ext) {
+    const std::string& e = entry.first;
+    const tinygltf::Value& v = entry.second;  // captured below: see convert()
     if (e != "KHR_texture_transform") {
       warn_(field + ": extension '" + e + "' ignored");
       continue;
