@@ -4,9 +4,10 @@
 # with them or the ABI breaks.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 # The job database; OpenSSL's libcrypto for the SHA-256 that stores a scene
-# once however many jobs send it and the constant-time token compare (libssl-dev: cpp-httplib's headers need it too).
+# once however many jobs send it and the constant-time token compare;
+# libssl for TLS (--tls-cert) (libssl-dev: cpp-httplib's headers need it too).
 find_package(SQLite3 REQUIRED)
-find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+find_package(OpenSSL REQUIRED COMPONENTS Crypto SSL)
 
 add_library(tessera_server
   access_tokens.cpp
@@ -31,8 +32,9 @@ add_library(tessera_server
   scene_source.cpp
   sqlite_db.cpp
   text_table.cpp
+  tls_context.cpp
 )
-target_link_libraries(tessera_server PUBLIC tessera_scheduler PkgConfig::HTTPLIB SQLite::SQLite3 PRIVATE OpenSSL::Crypto)
+target_link_libraries(tessera_server PUBLIC tessera_scheduler PkgConfig::HTTPLIB SQLite::SQLite3 PRIVATE OpenSSL::SSL OpenSSL::Crypto)
 
 # The web page (server/web/) compiled in: web_assets.cpp is generated from
 # the folder's files and rebuilt when one changes, or when one is added or

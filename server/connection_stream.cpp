@@ -1,8 +1,10 @@
 #include "server/connection_stream.h"
 
 #include <arpa/inet.h>
+#include <fcntl.h>
 #include <netinet/in.h>
 #include <poll.h>
+#include <openssl/ssl.h>
 #include <sys/socket.h>
 
 #include <algorithm>
@@ -58,6 +60,64 @@ void socket_address(int fd, bool peer, std::string& ip, int& port) {
 ConnectionStream::ConnectionStream(int fd, const ConnectionLimits& limits, const std::atomic<bool>& stopping)
     : fd_(fd), limits_(limits), stopping_(stopping) {}
 
+ConnectionStream::~ConnectionStream() { SSL_free(ssl_); }
+
+bool ConnectionStream::start_tls(ssl_ctx_st* ctx) {
+  // Non-blocking under TLS: a read may need more than one record, and
+  // every wait must stay inside the deadlines.
+  ::fcntl(fd_, F_SETFL, ::fcntl(fd_, F_GETFL) | O_NONBLOCK);
+  ssl_ = SSL_new(ctx);
+  if (!ssl_ || SSL_set_fd(ssl_, fd_) != 1) return false;
+  const Clock::time_point deadline = Clock::now() + limits_.header_timeout;
+  for (;;) {
+    const int r = SSL_accept(ssl_);
+    if (r == 1) return true;
+    const int e = SSL_get_error(ssl_, r);
+    if (e != SSL_ERROR_WANT_READ && e != SSL_ERROR_WANT_WRITE) return false;
+    if (poll_until(fd_, e == SSL_ERROR_WANT_READ ? POLLIN : POLLOUT, deadline, &stopping_) <= 0) return false;
+  }
+}
+
+void ConnectionStream::finish() {
+  if (ssl_) (void)SSL_shutdown(ssl_);  // one close_notify, not waiting for the peer's
+  ::shutdown(fd_, SHUT_WR);
+  char sink[4096];
+  for (int i = 0; i < 16; ++i) {
+    pollfd p{fd_, POLLIN, 0};
+    if (::poll(&p, 1, 20) <= 0 || ::recv(fd_, sink, sizeof sink, MSG_DONTWAIT) <= 0) break;
+  }
+}
+
+bool ConnectionStream::has_pending() const { return buffer_begin_ < buffer_end_ || (ssl_ && SSL_pending(ssl_) > 0); }
+
+ssize_t ConnectionStream::receive(char* p, size_t n, const Deadline& deadline) {
+  if (!ssl_) {
+    if (!wait_readable(deadline)) return -1;
+    ssize_t r;
+    do r = ::recv(fd_, p, n, 0);
+    while (r < 0 && errno == EINTR);
+    if (r < 0) fault_ = errno == EAGAIN || errno == EWOULDBLOCK ? StreamFault::ReadTimeout : StreamFault::Closed;
+    return r;
+  }
+  for (;;) {
+    const int r = SSL_read(ssl_, p, int(std::min<size_t>(n, 1 << 30)));
+    if (r > 0) return r;
+    const int e = SSL_get_error(ssl_, r);
+    if (e == SSL_ERROR_ZERO_RETURN) return 0;
+    if (e == SSL_ERROR_WANT_READ) {
+      if (!wait_readable(deadline)) return -1;
+    } else if (e == SSL_ERROR_WANT_WRITE) {
+      if (poll_until(fd_, POLLOUT, deadline.at, &stopping_) <= 0) {
+        fault_ = deadline.fault;
+        return -1;
+      }
+    } else {
+      fault_ = StreamFault::Closed;
+      return -1;
+    }
+  }
+}
+
 ConnectionStream* ConnectionStream::current() { return t_current; }
 
 ConnectionStream::Scope::Scope(ConnectionStream* s) { t_current = s; }
@@ -67,7 +127,7 @@ bool ConnectionStream::begin_request(milliseconds wait) {
   phase_ = Phase::Idle;
   fault_ = StreamFault::None;
   written_ = 0;
-  if (buffer_begin_ == buffer_end_) {
+  if (!has_pending()) {
     const int r = poll_until(fd_, POLLIN, Clock::now() + wait, &stopping_);
     if (r <= 0) return false;
     char c;
@@ -119,18 +179,11 @@ bool ConnectionStream::account(const char* p, size_t n) {
 ssize_t ConnectionStream::read(char* ptr, size_t size) {
   if (fault_ != StreamFault::None) return -1;
   if (buffer_begin_ == buffer_end_) {
-    if (!wait_readable(read_deadline())) return -1;
     // Large body reads go straight to the caller; the rest through the buffer,
     // which keeps what follows the current request.
     const bool direct = phase_ == Phase::Body && size >= kBufferSize;
-    ssize_t n;
-    do n = ::recv(fd_, direct ? ptr : buffer_, direct ? size : kBufferSize, 0);
-    while (n < 0 && errno == EINTR);
-    if (n < 0) {
-      fault_ = errno == EAGAIN || errno == EWOULDBLOCK ? StreamFault::ReadTimeout : StreamFault::Closed;
-      return -1;
-    }
-    if (n == 0) return 0;  // the peer is done sending
+    const ssize_t n = receive(direct ? ptr : buffer_, direct ? size : kBufferSize, read_deadline());
+    if (n <= 0) return n;  // the peer is done sending, or fault_ says why not
     if (direct) return account(ptr, size_t(n)) ? n : -1;
     buffer_begin_ = 0;
     buffer_end_ = size_t(n);
@@ -147,6 +200,17 @@ ssize_t ConnectionStream::write(const char* ptr, size_t size) {
   for (;;) {
     const int r = poll_until(fd_, POLLOUT, deadline, nullptr);
     if (r <= 0 || (r & (POLLERR | POLLHUP | POLLNVAL))) return -1;
+    if (ssl_) {
+      const int n = SSL_write(ssl_, ptr, int(std::min<size_t>(size, 1 << 30)));
+      if (n > 0) {
+        written_ += uint64_t(n);
+        return n;
+      }
+      const int e = SSL_get_error(ssl_, n);
+      if (e == SSL_ERROR_WANT_WRITE) continue;
+      if (e == SSL_ERROR_WANT_READ && poll_until(fd_, POLLIN, deadline, nullptr) > 0) continue;  // renegotiation
+      return -1;
+    }
     const ssize_t n = ::send(fd_, ptr, size, MSG_NOSIGNAL);
     if (n >= 0) {
       written_ += uint64_t(n);
@@ -157,7 +221,7 @@ ssize_t ConnectionStream::write(const char* ptr, size_t size) {
 }
 
 bool ConnectionStream::is_readable() const {
-  if (buffer_begin_ < buffer_end_) return true;
+  if (has_pending()) return true;
   pollfd p{fd_, POLLIN, 0};
   return ::poll(&p, 1, int(limits_.read_timeout.count())) > 0;
 }
@@ -171,7 +235,7 @@ void ConnectionStream::get_remote_ip_and_port(std::string& ip, int& port) const 
 void ConnectionStream::get_local_ip_and_port(std::string& ip, int& port) const { socket_address(fd_, false, ip, port); }
 
 bool ConnectionStream::peer_closed() const {
-  if (buffer_begin_ < buffer_end_) return false;
+  if (has_pending()) return false;
   pollfd p{fd_, short(POLLIN | POLLRDHUP), 0};
   if (::poll(&p, 1, 0) <= 0) return false;
   if (p.revents & (POLLERR | POLLHUP | POLLRDHUP | POLLNVAL)) return true;

@@ -8,7 +8,9 @@
 ///  - no single read or write waits longer than its timeout, and every wait
 ///    ends within a tenth of a second once the server stops;
 ///  - bytes read ahead of the current request (a pipelined next request)
-///    stay buffered for it, so pipelined requests are answered in order.
+///    stay buffered for it, so pipelined requests are answered in order;
+///  - with TLS (start_tls) the same bounds hold, the handshake within the
+///    header deadline.
 /// cpp-httplib 0.11.4's own stream bounds each read only, and is made anew
 /// for every request, dropping what it had read ahead.
 #include <httplib.h>
@@ -17,6 +19,9 @@
 #include <chrono>
 #include <cstdint>
 #include <string>
+
+struct ssl_st;
+struct ssl_ctx_st;
 
 namespace tessera::server {
 
@@ -46,6 +51,17 @@ enum class StreamFault {
 class ConnectionStream final : public httplib::Stream {
  public:
   ConnectionStream(int fd, const ConnectionLimits& limits, const std::atomic<bool>& stopping);
+  ~ConnectionStream() override;
+  ConnectionStream(const ConnectionStream&) = delete;
+  ConnectionStream& operator=(const ConnectionStream&) = delete;
+
+  /// Makes this a TLS connection: the handshake must complete within the
+  /// header deadline. False (the connection is to be closed) if it does not.
+  bool start_tls(ssl_ctx_st* ctx);
+  /// Ends the session (TLS close_notify), stops sending, and reads what the
+  /// client still sends for a moment: closing with unread bytes would make
+  /// the kernel reset the connection, and the client might lose the answer.
+  void finish();
 
   bool is_readable() const override;
   bool is_writable() const override;
@@ -96,8 +112,14 @@ class ConnectionStream final : public httplib::Stream {
   bool wait_readable(const Deadline& deadline);
   /// Counts `n` bytes handed to the parser against the phase's limits.
   bool account(const char* p, size_t n);
+  /// At most `n` bytes from the socket (or the TLS session), waiting until
+  /// the deadline; > 0 bytes, 0 at the end of the stream, −1 with fault_ set.
+  ssize_t receive(char* p, size_t n, const Deadline& deadline);
+  /// Bytes waiting in this process (read ahead, or decrypted by TLS).
+  [[nodiscard]] bool has_pending() const;
 
   int fd_;
+  ssl_st* ssl_ = nullptr;
   ConnectionLimits limits_;
   const std::atomic<bool>& stopping_;
   Phase phase_ = Phase::Idle;

@@ -31,17 +31,14 @@ std::string canned_answer(int status, const char* code, const std::string& messa
   return head + "Content-Length: " + std::to_string(body.size()) + "\r\n\r\n" + body;
 }
 
-/// Sends `text` without blocking, stops sending, then reads (and drops) what
-/// the client still sends for a moment: closing with unread bytes would make
-/// the kernel reset the connection, and the client might lose the answer.
-void answer_and_linger(int fd, const std::string& text) {
-  (void)::send(fd, text.data(), text.size(), MSG_NOSIGNAL | MSG_DONTWAIT);
-  ::shutdown(fd, SHUT_WR);
-  char sink[4096];
-  for (int i = 0; i < 16; ++i) {
-    pollfd p{fd, POLLIN, 0};
-    if (::poll(&p, 1, 20) <= 0 || ::recv(fd, sink, sizeof sink, MSG_DONTWAIT) <= 0) break;
+/// Writes all of `text`; false if the connection broke first.
+bool write_all(ConnectionStream& strm, const std::string& text) {
+  for (size_t off = 0; off < text.size();) {
+    const ssize_t n = strm.write(text.data() + off, text.size() - off);
+    if (n <= 0) return false;
+    off += size_t(n);
   }
+  return true;
 }
 
 /// Requests from memory, answers into memory.
@@ -111,7 +108,7 @@ std::optional<FaultAnswer> fault_answer(StreamFault f, const ConnectionLimits& l
   }
 }
 
-HttpServer::HttpServer(HttpLimits limits) : limits_(limits) {
+HttpServer::HttpServer(HttpLimits limits, std::shared_ptr<const TlsContext> tls) : limits_(limits), tls_(std::move(tls)) {
   // Room for the refusals too: a connection past a cap is answered at once,
   // on a thread of its own, rather than queued behind the open ones.
   const size_t threads = limits_.max_connections + 32;
@@ -157,14 +154,19 @@ bool HttpServer::process_and_close_socket(int sock) {
   int port = 0;
   socket_address(sock, /*peer=*/true, ip, port);
   bool ok = false;
-  if (const std::string refusal = admit(ip); !refusal.empty()) {
-    ++refused_;
-    answer_and_linger(sock, canned_answer(503, "too_many_connections", refusal));
-  } else {
+  {
     ConnectionStream strm(sock, limits_.stream, stopping_);
     ConnectionStream::Scope scope(&strm);
-    ok = serve(strm);
-    release(ip);
+    if (const std::string refusal = admit(ip); !refusal.empty()) {
+      ++refused_;
+      // Over TLS no answer is possible before a handshake, which a refused
+      // connection is not given: it is closed.
+      if (!tls_) write_all(strm, canned_answer(503, "too_many_connections", refusal));
+      strm.finish();
+    } else {
+      if (!tls_ || strm.start_tls(tls_->get())) ok = serve(strm);
+      release(ip);
+    }
   }
   ::shutdown(sock, SHUT_RDWR);
   ::close(sock);
@@ -181,8 +183,10 @@ bool HttpServer::serve(ConnectionStream& strm) {
     ok = process_request(strm, last, closed, [&strm](httplib::Request&) { strm.headers_done(); });
     // A request line that never completed gets no answer from cpp-httplib.
     if (!ok && strm.written() == 0)
-      if (const auto a = fault_answer(strm.fault(), limits_.stream))
-        answer_and_linger(strm.socket(), canned_answer(a->status, a->code, a->message));
+      if (const auto a = fault_answer(strm.fault(), limits_.stream)) {
+        write_all(strm, canned_answer(a->status, a->code, a->message));
+        strm.finish();
+      }
     if (!ok || closed || last || strm.fault() != StreamFault::None) break;
   }
   return ok;

@@ -4,12 +4,15 @@
 /// clients, header caps, pipelined requests kept), a thread per connection
 /// from a ConnectionPool, and caps on the connections open at once, in all
 /// and per client address; a connection past a cap is answered 503 at once.
+/// With a TlsContext every connection is TLS.
 #include "server/connection_stream.h"
+#include "server/tls_context.h"
 
 #include <httplib.h>
 
 #include <atomic>
 #include <cstdint>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -38,7 +41,8 @@ struct FaultAnswer {
 
 class HttpServer : public httplib::Server {
  public:
-  explicit HttpServer(HttpLimits limits);
+  /// `tls`: serve TLS with it; null: plain HTTP.
+  HttpServer(HttpLimits limits, std::shared_ptr<const TlsContext> tls);
 
   /// Debian's compiled cpp-httplib 0.11.4 listens with a backlog of 5, so a
   /// burst of clients would see dropped SYNs and second-long retries.
@@ -65,6 +69,7 @@ class HttpServer : public httplib::Server {
   void release(const std::string& ip);
 
   HttpLimits limits_;
+  std::shared_ptr<const TlsContext> tls_;
   std::atomic<bool> stopping_{false};
   mutable std::mutex mu_;
   std::unordered_map<std::string, size_t> per_client_;

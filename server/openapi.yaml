@@ -24,6 +24,8 @@ info:
     --max-client-connections).
 servers:
   - url: http://127.0.0.1:8080
+  - url: https://127.0.0.1:8080
+    description: with --tls-cert and --tls-key
 paths:
   /:
     get:

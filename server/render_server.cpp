@@ -320,7 +320,9 @@ RenderServer::RenderServer(ServerOptions opt)
       dispatcher_(
           metrics_, store_, [this](const Json& body) { return parse_render_request(body, scenes_, opt_); },
           size_t(std::max(0, opt_.max_queue)), size_t(opt_.scene_cache_bytes)),
-      http_(std::make_unique<HttpServer>(http_limits(opt_))) {
+      http_(std::make_unique<HttpServer>(
+          http_limits(opt_),
+          opt_.tls_cert.empty() ? nullptr : std::make_shared<const TlsContext>(opt_.tls_cert, opt_.tls_key))) {
   install_routes();
   (void)dispatcher_.submit(store_.recover(&metrics_), /*recovered=*/true);
   store_.retain();  // limits lowered since the last run apply at once
@@ -451,7 +453,8 @@ bool RenderServer::refuse_unauthorized(const Request& req, Response& res) {
       res.status = 303;
       res.set_header("Location", "/");
       res.set_header("Cache-Control", "no-store");
-      res.set_header("Set-Cookie", std::string(kTokenCookie) + "=" + t + "; Path=/; HttpOnly; SameSite=Strict");
+      res.set_header("Set-Cookie", std::string(kTokenCookie) + "=" + t + "; Path=/; HttpOnly; SameSite=Strict" +
+                                       (opt_.tls_cert.empty() ? "" : "; Secure"));
       return true;
     }
   }

@@ -41,6 +41,8 @@ struct ServerOptions {
   /// Bearer tokens (AccessTokens' file format) every /v1 route and the web
   /// page need; "" serves them to anyone who can connect.
   std::string token_file;
+  /// TLS: the certificate chain and its private key (PEM); both or neither.
+  std::string tls_cert, tls_key;
 
   /// max_threads with 0 resolved to the machine.
   [[nodiscard]] int resolved_max_threads() const;

@@ -38,6 +38,8 @@ options:
                         page is opened once as /?token=TOKEN
   --insecure            serve a non-loopback address without tokens (anyone
                         who can connect may read, submit and delete jobs)
+  --tls-cert FILE       serve HTTPS with this PEM certificate chain ...
+  --tls-key FILE        ... and its PEM private key (both or neither)
   --port N              TCP port (default 8080; 0 = any free port, printed)
   --scenes DIR          folder of named scenes: DIR/NAME.gltf or .glb (default scenes)
   --http-threads N      connection threads made at start; more are made as
@@ -151,10 +153,13 @@ int run_serve(int argc, char** argv) {
     } else if (a == "--log") opt.log_requests = true;
     else if (a == "--token-file") opt.token_file = args.value();
     else if (a == "--insecure") insecure = true;
+    else if (a == "--tls-cert") opt.tls_cert = args.value();
+    else if (a == "--tls-key") opt.tls_key = args.value();
     else args.unknown();
   }
   if (ephemeral && data_dir_given) throw UsageError("--ephemeral and --data-dir exclude each other");
   if (ephemeral) opt.data_dir.clear();
+  if (opt.tls_cert.empty() != opt.tls_key.empty()) throw UsageError("--tls-cert and --tls-key go together");
   if (!is_loopback(opt.host) && opt.token_file.empty()) {
     if (!insecure)
       throw UsageError("--host " + opt.host +
@@ -190,8 +195,8 @@ int run_serve(int argc, char** argv) {
   }
   server::RenderServer& srv = *made;
   const int port = srv.bind();
-  std::printf("tessera serve: listening on http://%s:%d (scenes %s, %d threads per job at most, jobs %s)\n",
-              opt.host.c_str(), port, opt.scenes_dir.c_str(), opt.resolved_max_threads(),
+  std::printf("tessera serve: listening on %s://%s:%d (scenes %s, %d threads per job at most, jobs %s)\n",
+              opt.tls_cert.empty() ? "http" : "https", opt.host.c_str(), port, opt.scenes_dir.c_str(), opt.resolved_max_threads(),
               opt.data_dir.empty() ? "in memory only" : ("kept in " + opt.data_dir).c_str());
   std::fflush(stdout);
 

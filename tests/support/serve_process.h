@@ -52,8 +52,8 @@ class ServeProcess {
       if (n <= 0) break;
       text.append(buf, size_t(n));
     }
-    if (const size_t at = text.find("listening on http://"); at != std::string::npos)
-      if (const size_t colon = text.find(':', at + 20); colon != std::string::npos) port_ = std::atoi(text.c_str() + colon + 1);
+    if (const size_t at = text.find("://", text.find("listening on ")); at != std::string::npos)
+      if (const size_t colon = text.find(':', at + 3); colon != std::string::npos) port_ = std::atoi(text.c_str() + colon + 1);
     first_line_ = text.substr(0, text.find('\n'));
   }
   ~ServeProcess() {
