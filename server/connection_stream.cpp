@@ -81,10 +81,16 @@ bool ConnectionStream::start_tls(ssl_ctx_st* ctx) {
 void ConnectionStream::finish() {
   if (ssl_) (void)SSL_shutdown(ssl_);  // one close_notify, not waiting for the peer's
   ::shutdown(fd_, SHUT_WR);
-  char sink[4096];
-  for (int i = 0; i < 16; ++i) {
+  // At most 256 KiB and half a second: enough for the client to read its
+  // answer, never the rest of a body refused as too large.
+  char sink[16384];
+  const Clock::time_point end = Clock::now() + milliseconds(500);
+  for (size_t drained = 0; drained < (256u << 10) && Clock::now() < end;) {
     pollfd p{fd_, POLLIN, 0};
-    if (::poll(&p, 1, 20) <= 0 || ::recv(fd_, sink, sizeof sink, MSG_DONTWAIT) <= 0) break;
+    if (::poll(&p, 1, 50) <= 0) break;
+    const ssize_t n = ::recv(fd_, sink, sizeof sink, MSG_DONTWAIT);
+    if (n <= 0) break;
+    drained += size_t(n);
   }
 }
 
@@ -126,6 +132,7 @@ ConnectionStream::Scope::~Scope() { t_current = nullptr; }
 bool ConnectionStream::begin_request(milliseconds wait) {
   phase_ = Phase::Idle;
   fault_ = StreamFault::None;
+  close_after_ = false;
   written_ = 0;
   if (!has_pending()) {
     const int r = poll_until(fd_, POLLIN, Clock::now() + wait, &stopping_);

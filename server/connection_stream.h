@@ -79,6 +79,10 @@ class ConnectionStream final : public httplib::Stream {
   void headers_done();
   [[nodiscard]] StreamFault fault() const { return fault_; }
   [[nodiscard]] const ConnectionLimits& limits() const { return limits_; }
+  /// The answer being written ends the connection (it says Connection:
+  /// close, and what the client sends after it is not read).
+  void close_after_answer() { close_after_ = true; }
+  [[nodiscard]] bool closing() const { return close_after_; }
   /// Bytes written for the current request (0: it has had no answer yet).
   [[nodiscard]] uint64_t written() const { return written_; }
   /// True once the peer closed or reset the connection. Bytes waiting to be
@@ -124,6 +128,7 @@ class ConnectionStream final : public httplib::Stream {
   const std::atomic<bool>& stopping_;
   Phase phase_ = Phase::Idle;
   StreamFault fault_ = StreamFault::None;
+  bool close_after_ = false;
   Clock::time_point header_deadline_{};
   Clock::time_point body_start_{};
   uint64_t header_bytes_ = 0, header_lines_ = 0, body_bytes_ = 0, written_ = 0;

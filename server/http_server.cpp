@@ -183,12 +183,11 @@ bool HttpServer::serve(ConnectionStream& strm) {
     ok = process_request(strm, last, closed, [&strm](httplib::Request&) { strm.headers_done(); });
     // A request line that never completed gets no answer from cpp-httplib.
     if (!ok && strm.written() == 0)
-      if (const auto a = fault_answer(strm.fault(), limits_.stream)) {
+      if (const auto a = fault_answer(strm.fault(), limits_.stream))
         write_all(strm, canned_answer(a->status, a->code, a->message));
-        strm.finish();
-      }
-    if (!ok || closed || last || strm.fault() != StreamFault::None) break;
+    if (!ok || closed || last || strm.closing() || strm.fault() != StreamFault::None) break;
   }
+  strm.finish();
   return ok;
 }
 

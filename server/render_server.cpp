@@ -355,6 +355,18 @@ void RenderServer::install_routes() {
       send_json(res, 400, error_body(400, "bad_request", bad, "Content-Length"));
       return httplib::Server::HandlerResponse::Handled;
     }
+    // A body declared over the limit is refused unread (cpp-httplib would
+    // read and drop all of it), and its connection closed.
+    if (req.has_header("Content-Length") && std::stoull(req.get_header_value("Content-Length")) > opt_.max_body_bytes) {
+      res.set_header("Connection", "close");
+      send_json(res, 413,
+                error_body(413, "payload_too_large",
+                           "the request body of " + req.get_header_value("Content-Length") +
+                               " bytes exceeds this server's limit of " + std::to_string(opt_.max_body_bytes) +
+                               " (--max-body-bytes)",
+                           "Content-Length"));
+      return httplib::Server::HandlerResponse::Handled;
+    }
     if (req.has_header("Transfer-Encoding") && !is_chunked(req.get_header_value("Transfer-Encoding"))) {
       res.set_header("Connection", "close");
       send_json(res, 411,
@@ -403,6 +415,10 @@ void RenderServer::install_routes() {
     send_error(res, ApiError(500, "internal", "internal error"));
   });
   s.set_logger([this](const Request& req, const Response& res) {
+    // Called once the answer is written: one that says Connection: close
+    // (its request's body was not read, or not all of it) ends the connection.
+    if (ConnectionStream* c = ConnectionStream::current(); c && res.get_header_value("Connection") == "close")
+      c->close_after_answer();
     metrics_.request(route_label(req.method, req.path), res.status);
     if (opt_.log_requests)
       std::fprintf(stderr, "%s:%d %s %s %s %d %zu\n", req.remote_addr.c_str(), req.remote_port,

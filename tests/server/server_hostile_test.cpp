@@ -101,6 +101,18 @@ TEST(ServerHostile, BodyOverTheLimitIs413) {
     ASSERT_TRUE(r);
     EXPECT_EQ(r->status, 413);
   }
+  {
+    // 64 MiB sent against a 64 KiB limit: the server stops reading at once,
+    // so the send fails long before the end (socket buffers hold a few MiB).
+    RawConnection raw(s.port());
+    const size_t total = 64u << 20;
+    ASSERT_TRUE(raw.send("POST /v1/jobs HTTP/1.1\r\nHost: x\r\nContent-Type: application/json\r\nContent-Length: " +
+                         std::to_string(total) + "\r\n\r\n"));
+    const std::string chunk(1u << 20, ' ');
+    size_t sent = 0;
+    while (sent < total && raw.send(chunk)) sent += chunk.size();
+    EXPECT_LT(sent, size_t(16u << 20)) << "the server read " << sent << " bytes of a body over its limit";
+  }
   expect_still_serves(s);
 }
 
