@@ -14,7 +14,9 @@ using Json = nlohmann::ordered_json;
 
 inline constexpr int kMaxJsonDepth = 64;
 
-/// Parses `text`; ApiError 400 "malformed_json" or "too_deep" naming `field`.
+/// Parses `text` strictly (core/strict_json.h); ApiError 400
+/// "malformed_json", "too_deep" or "duplicate_key", or 422 "invalid" for a
+/// number out of range, naming `field` or the path below it.
 [[nodiscard]] Json parse_json_body(std::string_view text, const std::string& field = "body",
                                    int max_depth = kMaxJsonDepth);
 
