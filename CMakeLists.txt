@@ -45,7 +45,7 @@ include(GNUInstallDirs)
 
 # One library per folder, each linking only the ones below it
 # (docs/architecture.md; tests/layering_test.py checks the includes).
-add_subdirectory(core)       # math, rays, boxes, images, input errors
+add_subdirectory(core)       # math, rays, boxes, images, input errors and files, strict JSON
 add_subdirectory(sampling)   # samplers and warps
 add_subdirectory(scene)      # the scene description
 add_subdirectory(accel)      # BVHs, triangle tests, hit filters

@@ -1,6 +1,6 @@
 # The basics every other library builds on: header-only math, rays, boxes
-# and images, and strict JSON for text from outside.
-add_library(tessera_core STATIC strict_json.cpp)
+# and images, and the readers of outside input (files, strict JSON).
+add_library(tessera_core STATIC input_file.cpp strict_json.cpp)
 # Includes are prefixed by folder ("core/math.h") from the source root.
 target_include_directories(tessera_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(tessera_core PUBLIC glm::glm nlohmann_json::nlohmann_json)
