@@ -1,6 +1,7 @@
 #include "io/environment_image.h"
 
 #include "core/input_error.h"
+#include "core/input_file.h"
 
 #include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
@@ -17,6 +18,9 @@ namespace tessera {
 namespace {
 
 using Kind = InputError::Kind;
+
+/// As any file a scene reads (LoadOptions::max_file_bytes).
+constexpr uint64_t kMaxEnvironmentFileBytes = 1ull << 31;
 
 /// OIIO's messages name the file by its full path; callers may show another name.
 std::string hide_path(std::string msg, const std::string& path, const std::string& shown) {
@@ -106,9 +110,7 @@ const char* sniff(std::span<const uint8_t> b) {
 RgbImage read_environment_image(const std::string& path, const std::string& field,
                                 const EnvironmentImageLimits& limits, const std::string& shown) {
   const std::string name = shown.empty() ? path : shown;
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw InputError(Kind::NotFound, field, "no such image file '" + name + "'");
+  (void)check_input_file(path, field, "image file", kMaxEnvironmentFileBytes, name);
   try {
     auto in = OIIO::ImageInput::open(path);
     if (!in)

@@ -1,5 +1,6 @@
 #include "io/gltf_loader.h"
 
+#include "core/input_file.h"
 #include "io/gltf_image_uris.h"
 #include "io/gltf_to_scene.h"
 
@@ -192,16 +193,9 @@ Scene load_model(std::span<const uint8_t> bytes, const std::string& name, const 
 
 Scene load_gltf_file(const fs::path& path, const LoadOptions& opt) {
   const std::string name = path.string();
+  const std::string text = read_input_file(name, name, "scene file", opt.max_file_bytes);
+  const std::span bytes(reinterpret_cast<const uint8_t*>(text.data()), text.size());
   std::error_code ec;
-  if (!fs::is_regular_file(path, ec)) throw InputError(InputError::Kind::NotFound, name, "no such scene file");
-  const auto size = fs::file_size(path, ec);
-  if (ec) throw InputError(InputError::Kind::NotFound, name, "cannot read the scene file");
-  if (size > opt.max_file_bytes)
-    throw InputError(InputError::Kind::Invalid, name, "scene file larger than " + std::to_string(opt.max_file_bytes) + " bytes");
-  std::vector<uint8_t> bytes(size);
-  std::ifstream f(path, std::ios::binary);
-  if (size > 0 && !f.read(reinterpret_cast<char*>(bytes.data()), std::streamsize(size)))
-    throw InputError(InputError::Kind::NotFound, name, "cannot read the scene file");
   FsSandbox box;
   box.allow_files = true;
   box.root = fs::weakly_canonical(fs::absolute(path).parent_path(), ec);

@@ -1,10 +1,17 @@
 #include "io/reference_image.h"
 
 #include "core/input_error.h"
+#include "core/input_file.h"
 #include "io/exr_io.h"
 
 namespace tessera {
 namespace fs = std::filesystem;
+namespace {
+
+/// As any file a scene reads (LoadOptions::max_file_bytes).
+constexpr uint64_t kMaxReferenceBytes = 1ull << 31;
+
+}  // namespace
 
 fs::path resolve_inside_folder(const fs::path& folder, const std::string& name, const std::string& field) {
   std::error_code ec;
@@ -26,9 +33,7 @@ fs::path resolve_inside_folder(const fs::path& folder, const std::string& name, 
 RgbImage load_reference(const fs::path& path, int width, int height, const std::string& field,
                         const std::string& shown) {
   const std::string name = shown.empty() ? path.string() : shown;
-  std::error_code ec;
-  if (!fs::is_regular_file(path, ec))
-    throw InputError(InputError::Kind::NotFound, field, "no such reference image '" + name + "'");
+  (void)check_input_file(path.string(), field, "reference image", kMaxReferenceBytes, name);
   RgbImage ref;
   try {
     ref = read_image(path.string());

@@ -1,6 +1,7 @@
 #include "tools/cli_common.h"
 
 #include "core/input_error.h"
+#include "core/input_file.h"
 #include "scheduler/script_runner.h"
 
 #include <unistd.h>
@@ -10,17 +11,13 @@
 #include <fstream>
 #include <mutex>
 #include <optional>
-#include <sstream>
 
 namespace tessera::cli {
 
 nlohmann::json read_config_file(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw InputError(InputError::Kind::NotFound, path, "cannot read the config file");
-  std::stringstream ss;
-  ss << f.rdbuf();
+  const std::string text = read_input_file(path, path, "config file", kMaxTextInputBytes);
   try {
-    return nlohmann::json::parse(ss.str());
+    return nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error& e) {
     throw InputError(InputError::Kind::Malformed, path, std::string("invalid JSON: ") + e.what());
   }

@@ -1,24 +1,21 @@
 #include "tools/gltf_pack.h"
 
 #include "core/input_error.h"
+#include "core/input_file.h"
+#include "io/gltf_loader.h"
 #include "server/base64.h"
 
 #include <algorithm>
 #include <cctype>
-#include <fstream>
-#include <sstream>
 
 namespace tessera::cli {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string read_bytes(const fs::path& p, const std::string& field) {
-  std::ifstream f(p, std::ios::binary);
-  if (!f) throw InputError(InputError::Kind::NotFound, field, "cannot read " + p.string());
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
+/// The scene loader's limit for one file, so that what it would refuse is not sent.
+std::string read_bytes(const fs::path& p, const std::string& field, std::string_view what) {
+  return read_input_file(p.string(), field, what, LoadOptions{}.max_file_bytes);
 }
 
 /// glTF URIs are percent-encoded ("my%20file.bin").
@@ -77,7 +74,7 @@ void pack_list(nlohmann::json& doc, const char* list, const fs::path& folder, co
     if (uri.rfind("data:", 0) == 0) continue;
     const std::string field = file + ": " + list + "[" + std::to_string(i) + "].uri";
     const fs::path target = inside(folder, uri, field);
-    const std::string bytes = read_bytes(target, field);
+    const std::string bytes = read_bytes(target, field, std::string(list) == "images" ? "image file" : "buffer file");
     const std::string mime = std::string(list) == "images" ? image_mime(item, target) : "application/octet-stream";
     item["uri"] = "data:" + mime + ";base64," +
                   server::base64_encode(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size());
@@ -88,7 +85,7 @@ void pack_list(nlohmann::json& doc, const char* list, const fs::path& folder, co
 
 nlohmann::json pack_gltf(const fs::path& file) {
   const std::string name = file.string();
-  nlohmann::json doc = nlohmann::json::parse(read_bytes(file, name), nullptr, false);
+  nlohmann::json doc = nlohmann::json::parse(read_bytes(file, name, "scene file"), nullptr, false);
   if (doc.is_discarded() || !doc.is_object())
     throw InputError(InputError::Kind::Malformed, name, "not a glTF JSON document");
   const fs::path folder = file.has_parent_path() ? file.parent_path() : fs::path(".");

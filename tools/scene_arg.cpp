@@ -1,6 +1,8 @@
 #include "tools/scene_arg.h"
 
 #include "core/input_error.h"
+#include "core/input_file.h"
+#include "io/gltf_loader.h"
 #include "server/base64.h"
 #include "server/scene_source.h"
 #include "tools/cli_common.h"
@@ -8,8 +10,6 @@
 
 #include <cctype>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 namespace tessera::cli {
 namespace {
@@ -28,11 +28,7 @@ nlohmann::json scene_object(const std::string& arg) {
   const std::string ext = lower_extension(arg);
   if (ext == ".gltf") return {{"gltf", pack_gltf(arg)}};
   if (ext == ".glb") {
-    std::ifstream f(arg, std::ios::binary);
-    if (!f) throw InputError(InputError::Kind::NotFound, arg, "cannot read the scene file");
-    std::stringstream ss;
-    ss << f.rdbuf();
-    const std::string bytes = ss.str();
+    const std::string bytes = read_input_file(arg, arg, "scene file", LoadOptions{}.max_file_bytes);
     return {{"glb_base64", server::base64_encode(reinterpret_cast<const uint8_t*>(bytes.data()), bytes.size())}};
   }
   if (!server::SceneLibrary::valid_name(arg))

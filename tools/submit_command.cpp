@@ -1,6 +1,7 @@
 /// `tessera submit`: a scene (or a batch file) to a `tessera serve` server;
 /// with --wait it follows the job to its end, with -o it downloads the image.
 #include "core/input_error.h"
+#include "core/input_file.h"
 #include "io/output_files.h"
 #include "tools/api_client.h"
 #include "tools/cli_args.h"
@@ -14,9 +15,7 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <optional>
-#include <sstream>
 
 namespace tessera::cli {
 namespace {
@@ -79,13 +78,13 @@ SubmitArgs parse_args(int argc, char** argv, bool& help) {
   return s;
 }
 
+/// A larger batch would exceed the server's default request body limit.
+constexpr uint64_t kMaxBatchBytes = 64ull << 20;
+
 /// Ordered: a sweep's axes vary in the order the file writes them.
 nlohmann::ordered_json read_batch(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw InputError(InputError::Kind::NotFound, path, "cannot read the batch file");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  nlohmann::ordered_json body = nlohmann::ordered_json::parse(ss.str(), nullptr, false);
+  const std::string text = read_input_file(path, path, "batch file", kMaxBatchBytes);
+  nlohmann::ordered_json body = nlohmann::ordered_json::parse(text, nullptr, false);
   if (body.is_discarded() || !body.is_object())
     throw InputError(InputError::Kind::Malformed, path,
                      "not a JSON object (a batch is {\"jobs\": [...]} or {\"scene\", \"config\", \"sweep\"})");
