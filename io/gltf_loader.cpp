@@ -1,12 +1,14 @@
 #include "io/gltf_loader.h"
 
 #include "core/input_file.h"
+#include "core/strict_json.h"
 #include "io/gltf_image_uris.h"
 #include "io/gltf_to_scene.h"
 
 #include <tiny_gltf.h>
 
 #include <fstream>
+#include <limits>
 #include <set>
 #include <system_error>
 
@@ -130,6 +132,29 @@ bool is_glb(std::span<const uint8_t> bytes) {
   return bytes.size() >= 4 && bytes[0] == 'g' && bytes[1] == 'l' && bytes[2] == 'T' && bytes[3] == 'F';
 }
 
+uint32_t le32(const uint8_t* p) { return uint32_t(p[0]) | uint32_t(p[1]) << 8 | uint32_t(p[2]) << 16 | uint32_t(p[3]) << 24; }
+
+/// The JSON a glTF or GLB holds; empty when a GLB's header is broken (tinygltf says how).
+std::string_view gltf_json(std::span<const uint8_t> bytes) {
+  const auto* text = reinterpret_cast<const char*>(bytes.data());
+  if (!is_glb(bytes)) return {text, bytes.size()};
+  // 12-byte header, then the first chunk: length, type "JSON", data.
+  if (bytes.size() < 20 || le32(bytes.data() + 16) != 0x4E4F534Au) return {};
+  const uint32_t length = le32(bytes.data() + 12);
+  if (length > bytes.size() - 20) return {};
+  return {text + 20, length};
+}
+
+/// tinygltf's JSON parser keeps the last of a duplicated key and fails on
+/// 1e400 without saying where: both are refused here naming the path.
+/// Other problems are left to tinygltf; no depth limit, as this pass keeps
+/// no document.
+void check_gltf_json(std::span<const uint8_t> bytes, const std::string& name) {
+  const JsonProblem p = check_strict_json(gltf_json(bytes), std::numeric_limits<int>::max());
+  if (p.kind == JsonProblem::Kind::DuplicateKey || p.kind == JsonProblem::Kind::NumberOverflow)
+    throw InputError(InputError::Kind::Malformed, name, describe_json_problem(p));
+}
+
 std::string first_line(const std::string& s) {
   std::string out = s.substr(0, s.find('\n'));
   while (!out.empty() && (out.back() == '\r' || out.back() == ' ')) out.pop_back();
@@ -162,6 +187,7 @@ Scene load_model(std::span<const uint8_t> bytes, const std::string& name, const 
   std::string err, warn;
   bool ok;
   if (bytes.size() > 0xffffffffull) throw InputError(InputError::Kind::Invalid, name, "file larger than 4 GiB");
+  check_gltf_json(bytes, name);
   if (is_glb(bytes)) {
     ok = loader.LoadBinaryFromMemory(&model, &err, &warn, bytes.data(), unsigned(bytes.size()), base_dir);
   } else {

@@ -2,6 +2,7 @@
 
 #include "core/input_error.h"
 #include "core/input_file.h"
+#include "core/strict_json.h"
 #include "scheduler/script_runner.h"
 
 #include <unistd.h>
@@ -16,24 +17,22 @@ namespace tessera::cli {
 
 nlohmann::json read_config_file(const std::string& path) {
   const std::string text = read_input_file(path, path, "config file", kMaxTextInputBytes);
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(InputError::Kind::Malformed, path, std::string("invalid JSON: ") + e.what());
-  }
+  nlohmann::json j;
+  const JsonProblem p = parse_strict_json(text, j);
+  if (!p.ok()) throw InputError(InputError::Kind::Malformed, path, describe_json_problem(p));
+  return j;
 }
 
 std::pair<std::string, nlohmann::json> parse_set(const std::string& s) {
   const auto eq = s.find('=');
   if (eq == std::string::npos || eq == 0) throw UsageError("--set expects key=JSON, got '" + s + "'");
   const std::string text = s.substr(eq + 1);
+  const std::string key = s.substr(0, eq);
   nlohmann::json v;
-  try {
-    v = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error&) {
-    v = text;  // a bare word such as halton-none is taken as a string
-  }
-  return {s.substr(0, eq), v};
+  const JsonProblem p = parse_strict_json(text, v);
+  if (p.kind == JsonProblem::Kind::Malformed) v = text;  // a bare word such as halton-none is taken as a string
+  else if (!p.ok()) throw UsageError("--set " + key + ": " + describe_json_problem(p));
+  return {key, v};
 }
 
 RenderConfig load_config(const std::string& config_path, const std::vector<std::string>& sets) {

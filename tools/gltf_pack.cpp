@@ -2,6 +2,7 @@
 
 #include "core/input_error.h"
 #include "core/input_file.h"
+#include "core/strict_json.h"
 #include "io/gltf_loader.h"
 #include "server/base64.h"
 
@@ -85,8 +86,11 @@ void pack_list(nlohmann::json& doc, const char* list, const fs::path& folder, co
 
 nlohmann::json pack_gltf(const fs::path& file) {
   const std::string name = file.string();
-  nlohmann::json doc = nlohmann::json::parse(read_bytes(file, name, "scene file"), nullptr, false);
-  if (doc.is_discarded() || !doc.is_object())
+  nlohmann::json doc;
+  // The server would see only one value of a duplicated key: refuse it here.
+  const JsonProblem p = parse_strict_json(read_bytes(file, name, "scene file"), doc);
+  if (!p.ok()) throw InputError(InputError::Kind::Malformed, name, describe_json_problem(p));
+  if (!doc.is_object())
     throw InputError(InputError::Kind::Malformed, name, "not a glTF JSON document");
   const fs::path folder = file.has_parent_path() ? file.parent_path() : fs::path(".");
   pack_list(doc, "buffers", folder, name);

@@ -2,6 +2,7 @@
 /// with --wait it follows the job to its end, with -o it downloads the image.
 #include "core/input_error.h"
 #include "core/input_file.h"
+#include "core/strict_json.h"
 #include "io/output_files.h"
 #include "tools/api_client.h"
 #include "tools/cli_args.h"
@@ -84,8 +85,10 @@ constexpr uint64_t kMaxBatchBytes = 64ull << 20;
 /// Ordered: a sweep's axes vary in the order the file writes them.
 nlohmann::ordered_json read_batch(const std::string& path) {
   const std::string text = read_input_file(path, path, "batch file", kMaxBatchBytes);
-  nlohmann::ordered_json body = nlohmann::ordered_json::parse(text, nullptr, false);
-  if (body.is_discarded() || !body.is_object())
+  nlohmann::ordered_json body;
+  const JsonProblem p = parse_strict_json(text, body);
+  if (!p.ok()) throw InputError(InputError::Kind::Malformed, path, describe_json_problem(p));
+  if (!body.is_object())
     throw InputError(InputError::Kind::Malformed, path,
                      "not a JSON object (a batch is {\"jobs\": [...]} or {\"scene\", \"config\", \"sweep\"})");
   return body;

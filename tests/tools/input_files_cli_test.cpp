@@ -1,6 +1,6 @@
 // The files the command line reads (--config, the scene, a batch, a
 // --reference) are refused in one line with exit code 2 when they are not
-// regular files under the size limit: a FIFO returns at
+// regular files under the size limit, or hold a key twice: a FIFO returns at
 // once instead of waiting for a writer, /dev/zero and huge files are refused
 // by size, a directory says it is one. Each run is under `timeout`, so a
 // hang fails the test instead of stalling it.
@@ -53,6 +53,18 @@ class InputFilesCliTest : public ::testing::Test {
     return "render " + quote(scene) + " -o " + quote(path("out.exr")) + " --set width=8 --set height=8 --set spp=1";
   }
   std::string scene() const { return test::source_path("scenes/cornell-bunny.gltf"); }
+  /// A one-triangle scene whose text has `from` replaced by `to`.
+  std::string corrupted_gltf(const std::string& name, const std::string& from, const std::string& to) const {
+    test::GltfBuilder b;
+    b.node(b.mesh({{0, 0, 0}, {1, 0, 0}, {0, 1, 0}}, {0, 1, 2}, b.material(vec3(0.5f))));
+    std::string text = b.text();
+    const size_t at = text.find(from);
+    EXPECT_NE(at, std::string::npos);
+    text.replace(at, from.size(), to);
+    std::ofstream(path(name)) << text;
+    return path(name);
+  }
+
   test::TempDir dir_{"tessera-input-files-cli-test"};
 };
 
@@ -88,6 +100,26 @@ TEST_F(InputFilesCliTest, ADirectoryIsReportedAsOne) {
   expect_refused(render(path("scene.gltf")), {path("scene.gltf"), "scene file is a directory"});
   expect_refused(render(scene()) + " --config " + quote(path("config.json")), {"config file is a directory"});
   expect_refused(render(path("missing.gltf")), {path("missing.gltf"), "no such scene file"});
+}
+
+TEST_F(InputFilesCliTest, ADuplicateKeyInAConfigIsNamed) {
+  std::ofstream(path("twice.json")) << R"({"spp": 1, "width": 8, "spp": 2})";
+  expect_refused(render(scene()) + " --config " + quote(path("twice.json")),
+                 {path("twice.json"), "duplicate key \"spp\""});
+  std::ofstream(path("nested.json")) << R"({"environment": {"image": "a.exr", "image": "b.exr"}})";
+  expect_refused(render(scene()) + " --config " + quote(path("nested.json")), {"duplicate key \"environment.image\""});
+  std::ofstream(path("big.json")) << R"({"width": 8, "clamp": 1e400})";
+  expect_refused(render(scene()) + " --config " + quote(path("big.json")),
+                 {path("big.json"), "number 1e400 out of range at \"clamp\""});
+  expect_refused(render(scene()) + " --set clamp=1e400", {"--set clamp", "number 1e400 out of range"});
+  std::ofstream(path("batch.json")) << R"({"jobs": [{"scene": {"name": "a"}, "scene": {"name": "b"}}]})";
+  expect_refused("submit --server http://127.0.0.1:1 " + quote(path("batch.json")), {"duplicate key \"jobs[0].scene\""});
+}
+
+TEST_F(InputFilesCliTest, ADuplicateKeyInAGltfIsNamed) {
+  const std::string twice = corrupted_gltf("twice.gltf", R"("mesh":0)", R"("mesh":0,"mesh":0)");
+  expect_refused(render(twice), {twice, "duplicate key \"nodes[0].mesh\""});
+  expect_refused("submit --server http://127.0.0.1:1 " + quote(twice), {twice, "duplicate key \"nodes[0].mesh\""});
 }
 
 }  // namespace
