@@ -4,12 +4,12 @@
 #include "tools/cli_common.h"
 #include "bench/build_bench.h"
 #include "io/gltf_loader.h"
+#include "io/output_files.h"
 #include "bench/render_bench.h"
 #include "bench/tlas_model_bench.h"
 #include "bench/traverse_bench.h"
 
 #include <cstdio>
-#include <fstream>
 #include <cstring>
 
 namespace tessera::cli {
@@ -50,9 +50,9 @@ options:
 
 void emit(const nlohmann::json& j, const std::string& table, bool json, const std::string& out) {
   if (!out.empty()) {
-    std::ofstream f(out);
-    f << j.dump(2) << "\n";
-    if (!f) throw std::runtime_error(out + ": cannot write the benchmark JSON");
+    StagedOutputs staged;
+    staged.stage_text(out, j.dump(2) + "\n");
+    staged.commit();
   }
   if (json) std::printf("%s\n", j.dump(2).c_str());
   else std::fputs(table.c_str(), stdout);
@@ -96,6 +96,9 @@ int run_bench(int argc, char** argv) {
     else if (kind == "tlas-model") args.unknown();  // it takes no scene
     else args.positional(scene_path);
   }
+
+  check_optional_output(out_path, "--out");
+  check_optional_output(save_rays, "--save-rays");
 
   if (kind == "tlas-model") {
     const nlohmann::json j = bench::run_tlas_model_bench(count ? count : 200000, runs ? runs : 5);

@@ -3,13 +3,13 @@
 #include "core/input_error.h"
 #include "core/input_file.h"
 #include "core/strict_json.h"
+#include "io/output_files.h"
 #include "scheduler/script_runner.h"
 
 #include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <mutex>
 #include <optional>
 
@@ -110,10 +110,8 @@ double parse_positive(const std::string& text, const std::string& option) {
   return *v;
 }
 
-void write_text_file(const std::string& path, const std::string& text) {
-  std::ofstream f(path);
-  f << text;
-  if (!f) throw std::runtime_error(path + ": cannot write");
+void check_optional_output(const std::string& path, const std::string& option) {
+  if (!path.empty()) check_output_path(path, option);
 }
 
 void draw_plot(const std::string& script, const std::string& csv, const std::string& png) {

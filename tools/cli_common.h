@@ -49,8 +49,9 @@ class ProgressBar {
 [[nodiscard]] double parse_number(const std::string& text, const std::string& option);
 /// A number > 0 for `option`.
 [[nodiscard]] double parse_positive(const std::string& text, const std::string& option);
-/// Writes `text` to `path` or throws naming it.
-void write_text_file(const std::string& path, const std::string& text);
+/// An optional output ("" = none) checked before any work, as
+/// check_output_path does: exit code 2 naming `option` when it cannot be written.
+void check_optional_output(const std::string& path, const std::string& option);
 /// Runs tools/<script> - PNG with `csv` on its standard input; prints what
 /// happened (a missing matplotlib is a note, not an error).
 void draw_plot(const std::string& script, const std::string& csv, const std::string& png);

@@ -6,6 +6,7 @@
 #include "lab/convergence_study.h"
 #include "render/error_metrics.h"
 #include "io/gltf_loader.h"
+#include "io/output_files.h"
 #include "io/reference_image.h"
 
 #include <cstdio>
@@ -68,6 +69,9 @@ int run_converge(int argc, char** argv) {
     opt.samplers.push_back(*t);
   }
 
+  check_optional_output(csv_path, "--csv");
+  check_optional_output(plot_path, "--plot");
+
   const RenderConfig cfg = load_config(config_path, sets);
   LoadOptions lo;
   lo.scene_index = cfg.scene_index;
@@ -97,7 +101,9 @@ int run_converge(int argc, char** argv) {
         << format_g(r.mse) << ',' << format_g(r.relmse) << ',' << (r.est_relmse ? format_g(*r.est_relmse) : "") << ','
         << format_g(r.efficiency()) << '\n';
   if (!csv_path.empty()) {
-    write_text_file(csv_path, csv.str());
+    StagedOutputs out;
+    out.stage_text(csv_path, csv.str());
+    out.commit();
     std::printf("wrote %s\n", csv_path.c_str());
   }
   if (!plot_path.empty()) draw_plot("plot_convergence.py", csv.str(), plot_path);

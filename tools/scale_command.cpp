@@ -4,6 +4,7 @@
 #include "tools/cli_args.h"
 #include "tools/cli_common.h"
 #include "io/gltf_loader.h"
+#include "io/output_files.h"
 #include "core/named_values.h"
 #include "lab/scaling_report.h"
 
@@ -73,6 +74,10 @@ int run_scale(int argc, char** argv) {
   }
   if (scene_path.empty()) throw UsageError("missing the scene file (see tessera scale --help)");
 
+  check_optional_output(csv_path, "--csv");
+  check_optional_output(layout_csv_path, "--layout-csv");
+  check_optional_output(plot_path, "--plot");
+
   const RenderConfig cfg = load_config(config_path, sets);
   if (cfg.progressive()) throw UsageError("scale measures plain renders: unset time_limit_s and target_relmse");
   LoadOptions lo;
@@ -86,11 +91,9 @@ int run_scale(int argc, char** argv) {
   const ScalingReport rep = run_scaling(pool, scene, cfg, threads, projected, repeats, log);
   std::fputs(scaling_report_text(rep, cfg).c_str(), stdout);
   const std::string csv = scaling_report_csv(rep);
-  if (!csv_path.empty()) {
-    write_text_file(csv_path, csv);
-    std::printf("wrote %s\n", csv_path.c_str());
-  }
-  if (!plot_path.empty()) draw_plot("plot_scaling.py", csv, plot_path);
+  // Both tables appear together, once both are complete.
+  StagedOutputs out;
+  if (!csv_path.empty()) out.stage_text(csv_path, csv);
 
   bool layouts_identical = true;
   if (!tile_sizes.empty() || !orders.empty()) {
@@ -101,11 +104,12 @@ int run_scale(int argc, char** argv) {
     const auto layouts = compare_tile_layouts(pool, scene, lc, tile_sizes, orders, kLayoutProjectedThreads, repeats, log);
     std::fputs(tile_layouts_text(layouts, lc.threads).c_str(), stdout);
     for (const TileLayoutRun& l : layouts) layouts_identical = layouts_identical && l.difference.identical;
-    if (!layout_csv_path.empty()) {
-      write_text_file(layout_csv_path, tile_layouts_csv(layouts));
-      std::printf("wrote %s\n", layout_csv_path.c_str());
-    }
+    if (!layout_csv_path.empty()) out.stage_text(layout_csv_path, tile_layouts_csv(layouts));
   }
+  out.commit();
+  for (const std::string* p : {&csv_path, &layout_csv_path})
+    if (!p->empty()) std::printf("wrote %s\n", p->c_str());
+  if (!plot_path.empty()) draw_plot("plot_scaling.py", csv, plot_path);
   if (!rep.all_identical || !layouts_identical) {
     std::fprintf(stderr, "tessera scale: images differ between runs: the render is not deterministic\n");
     return 1;
