@@ -1,42 +1,38 @@
 #include "tools/cli_common.h"
 
 #include "core/input_error.h"
+#include "core/input_file.h"
+#include "core/strict_json.h"
+#include "io/output_files.h"
 #include "scheduler/script_runner.h"
 
 #include <unistd.h>
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
 #include <mutex>
 #include <optional>
-#include <sstream>
 
 namespace tessera::cli {
 
 nlohmann::json read_config_file(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw InputError(InputError::Kind::NotFound, path, "cannot read the config file");
-  std::stringstream ss;
-  ss << f.rdbuf();
-  try {
-    return nlohmann::json::parse(ss.str());
-  } catch (const nlohmann::json::parse_error& e) {
-    throw InputError(InputError::Kind::Malformed, path, std::string("invalid JSON: ") + e.what());
-  }
+  const std::string text = read_input_file(path, path, "config file", kMaxTextInputBytes);
+  nlohmann::json j;
+  const JsonProblem p = parse_strict_json(text, j);
+  if (!p.ok()) throw InputError(InputError::Kind::Malformed, path, describe_json_problem(p));
+  return j;
 }
 
 std::pair<std::string, nlohmann::json> parse_set(const std::string& s) {
   const auto eq = s.find('=');
   if (eq == std::string::npos || eq == 0) throw UsageError("--set expects key=JSON, got '" + s + "'");
   const std::string text = s.substr(eq + 1);
+  const std::string key = s.substr(0, eq);
   nlohmann::json v;
-  try {
-    v = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error&) {
-    v = text;  // a bare word such as halton-none is taken as a string
-  }
-  return {s.substr(0, eq), v};
+  const JsonProblem p = parse_strict_json(text, v);
+  if (p.kind == JsonProblem::Kind::Malformed) v = text;  // a bare word such as halton-none is taken as a string
+  else if (!p.ok()) throw UsageError("--set " + key + ": " + describe_json_problem(p));
+  return {key, v};
 }
 
 RenderConfig load_config(const std::string& config_path, const std::vector<std::string>& sets) {
@@ -114,10 +110,8 @@ double parse_positive(const std::string& text, const std::string& option) {
   return *v;
 }
 
-void write_text_file(const std::string& path, const std::string& text) {
-  std::ofstream f(path);
-  f << text;
-  if (!f) throw std::runtime_error(path + ": cannot write");
+void check_optional_output(const std::string& path, const std::string& option) {
+  if (!path.empty()) check_output_path(path, option);
 }
 
 void draw_plot(const std::string& script, const std::string& csv, const std::string& png) {
