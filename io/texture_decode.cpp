@@ -15,22 +15,26 @@ const char* sniff(std::span<const uint8_t> b) {
   return nullptr;
 }
 
-}  // namespace
+/// An image opened from memory: ImageInput::open reads the header only.
+struct OpenImage {
+  OIIO::Filesystem::IOMemReader mem;
+  OIIO::Filesystem::IOProxy* proxy = &mem;
+  std::unique_ptr<OIIO::ImageInput> in;
+  explicit OpenImage(std::span<const uint8_t> b) : mem(const_cast<uint8_t*>(b.data()), b.size()) {}
+};
 
-std::string decode_image(std::span<const uint8_t> bytes, const ImageLimits& limits, TextureImage& out,
-                         std::string& note) {
+/// Opens `bytes` and checks the header against `limits`; "" on success.
+std::string open_checked(std::span<const uint8_t> bytes, const ImageLimits& limits, OpenImage& img) {
   const char* format = sniff(bytes);
   if (!format) return "not a PNG or JPEG image (glTF allows only these without extensions)";
-  OIIO::Filesystem::IOMemReader mem(const_cast<uint8_t*>(bytes.data()), bytes.size());
-  OIIO::Filesystem::IOProxy* proxy = &mem;
   OIIO::ImageSpec config;
-  config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &proxy);
+  config.attribute("oiio:ioproxy", OIIO::TypeDesc::PTR, &img.proxy);
   // glTF's alpha is straight (unassociated): keep the colour as stored.
   config.attribute("oiio:UnassociatedAlpha", 1);
   const std::string name = std::string("memory.") + format;
-  auto in = OIIO::ImageInput::open(name, &config, proxy);
-  if (!in) return "cannot decode: " + OIIO::geterror();
-  const OIIO::ImageSpec& spec = in->spec();
+  img.in = OIIO::ImageInput::open(name, &config, img.proxy);
+  if (!img.in) return "cannot decode: " + OIIO::geterror();
+  const OIIO::ImageSpec& spec = img.in->spec();
   if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) return "image has no pixels";
   if (spec.width > limits.max_dimension || spec.height > limits.max_dimension)
     return std::to_string(spec.width) + "x" + std::to_string(spec.height) + " exceeds the limit of " +
@@ -38,11 +42,30 @@ std::string decode_image(std::span<const uint8_t> bytes, const ImageLimits& limi
   if (uint64_t(spec.width) * uint64_t(spec.height) > limits.max_pixels)
     return std::to_string(spec.width) + "x" + std::to_string(spec.height) + " exceeds the limit of " +
            std::to_string(limits.max_pixels) + " pixels";
+  return {};
+}
+
+}  // namespace
+
+std::string read_image_header(std::span<const uint8_t> bytes, const ImageLimits& limits, ImageHeader& out) {
+  OpenImage img(bytes);
+  if (std::string err = open_checked(bytes, limits, img); !err.empty()) return err;
+  const OIIO::ImageSpec& spec = img.in->spec();
+  out = {spec.width, spec.height, spec.nchannels};
+  return {};
+}
+
+std::string decode_image(std::span<const uint8_t> bytes, const ImageLimits& limits, TextureImage& out,
+                         std::string& note) {
+  OpenImage img(bytes);
+  if (std::string err = open_checked(bytes, limits, img); !err.empty()) return err;
+  OIIO::ImageInput& in = *img.in;
+  const OIIO::ImageSpec& spec = in.spec();
   if (spec.format.size() > 1) note += "channels of " + std::to_string(spec.format.size() * 8) + " bits quantised to 8; ";
   const int nch = std::min(spec.nchannels, 4);
   std::vector<uint8_t> px(size_t(spec.width) * size_t(spec.height) * size_t(nch));
-  if (!in->read_image(0, 0, 0, nch, OIIO::TypeDesc::UINT8, px.data())) return "cannot decode: " + in->geterror();
-  in->close();
+  if (!in.read_image(0, 0, 0, nch, OIIO::TypeDesc::UINT8, px.data())) return "cannot decode: " + in.geterror();
+  in.close();
   // Grey, grey+alpha, RGB and RGBA all become RGBA.
   out.width = spec.width;
   out.height = spec.height;
