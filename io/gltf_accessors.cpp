@@ -97,6 +97,21 @@ size_t AccessorReader::count(int ai, const std::string& field) const {
   return m_.accessors[ai].count;
 }
 
+void AccessorReader::check_range(int ai, const std::string& field) const {
+  if (ai < 0 || ai >= int(m_.accessors.size())) fail(field, "accessor index " + std::to_string(ai) + " out of range");
+  const tinygltf::Accessor& a = m_.accessors[ai];
+  const std::string af = idx("accessors", ai);
+  const int n = tinygltf::GetNumComponentsInType(uint32_t(a.type));
+  const int csize = tinygltf::GetComponentSizeInBytes(uint32_t(a.componentType));
+  if (n <= 0 || csize <= 0) return;  // the reader names these when it reads
+  if (a.bufferView >= 0) {
+    (void)view_range(a.bufferView, a.byteOffset, a.count, size_t(csize) * size_t(n), true, af);
+  } else {
+    if (!a.sparse.isSparse) fail(af + ".bufferView", "missing (allowed only for sparse accessors)");
+    if (a.count > kMaxImplicitCount) fail(af + ".count", "too large for an accessor without a bufferView");
+  }
+}
+
 int AccessorReader::component_type(int ai, const std::string& field) const {
   if (ai < 0 || ai >= int(m_.accessors.size())) fail(field, "accessor index " + std::to_string(ai) + " out of range");
   return m_.accessors[ai].componentType;

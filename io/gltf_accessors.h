@@ -31,6 +31,10 @@ class AccessorReader {
   [[nodiscard]] std::vector<uint32_t> indices(int ai, const std::string& field) const;
   /// The element count of accessor `ai` (validated index).
   [[nodiscard]] size_t count(int ai, const std::string& field) const;
+  /// Checks that accessor `ai`'s declared elements lie where it says (inside
+  /// its bufferView, or within kMaxImplicitCount without one) without reading
+  /// them, so its size can be charged before it is read.
+  void check_range(int ai, const std::string& field) const;
   /// The component type of accessor `ai` (5126 = float).
   [[nodiscard]] int component_type(int ai, const std::string& field) const;
 

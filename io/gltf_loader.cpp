@@ -161,8 +161,9 @@ std::string first_line(const std::string& s) {
   return out;
 }
 
-Scene load_model(std::span<const uint8_t> bytes, const std::string& name, const std::string& base_dir,
-                 FsSandbox& box, const LoadOptions& opt) {
+/// Parses `bytes` into `model` through the sandbox; InputError when it cannot be.
+void parse_model(std::span<const uint8_t> bytes, const std::string& name, const std::string& base_dir, FsSandbox& box,
+                 tinygltf::Model& model) {
   tinygltf::TinyGLTF loader;
   tinygltf::FsCallbacks cb{};
   cb.FileExists = fs_exists;
@@ -183,7 +184,6 @@ Scene load_model(std::span<const uint8_t> bytes, const std::string& name, const 
     }
   }
 
-  tinygltf::Model model;
   std::string err, warn;
   bool ok;
   if (bytes.size() > 0xffffffffull) throw InputError(InputError::Kind::Invalid, name, "file larger than 4 GiB");
@@ -204,35 +204,62 @@ Scene load_model(std::span<const uint8_t> bytes, const std::string& name, const 
     if (msg.empty()) msg = "not a valid glTF 2.0 file";
     throw InputError(InputError::Kind::Malformed, name, "invalid glTF: " + msg);
   }
-  // Image files the converter asks for pass the same checks tinygltf's reads do.
-  const ImageFileReader read_image = [&box](const std::string& uri, std::vector<uint8_t>& out) -> std::string {
+}
+
+/// Image files the converter asks for pass the same checks tinygltf's reads do.
+ImageFileReader image_reader(const FsSandbox& box) {
+  return [&box](const std::string& uri, std::vector<uint8_t>& out) -> std::string {
     if (!box.allow_files) return "inline scenes may not reference files (use data: URIs or a GLB)";
     fs::path resolved;
     if (!inside_root(box, (box.root / gltf::uri_decode(uri)).string(), resolved))
       return "refused: only files inside the scene's folder may be read";
     return read_file(resolved, box.max_bytes, out);
   };
-  return gltf_to_scene(model, name, opt, read_image);
 }
+
+/// The text of the scene file at `path`, within opt.max_file_bytes, and the sandbox of its folder.
+std::string read_scene_file(const fs::path& path, const LoadOptions& opt, FsSandbox& box) {
+  const std::string name = path.string();
+  std::string text = read_input_file(name, name, "scene file", opt.max_file_bytes);
+  std::error_code ec;
+  box.allow_files = true;
+  box.root = fs::weakly_canonical(fs::absolute(path).parent_path(), ec);
+  box.max_bytes = opt.max_file_bytes;
+  return text;
+}
+
+std::span<const uint8_t> text_bytes(const std::string& s) { return {reinterpret_cast<const uint8_t*>(s.data()), s.size()}; }
 
 }  // namespace
 
 Scene load_gltf_file(const fs::path& path, const LoadOptions& opt) {
-  const std::string name = path.string();
-  const std::string text = read_input_file(name, name, "scene file", opt.max_file_bytes);
-  const std::span bytes(reinterpret_cast<const uint8_t*>(text.data()), text.size());
-  std::error_code ec;
   FsSandbox box;
-  box.allow_files = true;
-  box.root = fs::weakly_canonical(fs::absolute(path).parent_path(), ec);
-  box.max_bytes = opt.max_file_bytes;
-  return load_model(bytes, name, box.root.string(), box, opt);
+  const std::string text = read_scene_file(path, opt, box);
+  tinygltf::Model model;
+  parse_model(text_bytes(text), path.string(), box.root.string(), box, model);
+  return gltf_to_scene(model, path.string(), opt, image_reader(box));
+}
+
+SceneCost check_gltf_file(const fs::path& path, const LoadOptions& opt) {
+  FsSandbox box;
+  const std::string text = read_scene_file(path, opt, box);
+  tinygltf::Model model;
+  parse_model(text_bytes(text), path.string(), box.root.string(), box, model);
+  return check_gltf_model(model, path.string(), opt, image_reader(box));
 }
 
 Scene load_gltf_memory(std::span<const uint8_t> bytes, const std::string& name, const LoadOptions& opt) {
   FsSandbox box;  // no file may be read
-  box.max_bytes = 0;
-  return load_model(bytes, name, "", box, opt);
+  tinygltf::Model model;
+  parse_model(bytes, name, "", box, model);
+  return gltf_to_scene(model, name, opt, image_reader(box));
+}
+
+SceneCost check_gltf_memory(std::span<const uint8_t> bytes, const std::string& name, const LoadOptions& opt) {
+  FsSandbox box;
+  tinygltf::Model model;
+  parse_model(bytes, name, "", box, model);
+  return check_gltf_model(model, name, opt, image_reader(box));
 }
 
 }  // namespace tessera

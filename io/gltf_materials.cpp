@@ -30,8 +30,15 @@ TextureWrap wrap_mode(int gl) {
 }  // namespace
 
 MaterialConverter::MaterialConverter(const tinygltf::Model& m, std::string name, const LoadOptions& opt, Scene& out,
-                                     WarnFn warn, ReadFn read)
-    : m_(m), name_(std::move(name)), opt_(opt), out_(out), warn_(std::move(warn)), read_(std::move(read)) {}
+                                     SceneBudget& budget, bool decode, WarnFn warn, ReadFn read)
+    : m_(m),
+      name_(std::move(name)),
+      opt_(opt),
+      out_(out),
+      budget_(budget),
+      decode_(decode),
+      warn_(std::move(warn)),
+      read_(std::move(read)) {}
 
 void MaterialConverter::fail(const std::string& field, const std::string& msg) const {
   throw InputError(InputError::Kind::Invalid, name_ + ": " + field, msg);
@@ -327,18 +334,29 @@ int32_t MaterialConverter::image(int ii, const std::string& field) {
     tex.name = img.name.empty() ? (img.uri.empty() || img.uri.rfind("data:", 0) == 0 ? f : img.uri) : img.name;
     std::string note;
     const ImageLimits limits{opt_.max_texture_dimension, opt_.max_texture_pixels};
-    const std::string err = decode_image(bytes, limits, tex, note);
-    if (!err.empty()) {
-      warn_(f + ": " + err + ": texture ignored");
-    } else if (texture_bytes_ + tex.memory_bytes() > opt_.max_texture_bytes) {
+    // The header first: its size is charged before a pixel is decoded.
+    ImageHeader header;
+    std::string err = read_image_header(bytes, limits, header);
+    if (err.empty() && texture_bytes_ + header.rgba_bytes() > opt_.max_texture_bytes) {
       warn_(f + ": the scene's textures would exceed " + std::to_string(opt_.max_texture_bytes) +
             " bytes: texture ignored");
-    } else {
-      if (!note.empty()) warn_(f + ": " + note.substr(0, note.size() - 2));
-      texture_bytes_ += tex.memory_bytes();
-      id = int32_t(out_.textures.size());
-      out_.textures.push_back(std::move(tex));
+    } else if (err.empty()) {
+      budget_.charge(header.decode_bytes(), f,
+                     std::to_string(header.width) + "x" + std::to_string(header.height) + " pixels decoded");
+      if (decode_) {
+        err = decode_image(bytes, limits, tex, note);
+      } else {  // a check: the size as the header says, no pixels
+        tex.width = header.width;
+        tex.height = header.height;
+      }
+      if (err.empty()) {
+        if (!note.empty()) warn_(f + ": " + note.substr(0, note.size() - 2));
+        texture_bytes_ += header.rgba_bytes();
+        id = int32_t(out_.textures.size());
+        out_.textures.push_back(std::move(tex));
+      }
     }
+    if (!err.empty()) warn_(f + ": " + err + ": texture ignored");
   }
   (void)field;
   image_map_[ii] = id;

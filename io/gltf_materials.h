@@ -6,6 +6,7 @@
 /// textures and images cost nothing. Every property Tessera cannot honour
 /// becomes a warning naming it; invalid indices and values throw InputError.
 #include "io/gltf_loader.h"
+#include "io/scene_budget.h"
 #include "scene/scene.h"
 
 #include <functional>
@@ -30,8 +31,10 @@ class MaterialConverter {
   using WarnFn = std::function<void(const std::string&)>;
   using ReadFn = std::function<std::string(const std::string& uri, std::vector<uint8_t>& out)>;
   /// `read` fetches an image file by URI ("" on success, else why not); empty: no file access.
-  MaterialConverter(const tinygltf::Model& m, std::string name, const LoadOptions& opt, Scene& out, WarnFn warn,
-                    ReadFn read = {});
+  /// Each image is charged to `budget` as its header says before it is decoded;
+  /// `decode` false (a check) keeps the size and decodes no pixel.
+  MaterialConverter(const tinygltf::Model& m, std::string name, const LoadOptions& opt, Scene& out, SceneBudget& budget,
+                    bool decode, WarnFn warn, ReadFn read = {});
 
   /// Scene material index for glTF material `gi` (−1: glTF's default material).
   [[nodiscard]] uint32_t material(int gi);
@@ -55,6 +58,8 @@ class MaterialConverter {
   std::string name_;
   LoadOptions opt_;
   Scene& out_;
+  SceneBudget& budget_;
+  bool decode_;
   WarnFn warn_;
   ReadFn read_;
   std::map<int, uint32_t> material_map_;

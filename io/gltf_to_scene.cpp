@@ -3,12 +3,14 @@
 #include "core/geometric_normal.h"
 #include "io/gltf_accessors.h"
 #include "io/gltf_materials.h"
+#include "io/scene_budget.h"
 
 #include <tiny_gltf.h>
 
 #include <glm/gtc/quaternion.hpp>
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <cstring>
 #include <limits>
@@ -33,8 +35,11 @@ bool supported_extension(const std::string& e) {
 
 class Converter {
  public:
-  Converter(const tinygltf::Model& m, const std::string& name, const LoadOptions& opt, const ImageFileReader& read_image)
-      : m_(m), name_(name), opt_(opt), read_image_(read_image) {}
+  Converter(const tinygltf::Model& m, const std::string& name, const LoadOptions& opt, const ImageFileReader& read_image,
+            bool decode_textures)
+      : m_(m), name_(name), opt_(opt), read_image_(read_image), decode_textures_(decode_textures) {}
+
+  [[nodiscard]] uint64_t bytes_charged() const { return budget_.used(); }
 
   Scene run() {
     for (const std::string& ext : m_.extensionsRequired) {
@@ -100,6 +105,10 @@ class Converter {
       fail("nodes", "node index " + std::to_string(node_index) + " out of range");
     if (on_path_.count(node_index)) fail(idx("nodes", node_index), "the node hierarchy has a cycle");
     if (depth > 1024) fail(idx("nodes", node_index), "node hierarchy deeper than 1024");
+    // Counted per visit: shared children multiply, and each visit costs.
+    if (++nodes_visited_ > opt_.max_nodes)
+      fail(idx("nodes", node_index), "the scene visits more than " + std::to_string(opt_.max_nodes) +
+                                         " nodes, the limit (a node reached through several parents counts each time)");
     const tinygltf::Node& n = m_.nodes[node_index];
     if (!n.matrix.empty() && n.matrix.size() != 16) fail(idx("nodes", node_index) + ".matrix", "expected 16 numbers");
     const dmat4 world = parent * local_transform(n);
@@ -118,8 +127,10 @@ class Converter {
           fail(idx("nodes", node_index), "the node's world transform is not finite in single precision (beyond ±3.4e38)");
         if (std::abs(glm::determinant(glm::dmat3(world))) == 0.0 || !finite(glm::inverse(wf)))
           warn(idx("nodes", node_index) + ": singular transform (zero scale); the instance is skipped");
-        else
+        else {
+          budget_.charge(sizeof(PendingInstance) + sizeof(Instance) + 2 * n.name.size(), idx("nodes", node_index), "an instance");
           pending_.push_back({uint32_t(mi), world, n.name});
+        }
       }
     }
     if (n.camera >= 0) camera(n.camera, world, node_index);
@@ -268,6 +279,7 @@ class Converter {
     const tinygltf::Mesh& gm = m_.meshes[gi];
     Mesh mesh;
     mesh.name = gm.name;
+    vertex_sets_.clear();
     for (size_t pi = 0; pi < gm.primitives.size(); ++pi) primitive(gi, int(pi), gm.primitives[pi], mesh);
     finish_attributes(mesh);
     int id = -1;
@@ -314,7 +326,106 @@ class Converter {
     const std::string posf = f + ".attributes.POSITION";
     if (reader_.component_type(pos_it->second, posf) != TINYGLTF_COMPONENT_TYPE_FLOAT)
       fail(idx("accessors", pos_it->second) + ".componentType", "POSITION must be FLOAT (5126)");
-    const std::vector<float> pos = reader_.floats(pos_it->second, posf, 3);
+    // Primitives of a mesh with the same vertex accessors share one copy of
+    // the vertices: a large accessor used by many primitives is read once.
+    VertexKey key{pos_it->second, -1, -1, -1, -1, -1};
+    for (size_t k = 1; k < key.size(); ++k) {
+      const auto it = p.attributes.find(kVertexAttributes[k]);
+      if (it != p.attributes.end()) key[k] = it->second;
+    }
+    auto [shared, fresh] = vertex_sets_.try_emplace(key);
+    if (fresh) shared->second = vertices(p, f, key, mesh);
+    const VertexSet vs = shared->second;
+    const size_t nv = vs.count;
+    const size_t base = vs.base;
+
+    {
+      if (p.indices >= 0) reader_.check_range(p.indices, f + ".indices");
+      const size_t n = p.indices >= 0 ? reader_.count(p.indices, f + ".indices") : nv;
+      // The index array read, and at most a triangle (indices, material) per index.
+      budget_.charge(uint64_t(n) * 4 + uint64_t(n) * (sizeof(uvec3) + sizeof(uint32_t)),
+                     p.indices >= 0 ? f + ".indices" : f,
+                     p.indices >= 0 ? idx("accessors", p.indices) + ", " + std::to_string(n) + " elements"
+                                    : std::to_string(n) + " vertices without indices");
+    }
+    std::vector<uint32_t> ind;
+    if (p.indices >= 0) {
+      ind = reader_.indices(p.indices, f + ".indices");
+      for (size_t i = 0; i < ind.size(); ++i) {
+        if (ind[i] >= nv)
+          fail(f + ".indices", "index " + std::to_string(ind[i]) + " at position " + std::to_string(i) +
+                                   " out of range (" + std::to_string(nv) + " vertices)");
+      }
+    } else {
+      ind.resize(nv);
+      for (size_t i = 0; i < nv; ++i) ind[i] = uint32_t(i);
+    }
+
+    const uint32_t mat = materials_.material(p.material);
+    const bool vertex_alpha = vs.vertex_alpha;
+    if (materials_.fully_transparent(mat, vertex_alpha)) return;  // alpha below the cutoff everywhere: invisible
+    if (materials_.needs_alpha_test(mat, vertex_alpha)) mesh.alpha_masked = true;
+    {
+      const Material& m = out_.materials[mat];
+      for (const TextureSlot* ts : {&m.base_color_tex, &m.metallic_roughness_tex, &m.emissive_tex, &m.normal_tex}) {
+        if (ts->used() && !vs.has_uv[ts->texcoord == 0 ? 0 : 1])
+          warn(f + ": its material samples TEXCOORD_" + std::to_string(ts->texcoord) +
+               ", which the primitive lacks: sampled at (0, 0)");
+      }
+    }
+    const uint32_t b = uint32_t(base);
+    auto emit = [&](uint32_t i0, uint32_t i1, uint32_t i2) {
+      const vec3& p0 = mesh.positions[b + i0];
+      const vec3& p1 = mesh.positions[b + i1];
+      const vec3& p2 = mesh.positions[b + i2];
+      // Zero-area, collinear, repeated-vertex and NaN/Inf triangles never reach
+      // the BVH. The cross product is taken in double: exactly zero only when
+      // the triangle is (FMA contraction of a float one is not).
+      if (!is_finite(p0) || !is_finite(p1) || !is_finite(p2) || triangle_cross(p0, p1, p2) == dvec3(0.0)) {
+        out_.dropped_triangles++;
+        return;
+      }
+      mesh.triangles.emplace_back(b + i0, b + i1, b + i2);
+      mesh.triangle_material.push_back(mat);
+    };
+    const int mode = p.mode == -1 ? TINYGLTF_MODE_TRIANGLES : p.mode;
+    if (mode == TINYGLTF_MODE_TRIANGLES) {
+      if (ind.size() % 3 != 0) warn(f + ": index count not a multiple of 3; the remainder is ignored");
+      for (size_t i = 0; i + 2 < ind.size(); i += 3) emit(ind[i], ind[i + 1], ind[i + 2]);
+    } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
+      for (size_t i = 0; i + 2 < ind.size(); ++i) {
+        if (i % 2 == 0) emit(ind[i], ind[i + 1], ind[i + 2]);
+        else emit(ind[i + 1], ind[i], ind[i + 2]);
+      }
+    } else {
+      for (size_t i = 1; i + 1 < ind.size(); ++i) emit(ind[0], ind[i], ind[i + 1]);
+    }
+  }
+
+  /// The attribute accessors of a primitive's vertices, in VertexKey order.
+  static constexpr std::array<const char*, 6> kVertexAttributes = {"POSITION", "NORMAL", "TANGENT", "TEXCOORD_0", "TEXCOORD_1", "COLOR_0"};
+  using VertexKey = std::array<int, 6>;  ///< accessor per kVertexAttributes entry, −1: absent
+  /// Where a primitive's vertices sit in its mesh, and what they carry.
+  struct VertexSet {
+    size_t base = 0, count = 0;
+    bool has_uv[2] = {false, false};
+    bool vertex_alpha = false;  ///< COLOR_0 with four components
+  };
+
+  /// Appends the vertices of `key`'s accessors to `mesh`, charged first: per
+  /// element, the floats read (at most four) and the mesh's copy.
+  VertexSet vertices(const tinygltf::Primitive& p, const std::string& f, const VertexKey& key, Mesh& mesh) {
+    static constexpr uint64_t kStored[6] = {sizeof(vec3), sizeof(vec3), sizeof(vec4), sizeof(vec2), sizeof(vec2), sizeof(vec4)};
+    const std::string posf = f + ".attributes.POSITION";
+    for (size_t k = 0; k < key.size(); ++k) {
+      if (key[k] < 0) continue;
+      const std::string field = f + ".attributes." + kVertexAttributes[k];
+      reader_.check_range(key[k], field);
+      const uint64_t n = reader_.count(key[k], field);
+      budget_.charge(n * (4 * sizeof(float) + kStored[k]), field,
+                     idx("accessors", key[k]) + ", " + std::to_string(n) + " elements");
+    }
+    const std::vector<float> pos = reader_.floats(key[0], posf, 3);
     const size_t nv = pos.size() / 3;
     const size_t base = mesh.positions.size();
     if (base + nv > 0xffffffffull) fail(posf, "too many vertices in one mesh");
@@ -359,58 +470,13 @@ class Converter {
       if (attr.rfind("JOINTS_", 0) == 0 || attr.rfind("WEIGHTS_", 0) == 0) warn(f + ": skinning attributes ignored (rendered in the bind pose)");
     }
 
-    std::vector<uint32_t> ind;
-    if (p.indices >= 0) {
-      ind = reader_.indices(p.indices, f + ".indices");
-      for (size_t i = 0; i < ind.size(); ++i) {
-        if (ind[i] >= nv)
-          fail(f + ".indices", "index " + std::to_string(ind[i]) + " at position " + std::to_string(i) +
-                                   " out of range (" + std::to_string(nv) + " vertices)");
-      }
-    } else {
-      ind.resize(nv);
-      for (size_t i = 0; i < nv; ++i) ind[i] = uint32_t(i);
-    }
-
-    const uint32_t mat = materials_.material(p.material);
-    const bool vertex_alpha = !col.empty() && color_comp == 4;
-    if (materials_.fully_transparent(mat, vertex_alpha)) return;  // alpha below the cutoff everywhere: invisible
-    if (materials_.needs_alpha_test(mat, vertex_alpha)) mesh.alpha_masked = true;
-    {
-      const Material& m = out_.materials[mat];
-      for (const TextureSlot* ts : {&m.base_color_tex, &m.metallic_roughness_tex, &m.emissive_tex, &m.normal_tex}) {
-        if (ts->used() && (ts->texcoord == 0 ? uv0.empty() : uv1.empty()))
-          warn(f + ": its material samples TEXCOORD_" + std::to_string(ts->texcoord) +
-               ", which the primitive lacks: sampled at (0, 0)");
-      }
-    }
-    const uint32_t b = uint32_t(base);
-    auto emit = [&](uint32_t i0, uint32_t i1, uint32_t i2) {
-      const vec3& p0 = mesh.positions[b + i0];
-      const vec3& p1 = mesh.positions[b + i1];
-      const vec3& p2 = mesh.positions[b + i2];
-      // Zero-area, collinear, repeated-vertex and NaN/Inf triangles never reach
-      // the BVH. The cross product is taken in double: exactly zero only when
-      // the triangle is (FMA contraction of a float one is not).
-      if (!is_finite(p0) || !is_finite(p1) || !is_finite(p2) || triangle_cross(p0, p1, p2) == dvec3(0.0)) {
-        out_.dropped_triangles++;
-        return;
-      }
-      mesh.triangles.emplace_back(b + i0, b + i1, b + i2);
-      mesh.triangle_material.push_back(mat);
-    };
-    const int mode = p.mode == -1 ? TINYGLTF_MODE_TRIANGLES : p.mode;
-    if (mode == TINYGLTF_MODE_TRIANGLES) {
-      if (ind.size() % 3 != 0) warn(f + ": index count not a multiple of 3; the remainder is ignored");
-      for (size_t i = 0; i + 2 < ind.size(); i += 3) emit(ind[i], ind[i + 1], ind[i + 2]);
-    } else if (mode == TINYGLTF_MODE_TRIANGLE_STRIP) {
-      for (size_t i = 0; i + 2 < ind.size(); ++i) {
-        if (i % 2 == 0) emit(ind[i], ind[i + 1], ind[i + 2]);
-        else emit(ind[i + 1], ind[i], ind[i + 2]);
-      }
-    } else {
-      for (size_t i = 1; i + 1 < ind.size(); ++i) emit(ind[0], ind[i], ind[i + 1]);
-    }
+    VertexSet vs;
+    vs.base = base;
+    vs.count = nv;
+    vs.has_uv[0] = !uv0.empty();
+    vs.has_uv[1] = !uv1.empty();
+    vs.vertex_alpha = !col.empty() && color_comp == 4;
+    return vs;
   }
 
   /// Attribute arrays end where the positions do, even when the mesh's last
@@ -430,8 +496,12 @@ class Converter {
   LoadOptions opt_;
   ImageFileReader read_image_;
   Scene out_;
+  bool decode_textures_;
+  SceneBudget budget_{opt_.max_scene_bytes, name_};
+  uint64_t nodes_visited_ = 0;
   std::map<int, int> mesh_map_;
-  gltf::MaterialConverter materials_{m_, name_, opt_, out_, [this](const std::string& w) { warn(w); }, read_image_};
+  std::map<VertexKey, VertexSet> vertex_sets_;  ///< of the mesh being converted
+  gltf::MaterialConverter materials_{m_, name_, opt_, out_, budget_, decode_textures_, [this](const std::string& w) { warn(w); }, read_image_};
   std::set<int> on_path_;
   struct PendingInstance {
     uint32_t mesh;
@@ -448,7 +518,14 @@ class Converter {
 
 Scene gltf_to_scene(const tinygltf::Model& model, const std::string& name, const LoadOptions& opt,
                     const ImageFileReader& read_image) {
-  return Converter(model, name, opt, read_image).run();
+  return Converter(model, name, opt, read_image, true).run();
+}
+
+SceneCost check_gltf_model(const tinygltf::Model& model, const std::string& name, const LoadOptions& opt,
+                           const ImageFileReader& read_image) {
+  Converter c(model, name, opt, read_image, false);
+  (void)c.run();
+  return {c.bytes_charged()};
 }
 
 }  // namespace tessera

@@ -20,4 +20,9 @@ using ImageFileReader = std::function<std::string(const std::string& uri, std::v
 [[nodiscard]] Scene gltf_to_scene(const tinygltf::Model& model, const std::string& name, const LoadOptions& opt,
                                   const ImageFileReader& read_image = {});
 
+/// gltf_to_scene's checks and budget without decoding an image (headers are
+/// read for their size); the geometry is converted and dropped.
+[[nodiscard]] SceneCost check_gltf_model(const tinygltf::Model& model, const std::string& name, const LoadOptions& opt,
+                                         const ImageFileReader& read_image = {});
+
 }  // namespace tessera
