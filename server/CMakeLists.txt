@@ -23,6 +23,7 @@ add_library(tessera_server
   http_server.cpp
   job.cpp
   job_database.cpp
+  memory_budget.cpp
   job_store.cpp
   json_body.cpp
   metrics.cpp

@@ -26,7 +26,8 @@ class ApiError : public std::runtime_error {
   std::string field_;
 };
 
-/// Malformed → 400, Invalid → 422, NotFound → 404, Forbidden → 403.
+/// Malformed → 400, Invalid → 422, NotFound → 404, Forbidden → 403,
+/// OverBudgetError (io/scene_budget.h) → 422 "over_budget".
 /// `field_prefix` places a loader's field inside the request ("scene").
 [[nodiscard]] ApiError to_api_error(const InputError& e, const std::string& field_prefix = {});
 

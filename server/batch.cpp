@@ -2,6 +2,7 @@
 
 #include "server/api_error.h"
 #include "server/batch_summary.h"
+#include "server/memory_budget.h"
 
 namespace tessera::server {
 namespace {
@@ -19,7 +20,7 @@ std::vector<BatchEntry> parse_list(const Json& jobs, SceneLibrary& scenes, const
   if (!jobs.is_array() || jobs.empty()) throw ApiError(422, "invalid", "jobs: expected a non-empty array of {scene, config}", "jobs");
   if (jobs.size() > size_t(opt.max_queue)) too_many("jobs", jobs.size(), opt);
   std::vector<BatchEntry> out;
-  for (size_t i = 0; i < jobs.size(); ++i) out.push_back({parse_render_request(jobs[i], scenes, opt, at("jobs", i)), {{"entry", i}}});
+  for (size_t i = 0; i < jobs.size(); ++i) out.push_back({check_render_request(jobs[i], scenes, opt, at("jobs", i)), {{"entry", i}}});
   return out;
 }
 
@@ -65,15 +66,24 @@ std::vector<BatchEntry> parse_sweep(const Json& body, SceneLibrary& scenes, cons
   }
   Json one = {{"scene", body["scene"]}};
   if (body.contains("config")) one["config"] = body["config"];
-  const RenderRequest first = parse_render_request(one, scenes, opt);
+  const CheckedRequest first = check_render_request(one, scenes, opt);
   std::vector<BatchEntry> out;
   for (auto& [cfg, label] : configs) {
-    RenderRequest r = first;  // the scene (and an unchanged reference) is shared, not copied
-    // A sweep over width, height or reference needs the reference that fits each entry.
-    if (cfg.reference != first.config.reference || cfg.width != first.config.width || cfg.height != first.config.height)
-      r.reference = load_request_reference(cfg, r.scene, at("sweep", out.size()));
-    if (cfg.environment != first.config.environment)
-      r.environment_map = load_request_environment(cfg, r.scene, at("sweep", out.size()));
+    const std::string f = at("sweep", out.size());
+    CheckedRequest r = first;  // the scene spec is shared, not copied
+    // An entry's own film, reference or environment is checked for it.
+    if (cfg.width != first.config.width || cfg.height != first.config.height) {
+      const uint64_t allowance = scene_allowance(cfg, opt, f);
+      const SceneCheck sc = scenes.check(*first.scene_spec, cfg.scene_index, allowance);
+      r.estimated_bytes = sc.bytes + (memory_shares(opt).per_request - allowance);
+    }
+    if (cfg.reference != first.config.reference || cfg.width != first.config.width || cfg.height != first.config.height ||
+        cfg.environment != first.config.environment) {
+      const SceneCheck sc = scenes.check(*first.scene_spec, cfg.scene_index);
+      const LoadedScene where{nullptr, sc.label, 0.0, sc.folder};
+      (void)load_request_reference(cfg, where, f);
+      (void)load_request_environment(cfg, where, f);
+    }
     r.config = cfg;
     out.push_back({std::move(r), std::move(label)});
   }

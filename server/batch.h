@@ -13,12 +13,13 @@
 namespace tessera::server {
 
 struct BatchEntry {
-  RenderRequest request;
+  CheckedRequest request;
   Json label;  ///< {"threads": 2, ...} for a sweep, {"entry": i} for a list
 };
 
-/// Validates the whole batch (every entry, the limits, at most `opt.max_queue`
-/// jobs) before anything is queued; ApiError naming the field otherwise.
+/// Checks the whole batch (every entry, the limits, the scenes' cost, at most
+/// `opt.max_queue` jobs) before anything is queued, loading nothing;
+/// ApiError naming the field otherwise.
 [[nodiscard]] std::vector<BatchEntry> parse_batch(const Json& body, SceneLibrary& scenes, const ServerOptions& opt);
 
 /// GET /v1/batches/{id}: the batch's state, each job's status, the summary table.

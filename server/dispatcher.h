@@ -28,8 +28,10 @@ class Dispatcher {
  public:
   enum class Submit { Ok, QueueFull, ShuttingDown };
 
-  /// `load` turns a stored request back into one (jobs read back from the
-  /// database); `scene_cache_bytes`: the prepared-scene cache's budget (0: no reuse).
+  /// `load` loads a queued job's request when it starts (accepted jobs hold
+  /// their checked request, jobs read back from the database their stored
+  /// one), on the dispatcher's thread; `scene_cache_bytes`: the
+  /// prepared-scene cache's budget (0: no reuse).
   Dispatcher(Metrics& metrics, JobStore& store, RequestLoader load, size_t max_queue, size_t scene_cache_bytes);
   ~Dispatcher();  ///< shutdown(Cancel) if not done yet
   Dispatcher(const Dispatcher&) = delete;

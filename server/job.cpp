@@ -50,6 +50,16 @@ Job::Job(JobMeta meta, RenderRequest request, Metrics* metrics, const DataDir* d
       load_seconds_(request_->scene.load_seconds),
       created_(std::chrono::steady_clock::now()) {}
 
+Job::Job(JobMeta meta, const CheckedRequest& request, Metrics* metrics, const DataDir* data_dir)
+    : meta_(std::move(meta)),
+      scene_label_(request.scene_label),
+      config_(request.config),
+      metrics_(metrics),
+      data_dir_(data_dir),
+      scene_spec_(request.scene_spec),
+      config_json_(Json::parse(request.config.to_json().dump())),
+      created_(std::chrono::steady_clock::now()) {}
+
 Job::Job(const JobRow& row, RenderConfig config, Metrics* metrics, const DataDir* data_dir)
     : meta_{row.id, row.batch, row.seq, row.priority, row.max_attempts, row.attempts, row.created_at, true},
       scene_label_(row.scene_label),
@@ -74,9 +84,8 @@ Job::Job(const JobRow& row, RenderConfig config, Metrics* metrics, const DataDir
     progress_ = 1.0;
   }
   if (!is_final(state_)) {
-    stored_request_ = Json::object();
-    stored_request_["scene"] = Json::parse(row.scene);
-    stored_request_["config"] = Json::parse(row.config);
+    scene_spec_ = std::make_shared<const Json>(Json::parse(row.scene));
+    config_json_ = Json::parse(row.config);
     started_at_.reset();
   }
 }
@@ -97,7 +106,8 @@ void Job::set_state(JobState to) {
     finished_ = std::chrono::steady_clock::now();
     finished_at_ = unix_now();
     request_.reset();  // the scene and its maps are no longer needed
-    stored_request_ = nullptr;
+    scene_spec_.reset();
+    config_json_ = nullptr;
   }
   changed();
 }
@@ -167,7 +177,7 @@ bool Job::start() {
 const RenderRequest& Job::request(const RequestLoader& load) {
   std::unique_lock lock(mu_);
   if (!request_) {
-    const Json body = stored_request_;
+    const Json body = {{"scene", *scene_spec_}, {"config", config_json_}};
     lock.unlock();  // loading may take a while; readers must not wait on it
     RenderRequest r = load(body);
     lock.lock();

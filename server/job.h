@@ -50,8 +50,8 @@ struct JobMeta {
   bool durable = false;
 };
 
-/// Turns a stored {"scene", "config"} back into a request (the server's
-/// parse_render_request); ApiError for one that no longer loads.
+/// Loads a queued job's {"scene", "config"} into a request (the server's
+/// parse_render_request); ApiError for one that does not load.
 using RequestLoader = std::function<RenderRequest(const Json& body)>;
 
 /// A finished image's files in the data directory.
@@ -62,8 +62,11 @@ struct StoredImages {
 
 class Job {
  public:
-  /// A job accepted now, its request loaded and validated.
+  /// A job accepted now, its request loaded and validated (POST /v1/render).
   Job(JobMeta meta, RenderRequest request, Metrics* metrics, const DataDir* data_dir);
+  /// A job accepted now, its request checked: queued with the request's
+  /// bytes only, loaded when it starts.
+  Job(JobMeta meta, const CheckedRequest& request, Metrics* metrics, const DataDir* data_dir);
   /// A job read back from the job database: a queued or running one is queued
   /// with its stored request, loaded when it starts; a final one keeps its
   /// stats, error and image files.
@@ -93,9 +96,10 @@ class Job {
   // --- the dispatcher's side -------------------------------------------
   /// Queued → Running, one more attempt; false if it is no longer queued.
   bool start();
-  /// The request to render: the one accepted, or the stored one loaded now
-  /// through `load` (ApiError when it no longer loads). Kept until the job
-  /// is final, so a retry renders the same request.
+  /// The request to render: the one loaded when it was accepted (POST
+  /// /v1/render), or the checked or stored one loaded now through `load`
+  /// (ApiError when it does not load). Kept until the job is final, so a
+  /// retry renders the same request.
   [[nodiscard]] const RenderRequest& request(const RequestLoader& load);
   /// The callbacks that feed progress, the live preview and pass events.
   [[nodiscard]] RenderCallbacks callbacks();
@@ -161,7 +165,10 @@ class Job {
   uint64_t changes_ = 0;
   uint64_t passes_ = 0;
   std::optional<RenderRequest> request_;
-  Json stored_request_;  ///< {"scene", "config"} of a job read back from the database, loaded at start
+  /// The request still to load when the job starts (a checked one, or one
+  /// read back from the database): its SCENE as sent and its config.
+  std::shared_ptr<const Json> scene_spec_;
+  Json config_json_;
   double load_seconds_ = 0.0;
   nlohmann::json stats_doc_;  ///< null before a render
   double render_seconds_ = 0.0;

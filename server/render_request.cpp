@@ -5,6 +5,7 @@
 #include "io/reference_image.h"
 #include "render/config_reference.h"
 #include "server/base64.h"
+#include "server/memory_budget.h"
 
 #include <filesystem>
 #include <optional>
@@ -111,14 +112,30 @@ void parse_job_options(const Json& body, JobOptions& options, const std::string&
   integer("max_attempts", 1, JobOptions::kMaxAttempts, options.max_attempts);
 }
 
-Json stored_request(const RenderRequest& r) {
+Json stored_request(const CheckedRequest& r) {
   Json j = Json::object();
-  j["scene"] = r.scene_spec;
+  j["scene"] = *r.scene_spec;
   j["config"] = Json::parse(r.config.to_json().dump());
   return j;
 }
 
-RenderRequest parse_render_request(const Json& body, SceneLibrary& scenes, const ServerOptions& opt, const std::string& field) {
+uint64_t scene_allowance(const RenderConfig& cfg, const ServerOptions& opt, const std::string& field) {
+  const uint64_t limit = memory_shares(opt).per_request;
+  const uint64_t film = uint64_t(cfg.width) * uint64_t(cfg.height) * kFilmBytesPerPixel;
+  if (film > limit)
+    throw ApiError(422, "over_budget",
+                   field + ".width: a " + std::to_string(cfg.width) + "x" + std::to_string(cfg.height) + " film needs " +
+                       std::to_string(film) + " bytes, over the " + std::to_string(limit) +
+                       " bytes a request may use (half of --max-memory)",
+                   field + ".width");
+  return limit - film;
+}
+
+namespace {
+
+/// The body's keys, job options, config and limits: the cheap part, first,
+/// so a request over the limits costs no scene load.
+RenderConfig parse_head(const Json& body, const ServerOptions& opt, const std::string& field, JobOptions& options) {
   const std::string where = field.empty() ? "body" : field;
   if (!body.is_object()) throw ApiError(422, "invalid", where + ": expected a JSON object {\"scene\", \"config\"}, got " + type_name(body), field);
   for (const auto& [k, v] : body.items()) {
@@ -128,21 +145,52 @@ RenderRequest parse_render_request(const Json& body, SceneLibrary& scenes, const
                      join(field, k));
   }
   if (!body.contains("scene")) throw ApiError(422, "invalid", join(field, "scene") + ": required", join(field, "scene"));
-  RenderRequest r;
-  parse_job_options(body, r.options, field);
-  // The config first: it is cheap, and a request over the limits must not cost a scene load.
+  parse_job_options(body, options, field);
   const std::string cfield = join(field, "config");
-  r.config = body.contains("config") ? parse_config(body["config"], cfield) : RenderConfig();
-  check_limits(r.config, opt, cfield);
+  RenderConfig cfg = body.contains("config") ? parse_config(body["config"], cfield) : RenderConfig();
+  check_limits(cfg, opt, cfield);
+  return cfg;
+}
+
+/// Runs `f`, an error of the scene re-rooted under `field` (a batch entry).
+template <typename F>
+auto scene_call(const std::string& field, F&& f) {
   try {
-    r.scene = scenes.load(body["scene"], r.config.scene_index);
-    r.scene_spec = body["scene"];
+    return f();
   } catch (const ApiError& e) {
     if (field.empty()) throw;
     throw ApiError(e.status(), e.code(), field + "." + e.what(), e.field().empty() ? field : field + "." + e.field());
   }
+}
+
+}  // namespace
+
+RenderRequest parse_render_request(const Json& body, SceneLibrary& scenes, const ServerOptions& opt, const std::string& field) {
+  RenderRequest r;
+  r.config = parse_head(body, opt, field, r.options);
+  const std::string cfield = join(field, "config");
+  const uint64_t allowance = scene_allowance(r.config, opt, cfield);
+  r.scene = scene_call(field, [&] { return scenes.load(body["scene"], r.config.scene_index, allowance); });
+  r.scene_spec = body["scene"];
   r.reference = load_request_reference(r.config, r.scene, cfield);
   r.environment_map = load_request_environment(r.config, r.scene, cfield);
+  return r;
+}
+
+CheckedRequest check_render_request(const Json& body, SceneLibrary& scenes, const ServerOptions& opt, const std::string& field) {
+  CheckedRequest r;
+  r.config = parse_head(body, opt, field, r.options);
+  const std::string cfield = join(field, "config");
+  const uint64_t allowance = scene_allowance(r.config, opt, cfield);
+  const SceneCheck sc = scene_call(field, [&] { return scenes.check(body["scene"], r.config.scene_index, allowance); });
+  r.scene_label = sc.label;
+  r.estimated_bytes = sc.bytes + (memory_shares(opt).per_request - allowance);
+  // The reference and the environment map are read to check them, and
+  // dropped: the job reads them again when it runs.
+  const LoadedScene where{nullptr, sc.label, 0.0, sc.folder};
+  (void)load_request_reference(r.config, where, cfield);
+  (void)load_request_environment(r.config, where, cfield);
+  r.scene_spec = std::make_shared<const Json>(body["scene"]);
   return r;
 }
 

@@ -1,7 +1,9 @@
 #pragma once
-/// A render request body {"scene": SCENE, "config": CONFIG} turned into a
-/// loaded scene and a validated config, held to the server's limits. All
-/// of it runs on the HTTP worker, before anything is queued.
+/// A render request body {"scene": SCENE, "config": CONFIG}: checked when it
+/// arrives (config, limits, the scene's structure and estimated cost against
+/// the per-request share of --max-memory; server/memory_budget.h), and loaded
+/// into a scene and a validated config when it renders. A queued job holds
+/// the checked request (its bytes), not the loaded scene.
 #include "core/image.h"
 #include "server/json_body.h"
 #include "render/render_config.h"
@@ -34,6 +36,16 @@ struct RenderRequest {
   std::shared_ptr<const RgbImage> environment_map;
 };
 
+/// A request checked and not loaded: what a queued job holds until it runs.
+struct CheckedRequest {
+  /// The SCENE object as sent, shared by the jobs of a sweep.
+  std::shared_ptr<const Json> scene_spec;
+  RenderConfig config;
+  JobOptions options;
+  std::string scene_label;
+  uint64_t estimated_bytes = 0;  ///< the scene as loaded plus the film
+};
+
 /// CONFIG through RenderConfig's strict parser; ApiError 422 naming config.<key>.
 [[nodiscard]] RenderConfig parse_config(const Json& config, const std::string& field = "config");
 
@@ -61,11 +73,22 @@ void parse_job_options(const Json& body, JobOptions& options, const std::string&
 
 /// {"scene", "config"} as the job database stores a request: the SCENE as
 /// sent, the config as parsed (every key), so it loads the same again.
-[[nodiscard]] Json stored_request(const RenderRequest& r);
+[[nodiscard]] Json stored_request(const CheckedRequest& r);
 
-/// A whole {"scene", "config", "priority"?, "max_attempts"?} object (a POST /v1/render or /v1/jobs body,
-/// or one entry of a batch); `field` prefixes error fields ("jobs[2]").
+/// The bytes a request's film may take and, the rest of the per-request
+/// share of --max-memory, those its scene may; 422 over_budget naming
+/// `<field>.width` when the film alone is over.
+[[nodiscard]] uint64_t scene_allowance(const RenderConfig& cfg, const ServerOptions& opt, const std::string& field = "config");
+
+/// A whole {"scene", "config", "priority"?, "max_attempts"?} object (a POST /v1/render body,
+/// or a queued job's when it runs), loaded; `field` prefixes error fields ("jobs[2]").
 [[nodiscard]] RenderRequest parse_render_request(const Json& body, SceneLibrary& scenes, const ServerOptions& opt,
                                                  const std::string& field = {});
+
+/// The same object checked, nothing loaded and nothing kept (a POST /v1/jobs
+/// body or a batch entry): every error parse_render_request would throw for
+/// the request and its scene, images counted by their headers.
+[[nodiscard]] CheckedRequest check_render_request(const Json& body, SceneLibrary& scenes, const ServerOptions& opt,
+                                                  const std::string& field = {});
 
 }  // namespace tessera::server

@@ -5,6 +5,7 @@
 #include "server/batch.h"
 #include "server/http_server.h"
 #include "server/json_body.h"
+#include "server/memory_budget.h"
 #include "server/render_request.h"
 #include "server/web_assets.h"
 
@@ -314,12 +315,12 @@ std::string RenderServer::route_label(const std::string& method, const std::stri
 RenderServer::RenderServer(ServerOptions opt)
     : opt_(std::move(opt)),
       tokens_(opt_.token_file.empty() ? AccessTokens() : AccessTokens::load(opt_.token_file)),
-      scenes_(opt_.scenes_dir),
-      store_(RetentionLimits{size_t(std::max(1, opt_.keep_jobs)), opt_.keep_bytes},
+      scenes_(opt_.scenes_dir, memory_shares(opt_).loaded_scenes),
+      store_(RetentionLimits{size_t(std::max(1, opt_.keep_jobs)), memory_shares(opt_).kept_images},
              opt_.data_dir.empty() ? nullptr : std::make_unique<DataDir>(opt_.data_dir)),
       dispatcher_(
           metrics_, store_, [this](const Json& body) { return parse_render_request(body, scenes_, opt_); },
-          size_t(std::max(0, opt_.max_queue)), size_t(opt_.scene_cache_bytes)),
+          size_t(std::max(0, opt_.max_queue)), size_t(memory_shares(opt_).scene_cache)),
       http_(std::make_unique<HttpServer>(
           http_limits(opt_),
           opt_.tls_cert.empty() ? nullptr : std::make_shared<const TlsContext>(opt_.tls_cert, opt_.tls_key))) {
@@ -542,16 +543,29 @@ bool RenderServer::shutdown(std::chrono::milliseconds grace) {
   return !running_;
 }
 
-std::shared_ptr<Job> RenderServer::make_job(RenderRequest request, bool durable, const std::string& batch_id) {
+namespace {
+
+JobMeta new_job_meta(JobStore& store, const JobOptions& options, bool durable, const std::string& batch_id) {
   JobMeta meta;
-  meta.id = store_.new_id('j');
+  meta.id = store.new_id('j');
   meta.batch = batch_id;
-  meta.seq = store_.next_seq();
-  meta.priority = request.options.priority;
-  meta.max_attempts = request.options.max_attempts;
+  meta.seq = store.next_seq();
+  meta.priority = options.priority;
+  meta.max_attempts = options.max_attempts;
   meta.created_at = unix_now();
-  meta.durable = durable && store_.durable();
+  meta.durable = durable && store.durable();
+  return meta;
+}
+
+}  // namespace
+
+std::shared_ptr<Job> RenderServer::make_job(RenderRequest request, bool durable, const std::string& batch_id) {
+  JobMeta meta = new_job_meta(store_, request.options, durable, batch_id);
   return std::make_shared<Job>(std::move(meta), std::move(request), &metrics_, store_.data_dir());
+}
+
+std::shared_ptr<Job> RenderServer::make_job(const CheckedRequest& request, bool durable, const std::string& batch_id) {
+  return std::make_shared<Job>(new_job_meta(store_, request.options, durable, batch_id), request, &metrics_, store_.data_dir());
 }
 
 void RenderServer::accept(const std::vector<std::shared_ptr<Job>>& jobs, const std::vector<Json>& requests,
@@ -632,9 +646,9 @@ void RenderServer::post_render(const Request& req, const std::string& text, Resp
 
 void RenderServer::post_job(const Request&, const std::string& text, Response& res) {
   const Json body = parse_json_body(text);
-  RenderRequest request = parse_render_request(body, scenes_, opt_);
+  const CheckedRequest request = check_render_request(body, scenes_, opt_);
+  auto job = make_job(request, /*durable=*/true);
   const Json stored = stored_request(request);
-  auto job = make_job(std::move(request), /*durable=*/true);
   accept({job}, {stored});
   res.set_header("Location", job_url(job->id()));
   send_json(res, 202, job_links(*job));
@@ -765,7 +779,7 @@ void RenderServer::post_batch(const Request&, const std::string& text, Response&
   std::vector<Json> stored;
   for (BatchEntry& e : entries) {
     stored.push_back(stored_request(e.request));
-    jobs.push_back(make_job(std::move(e.request), /*durable=*/true, batch->id));
+    jobs.push_back(make_job(e.request, /*durable=*/true, batch->id));
     batch->job_ids.push_back(jobs.back()->id());
     batch->labels.push_back(std::move(e.label));
   }

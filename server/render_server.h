@@ -100,6 +100,8 @@ class RenderServer {
 
   /// `durable`: kept in the job database (asynchronous jobs with a data directory).
   [[nodiscard]] std::shared_ptr<Job> make_job(RenderRequest request, bool durable, const std::string& batch_id = {});
+  /// A job of a checked request: queued with its bytes, loaded when it runs.
+  [[nodiscard]] std::shared_ptr<Job> make_job(const CheckedRequest& request, bool durable, const std::string& batch_id = {});
   /// Stores (durably first, where the store is) and queues jobs, all or
   /// none; `requests` are their stored_request()s. ApiError 503 when the
   /// queue is full or the server stopping.

@@ -5,6 +5,7 @@
 #include "server/api_error.h"
 #include "server/base64.h"
 #include "io/gltf_loader.h"
+#include "io/scene_budget.h"
 
 #include <algorithm>
 #include <chrono>
@@ -32,18 +33,45 @@ std::string_view glb_json_chunk(const std::vector<uint8_t>& b) {
   return {reinterpret_cast<const char*>(b.data() + 20), n};
 }
 
-Scene load_or_throw(const std::function<Scene()>& load, const std::string& field) {
+/// An InputError of the loader as the API's error, named `field` when it names none.
+ApiError api_error(const InputError& e, const std::string& field, uint64_t max_bytes) {
+  ApiError a = to_api_error(e);
+  std::string msg = a.what();
+  if (dynamic_cast<const OverBudgetError*>(&e))
+    msg += " (a request's scene may use what its film leaves of half of --max-memory)";
+  return ApiError(a.status(), a.code(), msg, e.field().empty() ? field : e.field());
+}
+
+/// Bytes a loaded scene's arrays hold (meshes, instances, textures): what the
+/// cache counts against its limit.
+uint64_t scene_memory_bytes(const Scene& s) {
+  auto bytes = [](const auto& v) { return uint64_t(v.capacity()) * sizeof(v[0]); };
+  uint64_t n = bytes(s.meshes) + bytes(s.instances) + bytes(s.materials) + s.texture_bytes();
+  for (const Mesh& m : s.meshes)
+    n += bytes(m.positions) + bytes(m.triangles) + bytes(m.triangle_material) + bytes(m.normals) + bytes(m.tangents) +
+         bytes(m.uv[0]) + bytes(m.uv[1]) + bytes(m.colors);
+  return n;
+}
+
+template <typename F>
+auto loader_call(F&& f, const std::string& field, uint64_t max_bytes) {
   try {
-    return load();
+    return f();
   } catch (const InputError& e) {
-    ApiError a = to_api_error(e);
-    throw ApiError(a.status(), a.code(), a.what(), e.field().empty() ? field : e.field());
+    throw api_error(e, field, max_bytes);
   }
+}
+
+[[noreturn]] void over_budget(const std::string& field, const std::string& label, uint64_t bytes, uint64_t max_bytes) {
+  throw ApiError(422, "over_budget",
+                 field + ": scene '" + label + "' needs " + std::to_string(bytes) + " bytes as loaded, over the " +
+                     std::to_string(max_bytes) + " bytes its film leaves of the request's share (half of --max-memory)",
+                 field);
 }
 
 }  // namespace
 
-SceneLibrary::SceneLibrary(fs::path dir) : dir_(std::move(dir)) {}
+SceneLibrary::SceneLibrary(fs::path dir, uint64_t cache_bytes) : dir_(std::move(dir)), cache_bytes_(cache_bytes) {}
 
 bool SceneLibrary::valid_name(const std::string& name) {
   if (name.empty() || name.size() > 128 || name[0] == '.') return false;
@@ -72,7 +100,7 @@ std::vector<SceneEntry> SceneLibrary::list() const {
   return out;
 }
 
-LoadedScene SceneLibrary::load(const Json& spec, int scene_index) {
+SceneLibrary::Source SceneLibrary::resolve(const Json& spec, int scene_index) const {
   if (!spec.is_object())
     throw ApiError(422, "invalid", "scene: expected an object {\"name\"}, {\"gltf\"} or {\"glb_base64\"}, got " + type_name(spec), "scene");
   if (spec.size() != 1)
@@ -80,61 +108,113 @@ LoadedScene SceneLibrary::load(const Json& spec, int scene_index) {
   const auto only = spec.begin();  // an iterator held in a local: items() proxies are temporaries
   const std::string key = only.key();
   const Json& value = only.value();
-  LoadOptions lo;
-  lo.scene_index = scene_index;
   if (key == "name") {
     if (!value.is_string()) throw ApiError(422, "invalid", "scene.name: expected a string, got " + type_name(value), "scene.name");
-    return load_named(value.get<std::string>(), scene_index);
+    return resolve_named(value.get<std::string>(), scene_index);
   }
-  const auto t0 = Clock::now();
-  LoadedScene out;
+  Source src;
   if (key == "gltf") {
     if (!value.is_object()) throw ApiError(422, "invalid", "scene.gltf: expected a glTF JSON object, got " + type_name(value), "scene.gltf");
     const std::string text = value.dump();
-    out.label = "inline glTF";
-    const CacheKey ck{"gltf:" + sha256_hex(text), scene_index};
-    if ((out.scene = cached(ck, {}, 0))) return out;
-    out.scene = std::make_shared<const Scene>(load_or_throw([&] { return load_gltf_memory(as_bytes(text), "scene.gltf", lo); }, "scene.gltf"));
-    remember(ck, {}, 0, out.scene);
+    src.label = "inline glTF";
+    src.field = "scene.gltf";
+    src.key = {"gltf:" + sha256_hex(text), scene_index};
+    src.bytes.assign(text.begin(), text.end());
   } else if (key == "glb_base64") {
     if (!value.is_string()) throw ApiError(422, "invalid", "scene.glb_base64: expected a base64 string, got " + type_name(value), "scene.glb_base64");
     const std::string& text = value.get_ref<const std::string&>();
-    out.label = "inline GLB";
-    const CacheKey ck{"glb:" + sha256_hex(text), scene_index};
-    if ((out.scene = cached(ck, {}, 0))) return out;
+    src.label = "inline GLB";
+    src.field = "scene.glb_base64";
+    src.key = {"glb:" + sha256_hex(text), scene_index};
     auto bytes = base64_decode(text);
     if (!bytes) throw ApiError(400, "malformed", "scene.glb_base64: not valid base64", "scene.glb_base64");
     if (bytes->size() < 4 || std::memcmp(bytes->data(), "glTF", 4) != 0)
       throw ApiError(400, "malformed", "scene.glb_base64: not a GLB (the magic 'glTF' is missing)", "scene.glb_base64");
     check_json_depth(glb_json_chunk(*bytes), "scene.glb_base64");
-    out.scene = std::make_shared<const Scene>(load_or_throw([&] { return load_gltf_memory(*bytes, "scene.glb_base64", lo); }, "scene.glb_base64"));
-    remember(ck, {}, 0, out.scene);
+    src.bytes = std::move(*bytes);
   } else {
     throw ApiError(422, "invalid", "scene." + key + ": unknown key (expected \"name\", \"gltf\" or \"glb_base64\")", "scene." + key);
   }
+  return src;
+}
+
+LoadedScene SceneLibrary::load(const Json& spec, int scene_index, uint64_t max_bytes) {
+  Source src = resolve(spec, scene_index);
+  LoadedScene out{nullptr, src.label, 0.0, src.folder};
+  if ((out.scene = cached(src))) {
+    if (const uint64_t bytes = scene_memory_bytes(*out.scene); bytes > max_bytes) over_budget(src.field, src.label, bytes, max_bytes);
+    return out;
+  }
+  // Loaded outside the lock: two first requests may both load; both results are equal.
+  const auto t0 = Clock::now();
+  LoadOptions lo;
+  lo.scene_index = scene_index;
+  lo.max_scene_bytes = max_bytes;
+  out.scene = std::make_shared<const Scene>(loader_call(
+      [&] { return src.path.empty() ? load_gltf_memory(src.bytes, src.field, lo) : load_gltf_file(src.path, lo); },
+      src.field, max_bytes));
   out.load_seconds = seconds_since(t0);
+  remember(src, out.scene);
   return out;
 }
 
-std::shared_ptr<const Scene> SceneLibrary::cached(const CacheKey& key, fs::file_time_type mtime, uint64_t size) {
+SceneCheck SceneLibrary::check(const Json& spec, int scene_index, uint64_t max_bytes) {
+  Source src = resolve(spec, scene_index);
+  SceneCheck out{src.label, src.folder, 0};
+  if (auto scene = cached(src)) {
+    out.bytes = scene_memory_bytes(*scene);
+  } else {
+    bool known = false;
+    {
+      std::lock_guard lock(mu_);
+      if (auto it = checked_.find(src.key); it != checked_.end() && it->second.mtime == src.mtime && it->second.size == src.size) {
+        out.bytes = it->second.bytes;
+        known = true;
+      }
+    }
+    if (!known) {
+      LoadOptions lo;
+      lo.scene_index = scene_index;
+      lo.max_scene_bytes = max_bytes;
+      out.bytes = loader_call(
+          [&] { return src.path.empty() ? check_gltf_memory(src.bytes, src.field, lo) : check_gltf_file(src.path, lo); },
+          src.field, max_bytes).bytes;
+      std::lock_guard lock(mu_);
+      if (checked_.size() >= kCheckedEntries) checked_.clear();  // small entries: forgetting them all is cheap
+      checked_[src.key] = Checked{src.mtime, src.size, out.bytes};
+    }
+  }
+  if (out.bytes > max_bytes) over_budget(src.field, src.label, out.bytes, max_bytes);
+  return out;
+}
+
+std::shared_ptr<const Scene> SceneLibrary::cached(const Source& src) {
   std::lock_guard lock(mu_);
-  auto it = cache_.find(key);
-  if (it == cache_.end() || it->second.mtime != mtime || it->second.size != size) return nullptr;
+  auto it = cache_.find(src.key);
+  if (it == cache_.end() || it->second.mtime != src.mtime || it->second.size != src.size) return nullptr;
   it->second.last_use = ++use_clock_;
   return it->second.scene;
 }
 
-void SceneLibrary::remember(const CacheKey& key, fs::file_time_type mtime, uint64_t size, std::shared_ptr<const Scene> scene) {
+void SceneLibrary::remember(const Source& src, std::shared_ptr<const Scene> scene) {
+  const uint64_t bytes = scene_memory_bytes(*scene);
   std::lock_guard lock(mu_);
-  if (cache_.size() >= kCacheEntries && !cache_.count(key)) {
+  if (auto it = cache_.find(src.key); it != cache_.end()) {
+    cached_bytes_ -= it->second.bytes;
+    cache_.erase(it);
+  }
+  if (bytes > cache_bytes_) return;  // larger than the cache: loaded for each job
+  while (!cache_.empty() && (cache_.size() >= kCacheEntries || cached_bytes_ + bytes > cache_bytes_)) {
     auto oldest = std::min_element(cache_.begin(), cache_.end(),
                                    [](const auto& a, const auto& b) { return a.second.last_use < b.second.last_use; });
+    cached_bytes_ -= oldest->second.bytes;
     cache_.erase(oldest);
   }
-  cache_[key] = Cached{mtime, size, std::move(scene), ++use_clock_};
+  cache_[src.key] = Cached{src.mtime, src.size, std::move(scene), bytes, ++use_clock_};
+  cached_bytes_ += bytes;
 }
 
-LoadedScene SceneLibrary::load_named(const std::string& name, int scene_index) {
+SceneLibrary::Source SceneLibrary::resolve_named(const std::string& name, int scene_index) const {
   if (!valid_name(name) || name.find("..") != std::string::npos)
     throw ApiError(422, "invalid", "scene.name: '" + name + "' is not a scene name (letters, digits, '.', '-', '_'; see GET /v1/scenes)", "scene.name");
   std::error_code ec;
@@ -147,18 +227,15 @@ LoadedScene SceneLibrary::load_named(const std::string& name, int scene_index) {
   const fs::path rel = real.lexically_relative(root);
   if (ec || rel.empty() || *rel.begin() == "..")
     throw ApiError(403, "forbidden", "scene.name: '" + name + "' lies outside the scene folder", "scene.name");
-  const auto mtime = fs::last_write_time(real, ec);
-  const uint64_t size = fs::file_size(real, ec);
-  const CacheKey key{"name:" + name, scene_index};
-  if (auto scene = cached(key, mtime, size)) return {scene, name, 0.0, root};
-  // Loaded outside the lock: two first requests may both load; both results are equal.
-  const auto t0 = Clock::now();
-  LoadOptions lo;
-  lo.scene_index = scene_index;
-  auto scene = std::make_shared<const Scene>(load_or_throw([&] { return load_gltf_file(path, lo); }, "scene.name"));
-  const double load_seconds = seconds_since(t0);
-  remember(key, mtime, size, scene);
-  return {scene, name, load_seconds, root};
+  Source src;
+  src.key = {"name:" + name, scene_index};
+  src.mtime = fs::last_write_time(real, ec);
+  src.size = fs::file_size(real, ec);
+  src.label = name;
+  src.field = "scene.name";
+  src.folder = root;
+  src.path = path;
+  return src;
 }
 
 }  // namespace tessera::server

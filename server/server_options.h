@@ -35,7 +35,13 @@ struct ServerOptions {
   std::string data_dir;
   int keep_jobs = 256;             ///< finished jobs kept; older ones are forgotten, rows and images with them
   uint64_t keep_bytes = 8ull << 30;  ///< bytes of finished images kept; the oldest go first past it
-  uint64_t scene_cache_bytes = 1ull << 30;  ///< built accels and light tables kept for reuse across jobs
+  /// The memory budget (--max-memory) that a request, the scene caches and
+  /// in-memory images share (server/memory_budget.h); 0: half the machine's.
+  uint64_t max_memory = 0;
+  static constexpr uint64_t kFromBudget = UINT64_MAX;
+  /// Built accels and light tables kept for reuse across jobs; kFromBudget:
+  /// min(1 GiB, max_memory / 8).
+  uint64_t scene_cache_bytes = kFromBudget;
   ShutdownMode on_shutdown = ShutdownMode::Requeue;
   bool log_requests = false;       ///< one line per request on stderr
   /// Bearer tokens (AccessTokens' file format) every /v1 route and the web

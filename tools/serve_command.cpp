@@ -67,9 +67,13 @@ options:
   --keep-jobs N         finished jobs kept, oldest forgotten first with their
                         images (default 256); unfinished jobs always stay
   --keep-bytes B        bytes of finished images kept, likewise (default 2^33)
+  --max-memory B        the server's memory budget (default: half the
+                        machine's memory): a request may use half of it (over
+                        it: 422 over_budget), the scene caches an eighth each,
+                        images kept in memory (--ephemeral) a quarter
   --scene-cache-bytes N built accels and light tables kept for later jobs on
-                        the same scene, least recently used out (default 2^30;
-                        0 = build for every job)
+                        the same scene, least recently used out (default
+                        min(2^30, --max-memory / 8); 0 = build for every job)
   --on-shutdown MODE    requeue (default: stored jobs stay queued for the next
                         start, the rest are cancelled), cancel or finish the
                         queued and running jobs
@@ -144,6 +148,7 @@ int run_serve(int argc, char** argv) {
     else if (a == "--keep-jobs") opt.keep_jobs = int(count(1, 1 << 24));
     else if (a == "--keep-bytes") opt.keep_bytes = count(0, uint64_t(1) << 50);
     else if (a == "--scene-cache-bytes") opt.scene_cache_bytes = count(0, uint64_t(1) << 48);
+    else if (a == "--max-memory") opt.max_memory = count(uint64_t(1) << 20, uint64_t(1) << 50);
     else if (a == "--on-shutdown") {
       const std::string m = args.value();
       if (m == "requeue") opt.on_shutdown = server::ShutdownMode::Requeue;
