@@ -119,7 +119,11 @@ paths:
       description: |
         With a data directory the 202 is sent only once the job is committed
         to the job store (SQLite, synchronous=FULL): it survives a crash of
-        the server.
+        the server. The request is checked when it arrives (config, limits,
+        the scene parsed and converted with images read by their headers,
+        its estimated memory against half of --max-memory) and loaded, its
+        textures decoded, only when the job runs: a queued job holds the
+        request's bytes.
       requestBody:
         required: true
         content:
@@ -577,7 +581,7 @@ components:
             not_found (404); finished, not_ready, no_image, cancelled (409);
             length_required (411); payload_too_large (413);
             unsupported_media_type (415); invalid,
-            limit_exceeded (422); queue_full, shutting_down (503);
+            limit_exceeded, over_budget (422); queue_full, shutting_down (503);
             render_failed, internal (500: a bug, never bad input).
         message: {type: string}
         field: {type: string, nullable: true, description: 'Where in the request: config.width, scene.gltf: accessors[3], sweep.threads[2] ...'}
@@ -605,7 +609,7 @@ components:
       description: The body exceeds --max-body-bytes.
       content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
     Invalid:
-      description: Valid JSON with invalid values (types, ranges, unknown keys, glTF indices and accessors), or over a limit of the server (code limit_exceeded, the message names the serve flag).
+      description: Valid JSON with invalid values (types, ranges, unknown keys, glTF indices and accessors), or over a limit of the server (code limit_exceeded, the message names the serve flag), or a request whose estimated memory (its scene as loaded, textures by their headers, and its film) exceeds half of --max-memory (code over_budget, naming the accessor, image or config.width and the limit; checked before anything is allocated).
       content: {application/json: {schema: {$ref: '#/components/schemas/Error'}}}
     Unavailable:
       description: The queue is full (queue_full, with Retry-After) or the server is shutting down.
