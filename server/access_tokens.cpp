@@ -1,14 +1,12 @@
 #include "server/access_tokens.h"
 
 #include "core/input_error.h"
+#include "core/input_file.h"
 
 #include <openssl/crypto.h>
-#include <sys/stat.h>
 
 #include <algorithm>
 #include <cctype>
-#include <fstream>
-#include <sstream>
 
 namespace tessera::server {
 namespace {
@@ -34,16 +32,7 @@ std::string_view trim(std::string_view s) {
 }  // namespace
 
 AccessTokens AccessTokens::load(const std::string& path) {
-  struct stat st {};
-  if (::stat(path.c_str(), &st) != 0) throw InputError(InputError::Kind::NotFound, path, "cannot read the token file");
-  if (!S_ISREG(st.st_mode)) throw InputError(InputError::Kind::Invalid, path, "the token file is not a regular file");
-  if (uint64_t(st.st_size) > kMaxFileBytes)
-    throw InputError(InputError::Kind::Invalid, path, "the token file is larger than 1 MiB");
-  std::ifstream f(path, std::ios::binary);
-  if (!f) throw InputError(InputError::Kind::NotFound, path, "cannot read the token file");
-  std::ostringstream ss;
-  ss << f.rdbuf();
-  return parse(ss.str(), path);
+  return parse(read_input_file(path, path, "token file", kMaxFileBytes), path);
 }
 
 AccessTokens AccessTokens::parse(std::string_view text, const std::string& source) {

@@ -1,6 +1,7 @@
 #include "server/tls_context.h"
 
 #include "core/input_error.h"
+#include "core/input_file.h"
 
 #include <openssl/err.h>
 #include <openssl/ssl.h>
@@ -27,6 +28,9 @@ TlsContext::TlsContext(const std::string& cert_file, const std::string& key_file
   // Answers are written in pieces as sockets take them.
   SSL_CTX_set_mode(ctx_, SSL_MODE_ENABLE_PARTIAL_WRITE | SSL_MODE_ACCEPT_MOVING_WRITE_BUFFER);
   try {
+    // Regular files of sane size: OpenSSL would block on a FIFO.
+    check_input_file(cert_file, cert_file, "certificate file", 1 << 20);
+    check_input_file(key_file, key_file, "key file", 1 << 20);
     if (SSL_CTX_use_certificate_chain_file(ctx_, cert_file.c_str()) != 1)
       throw InputError(InputError::Kind::Invalid, cert_file, "not a PEM certificate chain (" + openssl_reason() + ")");
     if (SSL_CTX_use_PrivateKey_file(ctx_, key_file.c_str(), SSL_FILETYPE_PEM) != 1)
