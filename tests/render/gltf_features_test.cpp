@@ -4,6 +4,7 @@
 // emission, scenes, cameras, GLB, the feature set and render paths; and
 // malformed variants giving clear errors, and unsupported features named in
 // warnings.
+#include "render/render_variants.h"
 #include "scheduler/render_scene.h"
 #include "support/small_render.h"
 #include "support/test_scenes.h"
@@ -11,6 +12,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <iostream>
 
 namespace tessera {
 namespace {
@@ -713,13 +715,105 @@ TEST(Features, DefaultSceneRunsTheCheapestPathAndListsWhatItLeavesOut) {
   EXPECT_TRUE(j.contains("features_used") && j.contains("features_left_out") && j.contains("texture_bytes"));
 }
 
-TEST(Features, FullPathRendersTheSameImage) {
-  const Scene s = load_gltf_file(test::source_path("scenes/cornell-bunny.gltf"));
-  const RenderResult a = test::render_square(s, 24, 4, 2);
-  const RenderResult f = test::render_square(s, 24, 4, 2, "full");
-  EXPECT_EQ(f.stats.variant, "full");
-  const test::FilmMean ma = test::film_mean(a.film), mf = test::film_mean(f.film);
-  for (int c = 0; c < 3; ++c) EXPECT_NEAR(ma.mean[c], mf.mean[c], 3.0 * ma.stderr_[c] + 1e-6);
+/// A small lit scene that needs exactly the features in `bits`: a floor
+/// under a sheet and an emissive box, with vertex normals and colours,
+/// GGX, textures, an alpha mask, a clearcoat, a point light and an
+/// environment added as the bits ask. The environment goes into `cfg`.
+Scene scene_needing(FeatureSet bits, RenderConfig& cfg) {
+  test::GltfBuilder b;
+  const bool textured = bits & (feat::kTextures | feat::kAlphaMask);
+  if (textured) {
+    std::vector<uint8_t> px;  // 4×4 colour checker; odd cells transparent
+    for (int y = 0; y < 4; ++y)
+      for (int x = 0; x < 4; ++x)
+        px.insert(px.end(), {uint8_t(60 + 40 * x), uint8_t(200 - 30 * y), 120, uint8_t((x + y) % 2 ? 0 : 255)});
+    b.image(test::encode_png(4, 4, 4, px));
+    b.texture(0, b.sampler(10497, 10497, 9728));
+  }
+  json floor = lambert(vec3(0.7f, 0.6f, 0.5f));
+  if (bits & feat::kSpecular) {
+    floor["pbrMetallicRoughness"]["metallicFactor"] = 0.4;
+    floor["pbrMetallicRoughness"]["roughnessFactor"] = 0.35;
+  }
+  if (bits & feat::kTextures) floor["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", 0}};
+  if (bits & feat::kLayers) floor["extensions"]["KHR_materials_clearcoat"] = {{"clearcoatFactor", 0.6}};
+  json sheet = lambert(vec3(0.3f, 0.5f, 0.8f));
+  if (bits & feat::kAlphaMask) {
+    sheet["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", 0}};
+    sheet["alphaMode"] = "MASK";
+  }
+  test::PrimitiveSpec f = quad(b.material_json(floor), 0.0f, 2.0f);
+  if (bits & feat::kShadingNormals) {
+    f.normals = {normalize(vec3(-0.3f, -0.3f, 1)), normalize(vec3(0.3f, -0.3f, 1)), normalize(vec3(0.3f, 0.3f, 1)),
+                 normalize(vec3(-0.3f, 0.3f, 1))};
+    f.colors = {vec4(1, 0.5f, 0.5f, 1), vec4(0.5f, 1, 0.5f, 1), vec4(0.5f, 0.5f, 1, 1), vec4(1, 1, 1, 1)};
+  }
+  b.node(b.mesh({f}));
+  b.node(b.mesh({quad(b.material_json(sheet), 0.6f, 0.5f)}));
+  b.node(test::box_mesh(b, vec3(-0.4f, -0.4f, 1.4f), vec3(0.4f, 0.4f, 1.6f), b.material(vec3(0.0f), vec3(4.0f))));
+  if (bits & feat::kDeltaLights)
+    b.light({{"type", "point"}, {"intensity", 3.0}}, glm::translate(mat4(1.0f), vec3(0.8f, -0.6f, 1.0f)));
+  b.perspective_camera(glm::inverse(glm::lookAt(vec3(0.5f, -2.5f, 3.0f), vec3(0.0f), vec3(0, 0, 1))), 0.9f);
+  if (bits & feat::kEnvironment) cfg.set("environment", json::array({0.3, 0.4, 0.5}));
+  return b.load();
+}
+
+/// How far `a` is from `ref`, pixel by pixel: pixels off by more than 1e-5
+/// relative (in any channel), and the mean absolute difference over the
+/// mean value.
+struct PixelDiff {
+  int pixels_off = 0;
+  double mean_rel = 0.0;
+};
+PixelDiff pixel_diff(const std::vector<float>& a, const std::vector<float>& ref) {
+  PixelDiff d;
+  double sum_diff = 0.0, sum_ref = 0.0;
+  for (size_t p = 0; p + 2 < ref.size(); p += 3) {
+    bool off = false;
+    for (size_t c = p; c < p + 3; ++c) {
+      const double e = std::abs(double(a[c]) - double(ref[c]));
+      sum_diff += e;
+      sum_ref += std::abs(double(ref[c]));
+      off |= e > 1e-5 * (std::abs(double(ref[c])) + 1e-3);
+    }
+    d.pixels_off += off;
+  }
+  d.mean_rel = sum_diff / sum_ref;
+  return d;
+}
+
+TEST(Features, EveryVariantRendersTheFullPathsImage) {
+  // Each variant is the full path with features compiled out, so on a scene
+  // that needs no more than it has, the image is the full path's, pixel for
+  // pixel; a few pixels may take another branch on a last-bit float
+  // difference (3 of 576 on cornell-bunny).
+  constexpr int kSize = 24;
+  for (size_t v = 0; v < kFullVariant; ++v) {
+    const char* name = kRenderVariants[v].name;
+    RenderConfig cfg;
+    cfg.width = cfg.height = kSize;
+    cfg.spp = {2, 2};
+    cfg.max_depth = 4;
+    cfg.threads = 2;
+    const Scene s = scene_needing(kRenderVariants[v].features, cfg);
+    ArenaPool pool;
+    const RenderResult a = render_scene(pool, s, cfg);
+    ASSERT_EQ(a.stats.variant, name) << "the scene must select the variant under test";
+    cfg.variant = "full";
+    const RenderResult f = render_scene(pool, s, cfg);
+    ASSERT_EQ(f.stats.variant, "full");
+    const std::vector<float> ra = a.film.rgb(), rf = f.film.rgb();
+    ASSERT_GT(test::film_mean(f.film).mean.x, 1e-3) << name << ": a black image would compare equal vacuously";
+    const PixelDiff d = pixel_diff(ra, rf);
+    std::cout << "[ figure   ] " << name << ": " << d.pixels_off << " of " << kSize * kSize
+              << " pixels off, mean relative difference " << d.mean_rel << std::endl;
+    EXPECT_LE(d.pixels_off, 6) << name;
+    EXPECT_LT(d.mean_rel, 1e-5) << name;
+    // The comparison itself tells a 0.1% brighter image apart.
+    std::vector<float> brighter = rf;
+    for (float& x : brighter) x *= 1.001f;
+    EXPECT_GT(pixel_diff(brighter, rf).mean_rel, 1e-5);
+  }
 }
 
 TEST(Features, TheVariantKeyAndItsOldNameRunTheSameVariantAndStatsNameItTwice) {
