@@ -1,6 +1,8 @@
 // The `tessera converge`, `tessera scale` and `render --reference` commands
 // end to end through the binary, on a tiny cornell-bunny.
+#include "io/exr_io.h"
 #include "support/cli_run.h"
+#include "support/image_error.h"
 #include "support/test_scenes.h"
 
 #include <gtest/gtest.h>
@@ -119,8 +121,12 @@ TEST_F(ExperimentCli, RenderWithReferenceReportsTrueError) {
   ASSERT_EQ(r.code, 0) << r.out;
   std::ifstream f(stats);
   const nlohmann::json j = nlohmann::json::parse(f);
-  EXPECT_GT(j["mse"].get<double>(), 0.0);
-  EXPECT_GT(j["relmse"].get<double>(), 0.0);
+  // The error reported is the one of the image written against the
+  // reference file, both read back here (float EXRs).
+  const test::TrueError want = test::true_error(read_image((dir_ / "img.exr").string()), read_image((dir_ / "ref.exr").string()));
+  ASSERT_GT(want.mse, 0.0);
+  EXPECT_NEAR(j["mse"].get<double>(), want.mse, 1e-6 * want.mse);
+  EXPECT_NEAR(j["relmse"].get<double>(), want.relmse, 1e-6 * want.relmse);
   EXPECT_EQ(j["relmse_epsilon"].get<double>(), 0.01);
   EXPECT_GT(j["est_relmse"].get<double>(), 0.0);
   EXPECT_GT(j["est_efficiency"].get<double>(), 0.0);

@@ -2,12 +2,14 @@
 // that scene's folder at request time and the stats carry the true error;
 // inline scenes, paths out of the folder, missing files and mis-sized images
 // are 4xx answers naming the field, never failed jobs.
+#include "support/image_error.h"
 #include "support/server_fixture.h"
 
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 
 namespace tessera::test {
 namespace {
@@ -63,8 +65,14 @@ TEST_F(ServerReference, NamedSceneGetsTheTrueErrorInItsStats) {
   ASSERT_TRUE(r2);
   ASSERT_EQ(r2->status, 200) << r2->body;
   const nlohmann::json st2 = stats_of(r2);
-  EXPECT_GT(st2["mse"].get<double>(), 0.0) << "another seed differs from the reference";
-  EXPECT_GT(st2["relmse"].get<double>(), 0.0);
+  // The stats' error is the one of the image served against the reference
+  // file, both decoded here (float EXRs: the film's own values).
+  std::ifstream ref_file(dir_ / "scenes" / "refs" / "box-16.exr", std::ios::binary);
+  const std::string ref_bytes((std::istreambuf_iterator<char>(ref_file)), std::istreambuf_iterator<char>());
+  const TrueError want = true_error(decode(r2->body), decode(ref_bytes));
+  ASSERT_GT(want.mse, 0.0) << "another seed differs from the reference";
+  EXPECT_NEAR(st2["mse"].get<double>(), want.mse, 1e-6 * want.mse);
+  EXPECT_NEAR(st2["relmse"].get<double>(), want.relmse, 1e-6 * want.relmse);
 
   auto plain = post_json(c, "/v1/render", render_body(named("box"), tiny_config(16, 4)));
   ASSERT_TRUE(plain);
