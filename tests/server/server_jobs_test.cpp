@@ -1,9 +1,40 @@
 // Asynchronous jobs and batches: lifecycle, cancellation (DELETE and a
 // client that hangs up), the thread × sampler sweep and its summary, a full queue.
+#include "io/gltf_loader.h"
+#include "scheduler/render_scene.h"
 #include "support/server_fixture.h"
+
+#include <OpenImageIO/imageio.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
 
 namespace tessera::test {
 namespace {
+
+/// The RGB codes of an 8-bit PNG (its bytes), read back with OpenImageIO.
+std::vector<uint8_t> png_codes(const std::string& bytes, int width, int height) {
+  const std::string path =
+      (std::filesystem::temp_directory_path() / ("tessera_preview_" + std::to_string(getpid()) + ".png")).string();
+  std::ofstream(path, std::ios::binary) << bytes;
+  std::vector<uint8_t> rgb;
+  auto in = OIIO::ImageInput::open(path);
+  EXPECT_TRUE(in) << OIIO::geterror();
+  if (in) {
+    EXPECT_EQ(std::string(in->format_name()), "png");
+    EXPECT_EQ(in->spec().width, width);
+    EXPECT_EQ(in->spec().height, height);
+    EXPECT_GE(in->spec().nchannels, 3);
+    rgb.resize(size_t(width) * size_t(height) * 3);
+    EXPECT_TRUE(in->read_image(0, 0, 0, 3, OIIO::TypeDesc::UINT8, rgb.data()));
+    in->close();
+  }
+  std::filesystem::remove(path);
+  return rgb;
+}
 
 using namespace std::chrono_literals;
 
@@ -35,15 +66,35 @@ TEST(ServerJobs, LifecycleFromQueuedToDoneWithImageAndPreview) {
   ASSERT_TRUE(img);
   ASSERT_EQ(img->status, 200);
   const RgbImage exr = decode(img->body);
-  EXPECT_EQ(exr.width, 24);
-  EXPECT_EQ(exr.height, 24);
+  ASSERT_EQ(exr.width, 24);
+  ASSERT_EQ(exr.height, 24);
+  // The job's image is the library's render of the same scene and config.
+  {
+    ArenaPool pool;
+    const RenderResult lib = render_scene(pool, load_gltf_file(source_path("scenes/cornell-bunny.gltf")),
+                                          RenderConfig::from_json(tiny_config(24, 2)));
+    const std::vector<float> want = lib.film.rgb();
+    ASSERT_EQ(exr.rgb.size(), want.size());
+    size_t off = 0;
+    for (size_t i = 0; i < want.size(); ++i) off += std::abs(exr.rgb[i] - want[i]) > 1e-6f * (std::abs(want[i]) + 1e-3f);
+    EXPECT_EQ(off, 0u) << "values that differ from the library's render";
+  }
 
   auto png = c.Get(links["preview_url"].get<std::string>().c_str());
   ASSERT_TRUE(png);
   ASSERT_EQ(png->status, 200);
   EXPECT_EQ(png->get_header_value("Content-Type"), "image/png");
-  ASSERT_GT(png->body.size(), 8u);
-  EXPECT_EQ(png->body.substr(1, 3), "PNG");
+  // The preview is the EXR clamped to [0, 1] through the sRGB curve
+  // (IEC 61966-2-1), 8 bits: every code within 1 of that.
+  const std::vector<uint8_t> codes = png_codes(png->body, 24, 24);
+  ASSERT_EQ(codes.size(), exr.rgb.size());
+  int worst = 0;
+  for (size_t i = 0; i < codes.size(); ++i) {
+    const double v = std::clamp(double(exr.rgb[i]), 0.0, 1.0);
+    const double srgb = v <= 0.0031308 ? 12.92 * v : 1.055 * std::pow(v, 1.0 / 2.4) - 0.055;
+    worst = std::max(worst, std::abs(int(codes[i]) - int(std::lround(255.0 * srgb))));
+  }
+  EXPECT_LE(worst, 1);
 
   // A finished job cannot be cancelled; an unknown one is not found.
   auto del = c.Delete(("/v1/jobs/" + id).c_str());
