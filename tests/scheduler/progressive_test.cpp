@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include <iostream>
+
 namespace tessera {
 namespace {
 
@@ -157,15 +159,19 @@ TEST(ProgressiveRender, TimeLimitIsRespectedWithinAPass) {
   ASSERT_EQ(r.stats.stop_reason, StopReason::TimeLimit);
   ASSERT_GE(p.size(), 3u);
   for (size_t i = 1; i < p.size(); ++i) EXPECT_EQ(p[i].spp, 2 * p[i - 1].spp);
-  // Each pass ran because its predicted end was inside the limit, and the
-  // pass after the last was predicted to end past it.
-  for (size_t i = 2; i < p.size(); ++i) {
-    const PassDecision d = next_progressive_pass(c, std::vector<PassRecord>(p.begin(), p.begin() + long(i)));
-    EXPECT_EQ(d.samples, p[i].spp - p[i - 1].spp);
-    EXPECT_LE(p[i - 1].seconds + d.predicted_seconds, c.time_limit_s);
-  }
-  const PassDecision stop = next_progressive_pass(c, p);
-  EXPECT_GT(p.back().seconds + stop.predicted_seconds, c.time_limit_s);
+  // The documented rule, worked out here: the total doubles each pass, and a
+  // pass starts only if the seconds per sample of the pass just done, times
+  // its samples, end it inside the limit; the pass after the last would not.
+  const auto predicted_end = [&](size_t done) {  // after passes [0, done), of the next one
+    const double prev_end = done >= 2 ? p[done - 2].seconds : 0.0;
+    const uint64_t prev_spp = done >= 2 ? p[done - 2].spp : 0;
+    const double per_sample = (p[done - 1].seconds - prev_end) / double(p[done - 1].spp - prev_spp);
+    return p[done - 1].seconds + per_sample * double(p[done - 1].spp);
+  };
+  for (size_t i = 0; i < p.size(); ++i) EXPECT_EQ(p[i].spp, uint64_t(1) << i);
+  for (size_t i = 1; i < p.size(); ++i) EXPECT_LE(predicted_end(i), c.time_limit_s * (1.0 + 1e-9)) << "pass " << i;
+  EXPECT_GT(predicted_end(p.size()), c.time_limit_s);
+  EXPECT_EQ(r.stats.samples_per_pixel, p.back().spp);
   // Overrun only by a misprediction of the last pass (timing on a shared machine).
   EXPECT_LT(r.stats.render_seconds, 2.0 * c.time_limit_s);
 }
@@ -188,7 +194,14 @@ TEST(ProgressiveRender, ReferenceGivesRelMsePerPassAndItFalls) {
   EXPECT_EQ(r.stats.samples_per_pixel, 64u);
   ASSERT_EQ(r.stats.passes.size(), 7u);  // 1 2 4 8 16 32 64
   for (const PassRecord& p : r.stats.passes) ASSERT_TRUE(p.relmse.has_value());
-  EXPECT_LT(*r.stats.passes.back().relmse, 0.25 * *r.stats.passes[1].relmse);
+  // From 2 to 64 spp relMSE falls by more than the 32× of independent
+  // samples (the default sampler converges faster than 1/spp): over seeds
+  // 1–10 (reference seeds 100–109) 60–77×, mean 67, sd 6; 45–90 is about
+  // 3.5 sd either side.
+  const double fall = *r.stats.passes[1].relmse / *r.stats.passes.back().relmse;
+  std::cout << "[ figure   ] relMSE fall from 2 to 64 spp: " << fall << std::endl;
+  EXPECT_GT(fall, 45.0);
+  EXPECT_LT(fall, 90.0);
   ASSERT_TRUE(r.stats.relmse && r.stats.mse);
   EXPECT_DOUBLE_EQ(*r.stats.relmse, *r.stats.passes.back().relmse);
 
