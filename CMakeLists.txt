@@ -16,6 +16,12 @@ set_property(CACHE TESSERA_SANITIZE PROPERTY STRINGS "" address thread)
 if(TESSERA_SANITIZE AND NOT TESSERA_SANITIZE MATCHES "^(address|thread)$")
   message(FATAL_ERROR "TESSERA_SANITIZE must be empty, address or thread (got '${TESSERA_SANITIZE}')")
 endif()
+# libFuzzer targets over every parser of outside input (tests/fuzz/,
+# tools/fuzz.sh): clang only, ASan and UBSan on, the whole tree instrumented.
+option(TESSERA_FUZZ "Build the libFuzzer targets (clang)" OFF)
+if(TESSERA_FUZZ AND NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  message(FATAL_ERROR "TESSERA_FUZZ needs clang (CXX=clang++), not ${CMAKE_CXX_COMPILER_ID}")
+endif()
 # Off by default: the main build (tools/bootstrap.sh render) needs only the
 # `tessera` executable; the test build turns this on.
 option(TESSERA_BUILD_TESTS "Build the GoogleTest suite" OFF)
@@ -25,7 +31,10 @@ add_compile_options(-Wall -Wextra)
 if(TESSERA_NATIVE)
   add_compile_options(-march=native)
 endif()
-if(TESSERA_SANITIZE STREQUAL "address")
+if(TESSERA_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+elseif(TESSERA_SANITIZE STREQUAL "address")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 elseif(TESSERA_SANITIZE STREQUAL "thread")
@@ -59,6 +68,9 @@ add_subdirectory(lab)        # studies and the stability cases
 add_subdirectory(bench)      # benchmarks
 add_subdirectory(tools)      # the command-line front ends
 
+if(TESSERA_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 if(TESSERA_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)

@@ -3,7 +3,7 @@
 #   tools/bootstrap.sh render   install the product's packages, build `tessera` only,
 #                               render the default scene
 #   tools/bootstrap.sh test     install packages (and, if PyPI answers, FLIP), build,
-#                               run the whole test suite
+#                               run the whole test suite and a smoke run of the fuzzers
 #   tools/bootstrap.sh flip     optional: NVIDIA's FLIP (PyPI flip-evaluator) in .venv,
 #                               for the `flip` stat of renders with a reference
 # .ci/run calls the `test` mode, so CI proves the install steps too.
@@ -14,12 +14,13 @@ mode="${1:-render}"
 # What `tessera` needs to build and run, and what the test suite adds
 # (GoogleTest, Embree for the traversal benchmark's comparison, the plot
 # scripts' matplotlib and numpy, curl for the server tests, Chromium and
-# Selenium for the web page's browser test).
+# Selenium for the web page's browser test, openssl for the TLS test's
+# certificate, clang and its libFuzzer runtime for the fuzz targets' smoke run).
 PRODUCT_PACKAGES=(cmake ninja-build g++ pkg-config
   libtbb-dev libglm-dev libtinygltf-dev libopenimageio-dev openimageio-tools
   libcpp-httplib-dev nlohmann-json3-dev libsqlite3-dev libssl-dev python3)
 TEST_PACKAGES=(libgtest-dev libembree-dev python3-matplotlib python3-numpy curl
-  chromium chromium-driver python3-selenium)
+  chromium chromium-driver python3-selenium openssl clang libclang-rt-14-dev)
 
 install_packages() {
   local missing=()
@@ -65,6 +66,8 @@ case "$mode" in
     configure build -DTESSERA_BUILD_TESTS=ON
     cmake --build build --parallel "$(nproc)"
     ctest --test-dir build --output-on-failure --parallel "$(nproc)" --timeout 900
+    # Each fuzz target for a few seconds over its seeds and regression inputs.
+    tools/fuzz.sh 10
     ;;
   flip)
     install_flip
