@@ -133,12 +133,11 @@ std::string HttpServer::admit(const std::string& ip) {
   std::lock_guard lock(mu_);
   if (open_ >= limits_.max_connections)
     return "the server has " + std::to_string(open_) + " connections open, its limit (--max-connections): retry later";
-  size_t& mine = per_client_[ip];
-  if (mine >= limits_.max_client_connections) {
-    if (mine == 0) per_client_.erase(ip);
+  const auto it = per_client_.find(ip);
+  const size_t mine = it == per_client_.end() ? 0 : it->second;
+  if (mine >= limits_.max_client_connections)
     return std::to_string(mine) + " connections from " + ip + " are open, the limit per client (--max-client-connections)";
-  }
-  ++mine;
+  ++per_client_[ip];
   ++open_;
   return "";
 }
