@@ -13,6 +13,7 @@ import sys
 
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 MAX_SEED = 1 << 20  # the fuzz runs' -max_len
+MAX_RENDERED_SEED = 64 << 10
 
 
 def packed_gltf(path):
@@ -50,6 +51,10 @@ def main():
         body = json.dumps({"scene": spec, "config": config}, separators=(",", ":")).encode()
         if len(body) <= MAX_SEED:
             (out / "request" / ("%02d-%s.json" % (i, path.stem))).write_bytes(body)
+        # The HTTP target renders what it is sent: large models would take
+        # seconds per input under the sanitizers (their BVH build), so only
+        # the small ones seed it.
+        if len(body) <= MAX_RENDERED_SEED:
             (out / "http" / ("%02d-%s.http" % (i, path.stem))).write_bytes(http_post("/v1/render", body))
     named = json.dumps({"scene": {"name": "triangle"}, "config": config}).encode()  # tests/fuzz/scenes/
     (out / "request" / "named.json").write_bytes(named)
