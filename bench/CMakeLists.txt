@@ -42,3 +42,9 @@ target_compile_definitions(tessera_peer_bench PRIVATE TESSERA_SOURCE_DIR="${PROJ
 add_executable(tessera_job_store_bench job_store_bench.cpp)
 target_link_libraries(tessera_job_store_bench PRIVATE tessera_server)
 target_compile_definitions(tessera_job_store_bench PRIVATE TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Budgets that are used: the share of each time limit a render uses, and how
+# close to each relMSE target it stops, over many seeds.
+add_executable(tessera_budget_bench budget_bench.cpp)
+target_link_libraries(tessera_budget_bench PRIVATE tessera_bench)
+target_compile_definitions(tessera_budget_bench PRIVATE TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

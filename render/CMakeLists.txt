@@ -1,5 +1,5 @@
-add_library(tessera_render camera_choice.cpp config_environment.cpp config_reference.cpp environment_choice.cpp json_fields.cpp error_metrics.cpp film.cpp path_integrator.cpp
-  path_integrator_record.cpp render_config.cpp scene_features.cpp)
+add_library(tessera_render adaptive_spec.cpp camera_choice.cpp config_environment.cpp config_reference.cpp environment_choice.cpp json_fields.cpp error_metrics.cpp film.cpp path_integrator.cpp
+  path_integrator_record.cpp render_config.cpp scene_features.cpp stratum_order.cpp)
 target_link_libraries(tessera_render PUBLIC tessera_shading tessera_lights tessera_io nlohmann_json::nlohmann_json)
 
 # The path loop is compiled once per variant (kRenderVariants in

@@ -7,7 +7,9 @@
 #include "core/image.h"
 #include "render/film.h"
 
+#include <cmath>
 #include <cstddef>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -21,6 +23,22 @@ inline constexpr double kRelMseEpsilon = 1e-2;
 /// estimate (see README). Empty when some pixel has fewer than 2 samples:
 /// a variance needs two.
 [[nodiscard]] std::optional<double> estimated_relmse(const Film& film, double eps = kRelMseEpsilon);
+
+/// One pixel's share of that estimate as a relative standard error:
+/// sqrt(mean over channels of Var(mean) / (mean² + ε)). Adaptive sampling
+/// stops a pixel on it: relative, so a dark pixel and a bright one stop at
+/// the same visible noise, and the ε keeps a near-black pixel from sampling
+/// forever; a film whose pixels all stopped at t estimates relMSE ≤ t².
+/// Infinite below 2 samples.
+[[nodiscard]] inline double pixel_relative_error(const FilmPixel& p, double eps = kRelMseEpsilon) {
+  if (p.n < 2) return std::numeric_limits<double>::infinity();
+  double sum = 0.0;
+  for (int c = 0; c < 3; ++c) {
+    const double m = p.mean(c);
+    sum += p.variance_of_mean(c) / (m * m + eps);
+  }
+  return std::sqrt(sum / 3.0);
+}
 
 struct ReferenceError {
   double mse = 0.0;     ///< mean over pixels and channels of (value − ref)²

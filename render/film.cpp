@@ -2,6 +2,9 @@
 
 #include "io/exr_io.h"
 
+#include <algorithm>
+#include <functional>
+
 namespace tessera {
 
 std::vector<float> Film::rgb() const {
@@ -42,6 +45,12 @@ std::vector<ChannelPlane> Film::extra_channels() const {
       }
       out.push_back(std::move(p));
     }
+  }
+  const bool uniform = std::adjacent_find(taken_.begin(), taken_.end(), std::not_equal_to<>()) == taken_.end();
+  if (spp_channel_ || !uniform) {
+    ChannelPlane spp{"spp", std::vector<float>(n)};
+    for (size_t i = 0; i < n; ++i) spp.values[i] = float(taken_[i]);  // exact up to 2^24, the cap
+    out.push_back(std::move(spp));
   }
   return out;
 }

@@ -2,9 +2,11 @@
 /// The image being rendered: per pixel, the sum and the sum of squares of its
 /// sample values in double (the error estimate needs the variance; float sums
 /// lose it at high sample counts), the number of finite samples and how
-/// many of them were opaque (alpha). A box pixel filter: each sample lands in
-/// exactly one pixel. With AOVs requested (render/aov.h), a second buffer
-/// sums what each camera ray hit first.
+/// many of them were opaque (alpha), and apart from these the samples taken
+/// (finite or not: the index of its next sample), which differ between
+/// pixels under adaptive sampling or a pass cut short by a time limit. A box
+/// pixel filter: each sample lands in exactly one pixel. With AOVs requested
+/// (render/aov.h), a second buffer sums what each camera ray hit first.
 #include "core/image.h"
 #include "core/math.h"
 #include "render/aov.h"
@@ -63,6 +65,7 @@ class Film {
       : width_(width),
         height_(height),
         pixels_(size_t(width) * size_t(height)),
+        taken_(pixels_.size(), 0),
         aovs_(aovs),
         aov_sums_(aovs ? pixels_.size() * aov_slot::kCount : 0) {}
 
@@ -71,6 +74,12 @@ class Film {
   [[nodiscard]] FilmPixel& at(int x, int y) { return pixels_[size_t(y) * size_t(width_) + size_t(x)]; }
   [[nodiscard]] const FilmPixel& at(int x, int y) const { return pixels_[size_t(y) * size_t(width_) + size_t(x)]; }
   [[nodiscard]] const std::vector<FilmPixel>& pixels() const { return pixels_; }
+  /// Samples taken by each pixel, row-major: the index its next sample has.
+  [[nodiscard]] const std::vector<uint32_t>& samples_taken() const { return taken_; }
+  [[nodiscard]] uint32_t& taken_at(int x, int y) { return taken_[size_t(y) * size_t(width_) + size_t(x)]; }
+  /// Write the per-pixel sample counts as channel "spp" even when they are
+  /// all equal (an adaptive render always has the channel).
+  void keep_spp_channel(bool on) { spp_channel_ = on; }
   [[nodiscard]] AovSet aovs() const { return aovs_; }
   /// The pixel's AOV sums (aov_slot layout), or null when no AOV is kept.
   [[nodiscard]] double* aov_at(int x, int y) {
@@ -82,7 +91,8 @@ class Film {
   /// The same means as an image (what encoders and metrics take).
   [[nodiscard]] RgbImage image() const { return RgbImage{width_, height_, rgb()}; }
   /// The channels an EXR carries beside R, G, B: A (alpha: the fraction of
-  /// opaque samples), then the requested AOVs in kAovs order.
+  /// opaque samples), then the requested AOVs in kAovs order, then "spp"
+  /// (samples taken) when the counts differ between pixels or keep_spp_channel().
   [[nodiscard]] std::vector<ChannelPlane> extra_channels() const;
   /// Mean of each channel over the image.
   [[nodiscard]] dvec3 mean_rgb() const;
@@ -91,6 +101,8 @@ class Film {
  private:
   int width_ = 0, height_ = 0;
   std::vector<FilmPixel> pixels_;
+  std::vector<uint32_t> taken_;
+  bool spp_channel_ = false;
   AovSet aovs_ = 0;
   std::vector<double> aov_sums_;
 };

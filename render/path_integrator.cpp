@@ -1,6 +1,7 @@
 #include "render/path_integrator.h"
 
 #include "core/denormals.h"
+#include "render/stratum_order.h"
 #include "sampling/sampler.h"
 
 namespace tessera {
@@ -46,19 +47,26 @@ PathIntegrator::PathIntegrator(const Scene& scene, const Accel& accel, const Are
   }
   const SamplerSetup setup{cfg_.sampler, cfg_.seed, cfg_.width, cfg_.height};
   with_sampler(setup, [&](auto& prototype) {
-    tile_fn_ = [this, prototype](const Tile& tile, Film& film, TraceCounters& c, uint64_t first, uint64_t count) {
+    tile_fn_ = [this, prototype](const Tile& tile, Film& film, TraceCounters& c, uint64_t first, uint64_t count,
+                                 const uint32_t* counts) {
       NoRayRecorder none;
       with_variant(variant_, [&](auto fs) {
-        render_tile_with<decltype(fs)::value>(prototype, tile, &film, c, first, count, none);
+        render_tile_with<decltype(fs)::value>(prototype, tile, &film, c, first, count, counts, none);
       });
     };
   });
+  strata_ = stratum_order(cfg_.spp[0], cfg_.spp[1]);
 }
 
 void PathIntegrator::render_tile(const Tile& tile, Film& film, TraceCounters& counters, uint64_t first_sample,
                                  uint64_t count) const {
   DenormalsOff denormals_off;
-  tile_fn_(tile, film, counters, first_sample, count);
+  tile_fn_(tile, film, counters, first_sample, count, nullptr);
+}
+
+void PathIntegrator::render_tile(const Tile& tile, Film& film, TraceCounters& counters, const uint32_t* counts) const {
+  DenormalsOff denormals_off;
+  tile_fn_(tile, film, counters, 0, 0, counts);
 }
 
 // The path loop of each variant is compiled in its own translation unit

@@ -45,6 +45,11 @@ class PathIntegrator {
   void render_tile(const Tile& tile, Film& film, TraceCounters& counters) const {
     render_tile(tile, film, counters, 0, uint64_t(cfg_.samples_per_pixel()));
   }
+  /// Renders counts[i] more samples of each pixel i in `tile` (i row-major
+  /// over the image), from the pixel's own next sample index
+  /// (Film::samples_taken): a pixel's k-th sample is the same value whatever
+  /// its neighbours took.
+  void render_tile(const Tile& tile, Film& film, TraceCounters& counters, const uint32_t* counts) const;
 
   /// Traces the same paths as render_tile() but writes no film: every ray
   /// goes to `rec` (for `tessera bench traverse`). Compiled apart from the
@@ -90,7 +95,7 @@ class PathIntegrator {
 
   template <FeatureSet F, typename Sampler, typename Recorder>
   void render_tile_with(Sampler sampler, const Tile& tile, Film* film, TraceCounters& c, uint64_t first,
-                        uint64_t count, Recorder& rec) const;
+                        uint64_t count, const uint32_t* counts, Recorder& rec) const;
 
   const Scene& scene_;
   const Accel& accel_;
@@ -103,11 +108,12 @@ class PathIntegrator {
   SceneFeatures features_;
   size_t variant_ = kFullVariant;
   bool environment_visible_ = true;
+  std::vector<uint32_t> strata_;  ///< stratum_order() of the spp grid
   /// render_tile_with() bound to a sampler built once here: building one
   /// (Owen prefix tables, ~5 ms) per tile cost more than a small tile's
   /// samples, and a progressive render pays it every pass. Each tile copies
   /// the prototype (its tables are shared, read-only).
-  std::function<void(const Tile&, Film&, TraceCounters&, uint64_t, uint64_t)> tile_fn_;
+  std::function<void(const Tile&, Film&, TraceCounters&, uint64_t, uint64_t, const uint32_t*)> tile_fn_;
 };
 
 }  // namespace tessera

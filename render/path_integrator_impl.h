@@ -364,9 +364,10 @@ inline void add_first_hit(double* s, const FirstHit& f) {
 
 template <FeatureSet F, typename Sampler, typename Recorder>
 void PathIntegrator::render_tile_with(Sampler sampler, const Tile& tile, Film* film, TraceCounters& c, uint64_t first,
-                                      uint64_t count, Recorder& rec) const {
+                                      uint64_t count, const uint32_t* counts, Recorder& rec) const {
   const int sx = cfg_.spp[0];
   const int sy = cfg_.spp[1];
+  const uint64_t round = uint64_t(sx) * uint64_t(sy);
   const float inv_w = 1.0f / float(cfg_.width);
   const float inv_h = 1.0f / float(cfg_.height);
   const float clamp = cfg_.clamp;
@@ -377,14 +378,22 @@ void PathIntegrator::render_tile_with(Sampler sampler, const Tile& tile, Film* f
       // split into passes (progressive rendering relies on it).
       FilmPixel acc;
       double* aov = nullptr;
+      uint64_t begin = first, end = first + count;
       if constexpr (!Recorder::kRecords) {
+        if (counts) {
+          const uint64_t n = counts[size_t(y) * size_t(cfg_.width) + size_t(x)];
+          if (n == 0) continue;
+          begin = film->taken_at(x, y);
+          end = begin + n;
+        }
         acc = film->at(x, y);
         aov = film->aov_at(x, y);
       }
-      for (uint64_t s = first; s < first + count; ++s) {
+      for (uint64_t s = begin; s < end; ++s) {
         sampler.start_pixel_sample(glm::ivec2(x, y), s);
-        // Jittered strata: sample s lands in stratum (s mod X, (s / X) mod Y).
-        const int stratum = int(s % uint64_t(sx * sy));
+        // Jittered strata: sample s lands in stratum strata_[s mod X·Y]
+        // (render/stratum_order.h), column stratum mod X, row stratum / X.
+        const int stratum = strata_.empty() ? int(s % round) : int(strata_[size_t(s % round)]);
         const vec2 jitter = sampler.get_pixel2d();
         const float fx = (float(x) + (float(stratum % sx) + jitter.x) / float(sx)) * inv_w;
         const float fy = (float(y) + (float(stratum / sx) + jitter.y) / float(sy)) * inv_h;
@@ -404,7 +413,10 @@ void PathIntegrator::render_tile_with(Sampler sampler, const Tile& tile, Film* f
         }
         acc.add(L, first.opaque);
       }
-      if constexpr (!Recorder::kRecords) film->at(x, y) = acc;
+      if constexpr (!Recorder::kRecords) {
+        film->at(x, y) = acc;
+        film->taken_at(x, y) = uint32_t(end);
+      }
     }
   }
 }

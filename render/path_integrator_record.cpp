@@ -12,7 +12,7 @@ void PathIntegrator::record_tile(const Tile& tile, RayRecorder& rec, TraceCounte
   const SamplerSetup setup{cfg_.sampler, cfg_.seed, cfg_.width, cfg_.height};
   with_sampler(setup, [&](auto& sampler) {
     with_variant(variant_, [&](auto fs) {
-      render_tile_with<decltype(fs)::value>(sampler, tile, nullptr, counters, first_sample, count, rec);
+      render_tile_with<decltype(fs)::value>(sampler, tile, nullptr, counters, first_sample, count, nullptr, rec);
     });
   });
 }

@@ -14,7 +14,7 @@ inline constexpr FeatureSet kPathFeatures = kRenderVariants[TESSERA_VARIANT].fea
 
 #define TESSERA_INSTANTIATE(S)                                                    \
   template void PathIntegrator::render_tile_with<kPathFeatures, S, NoRayRecorder>( \
-      S, const Tile&, Film*, TraceCounters&, uint64_t, uint64_t, NoRayRecorder&) const;
+      S, const Tile&, Film*, TraceCounters&, uint64_t, uint64_t, const uint32_t*, NoRayRecorder&) const;
 TESSERA_FOR_EACH_SAMPLER(TESSERA_INSTANTIATE)
 #undef TESSERA_INSTANTIATE
 

@@ -154,6 +154,11 @@ Format<EnvironmentSpec> environment_spec() {
           [](const EnvironmentSpec& s) { return environment_spec_to_json(s); }};
 }
 
+Format<AdaptiveSpec> adaptive_spec() {
+  return {[](const std::string& k, const json& v) { return parse_adaptive_spec(v, "config." + k); },
+          [](const AdaptiveSpec& a) { return adaptive_spec_to_json(a); }};
+}
+
 /// A list of names from kAovs, each at most once.
 Format<AovSet> aov_set() {
   return {[](const std::string& k, const json& v) {
@@ -221,6 +226,7 @@ const std::vector<Key>& config_keys() {
       key("time_limit_s", &C::time_limit_s, nonneg("seconds, 0 = off")),
       key("target_relmse", &C::target_relmse, nonneg("0 = off")),
       key("max_spp", &C::max_spp, max_spp()),
+      key("adaptive", &C::adaptive, adaptive_spec()),
       key("reference", &C::reference, file_name()),
       key("variant", &C::variant, variant_name()),
       key("camera", &C::camera, camera_spec()),

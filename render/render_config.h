@@ -4,6 +4,7 @@
 /// validates each key and throws InputError naming the key, the value and
 /// what is allowed.
 #include "accel/accel_info.h"
+#include "render/adaptive_spec.h"
 #include "core/input_error.h"
 #include "core/named_values.h"
 #include "render/aov.h"
@@ -65,11 +66,13 @@ struct RenderConfig {
   float clamp = 0.0f;  ///< max sample luminance-scaled value; 0 = off
   int scene_index = -1;
   bool half_float = false;  ///< EXR channels as half instead of float
-  // Progressive rendering (off while both rules are 0): passes of 1, 1, 2, 4 …
-  // rounds of spp X×Y samples until a rule is met or max_spp is reached.
-  double time_limit_s = 0.0;   ///< no pass is started that is predicted to end past this; 0 = off
-  double target_relmse = 0.0;  ///< stop once the estimated relMSE is at most this; 0 = off
-  uint64_t max_spp = 0;        ///< cap on samples per pixel in progressive mode (whole rounds); 0 = 2^24
+  // Progressive rendering (off while both rules are 0 and adaptive is off):
+  // passes (scheduler/progressive_plan.h) until a rule is met or max_spp is reached.
+  double time_limit_s = 0.0;   ///< render seconds the passes are sized to fill; 0 = off
+  double target_relmse = 0.0;  ///< stop once the relMSE (true with a reference, else estimated) is at most this; 0 = off
+  uint64_t max_spp = 0;        ///< cap on samples per pixel in progressive mode; 0 = 2^24
+  /// Per-pixel stopping (render/adaptive_spec.h); off by default.
+  AdaptiveSpec adaptive;
   std::string reference;       ///< reference image, a file name inside the scene's folder; "" = none
   /// Key "variant" (and its old name "render_path", still accepted): "auto",
   /// the cheapest compiled variant covering the scene's features; or a
@@ -83,7 +86,7 @@ struct RenderConfig {
   AovSet aovs = 0;
 
   [[nodiscard]] int samples_per_pixel() const { return spp[0] * spp[1]; }
-  [[nodiscard]] bool progressive() const { return time_limit_s > 0.0 || target_relmse > 0.0; }
+  [[nodiscard]] bool progressive() const { return time_limit_s > 0.0 || target_relmse > 0.0 || adaptive.enabled(); }
   [[nodiscard]] int light_samples_per_point() const { return light_samples[0] * light_samples[1]; }
   /// The effective thread count (threads = 0 resolved to the machine's cores).
   [[nodiscard]] int resolved_threads() const;

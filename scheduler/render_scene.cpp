@@ -7,7 +7,9 @@
 #include "scheduler/work_progress.h"
 #include "scheduler/render_session.h"
 
+#include <algorithm>
 #include <chrono>
+#include <numeric>
 #include <optional>
 #include <string>
 
@@ -34,10 +36,24 @@ std::optional<std::string> black_image_warning(const Film& film, const RenderSes
   return "the image is black: no light reaches the camera (lights blocked, facing away, or max_depth too small)";
 }
 
+double now_seconds(const RenderCallbacks& cb) {
+  if (cb.clock) return cb.clock();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+/// The samples each pixel took: their least, mean and most.
+void record_sample_counts(const Film& film, RenderStats& st) {
+  const std::vector<uint32_t>& taken = film.samples_taken();
+  const auto [lo, hi] = std::minmax_element(taken.begin(), taken.end());
+  st.samples_per_pixel = *hi;
+  st.spp_min = *lo;
+  st.spp_max = *hi;
+  st.spp_mean = double(std::accumulate(taken.begin(), taken.end(), uint64_t(0))) / double(taken.size());
+}
+
 }  // namespace
 
 RenderResult render_scene(ArenaPool& pool, const Scene& scene, const RenderConfig& cfg, const RenderCallbacks& cb) {
-  using Clock = std::chrono::steady_clock;
   RenderResult out;
   RenderStats& st = out.stats;
   RenderSession session(pool, scene, cfg, cb.environment_map, cb.prepared);
@@ -75,27 +91,39 @@ RenderResult render_scene(ArenaPool& pool, const Scene& scene, const RenderConfi
   st.thread_busy_seconds.assign(size_t(threads), 0.0);
   st.thread_tiles.assign(size_t(threads), 0);
   st.progressive = cfg.progressive();
+  st.time_limit_s = cfg.time_limit_s;
   st.relmse_epsilon = kRelMseEpsilon;
 
-  const auto t0 = Clock::now();
+  const double t0 = now_seconds(cb);
+  const auto elapsed = [&] { return now_seconds(cb) - t0; };
+  const uint64_t pixels = uint64_t(cfg.width) * uint64_t(cfg.height);
+  RenderSession::TileGate closed;
   for (;;) {
-    const PassDecision next = st.progressive ? next_progressive_pass(cfg, st.passes)
-                              : st.passes.empty() ? PassDecision{samples_per_round(cfg), StopReason::Complete, 0.0}
-                                                  : PassDecision{};
-    if (next.samples == 0) {
-      st.stop_reason = next.reason;
+    PassPlan plan;
+    if (st.progressive) {
+      plan = next_progressive_pass(cfg, st.passes, session.film());
+    } else if (st.passes.empty()) {
+      plan.uniform = samples_per_round(cfg);
+      plan.samples = plan.uniform * pixels;
+    }
+    if (plan.stop()) {
+      st.stop_reason = plan.reason;
       break;
     }
     ProgressFn progress = cb.progress;
     if (cb.work_done) {
-      progress = [&, samples = next.samples](size_t done, size_t total) {
+      const uint64_t pass_spp = (plan.samples + pixels - 1) / pixels;
+      progress = [&, pass_spp](size_t done, size_t total) {
         if (cb.progress) cb.progress(done, total);
-        const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
-        cb.work_done(planned_work_fraction(cfg, st.passes, samples, total ? double(done) / double(total) : 1.0, elapsed));
+        cb.work_done(planned_work_fraction(cfg, st.passes, pass_spp, total ? double(done) / double(total) : 1.0, elapsed()));
       };
     }
-    ScheduleResult sr = session.add_samples(next.samples, progress, cb.cancel, cb.tile_done);
-    const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+    ScheduleResult sr = plan.has_counts()
+                            ? session.add_samples(plan.per_pixel.counts, progress, cb.cancel, cb.tile_done, closed)
+                            : session.add_samples(plan.uniform, progress, cb.cancel, cb.tile_done, closed);
+    // From the second pass on no tile starts past the time limit: the first
+    // always completes, so the image has at least its samples everywhere.
+    if (cfg.time_limit_s > 0.0 && !closed) closed = [&] { return elapsed() >= cfg.time_limit_s; };
     st.counters += sr.counters;
     for (size_t i = 0; i < n_tiles; ++i) {  // a tile's cost over all passes
       out.tile_records[i].seconds += sr.tiles[i].seconds;
@@ -107,28 +135,41 @@ RenderResult render_scene(ArenaPool& pool, const Scene& scene, const RenderConfi
       st.thread_busy_seconds[t] += sr.thread_busy_seconds[t];
       st.thread_tiles[t] += sr.thread_tiles[t];
     }
-    st.render_seconds = elapsed;
+    st.tiles_cut += sr.tiles_cut;
+    st.render_seconds = elapsed();
     if (sr.cancelled) {
       st.cancelled = true;
       st.stop_reason = StopReason::Cancelled;
       break;
     }
-    PassRecord p{session.samples_per_pixel(), elapsed, estimated_relmse(session.film()), std::nullopt};
+    const std::vector<uint32_t>& taken = session.film().samples_taken();
+    PassRecord p;
+    p.spp = *std::max_element(taken.begin(), taken.end());
+    p.samples = std::accumulate(taken.begin(), taken.end(), uint64_t(0));
+    p.seconds = st.render_seconds;
+    p.est_relmse = estimated_relmse(session.film());
     if (cb.reference) p.relmse = reference_error(session.film(), *cb.reference).relmse;
+    p.active = plan.has_counts() ? plan.per_pixel.active : size_t(pixels);
     st.passes.push_back(p);
     if (cb.pass_done) cb.pass_done(p);
+    if (sr.tiles_cut > 0) {
+      st.stop_reason = StopReason::TimeLimit;
+      break;
+    }
   }
+  st.render_seconds = elapsed();
 
   st.threads = threads;
   for (size_t t = 0; t < size_t(threads); ++t) st.threads_used += st.thread_tiles[t] > 0;
   st.tiles = n_tiles;
-  st.samples_per_pixel = session.samples_per_pixel();
+  record_sample_counts(session.film(), st);
   if (!st.passes.empty()) st.est_relmse = st.passes.back().est_relmse;
   if (cb.reference) {
     const ReferenceError e = reference_error(session.film(), *cb.reference);
     st.mse = e.mse;
     st.relmse = e.relmse;
     st.reference = cb.reference_name;
+    if (st.est_relmse && e.relmse > 0.0) st.est_relmse_bias = *st.est_relmse / e.relmse;
     if (cb.flip && !st.cancelled) {
       const FlipResult f = hdr_flip(session.film().image(), *cb.reference);
       st.flip = f.value;

@@ -2,9 +2,9 @@
 /// One render from a loaded scene and a validated config: builds the accel
 /// and the light table, runs the tiles on the scheduler, returns the film and
 /// the stats. The CLI and the server both call this, so the same request
-/// gives the same image through either. A config with time_limit_s or
-/// target_relmse renders progressively (progressive_plan.h); otherwise one
-/// pass of spp X×Y samples. With a reference, the comparison (MSE, relMSE,
+/// gives the same image through either. A config with time_limit_s,
+/// target_relmse or adaptive renders progressively (progressive_plan.h);
+/// otherwise one pass of spp X×Y samples. With a reference, the comparison (MSE, relMSE,
 /// FLIP) is part of the render, so every caller reports the same figures.
 #include "scheduler/arena_pool.h"
 #include "scheduler/prepared_scene.h"
@@ -32,6 +32,10 @@ struct RenderCallbacks {
   /// After every finished pass, on the calling thread.
   std::function<void(const PassRecord& pass)> pass_done;
   const CancelToken* cancel = nullptr;
+  /// Seconds on a steady clock, read for the time limit and the stats'
+  /// render_seconds; empty: std::chrono::steady_clock. Tests pass a fake one
+  /// so that the time rule is checked without depending on timing.
+  std::function<double()> clock;
   /// Compare against this image (same size, else InputError): every pass
   /// and the final stats then carry the true relMSE, the stats the MSE and
   /// `reference_name`.

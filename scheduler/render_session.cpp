@@ -4,6 +4,8 @@
 #include "shading/bsdf_albedo.h"
 #include "shading/bsdf_sheen.h"
 
+#include <atomic>
+
 namespace tessera {
 namespace {
 
@@ -34,20 +36,43 @@ RenderSession::RenderSession(ArenaPool& pool, const Scene& scene, const RenderCo
       film_(cfg.width, cfg.height, cfg.aovs),
       threads_(cfg.resolved_threads()) {}
 
-ScheduleResult RenderSession::add_samples(uint64_t count, const ProgressFn& progress, const CancelToken* cancel,
-                                          const TileDoneFn& tile_done) {
-  const uint64_t first = done_;
+ScheduleResult RenderSession::run_pass(const std::function<void(const Tile&, TraceCounters&)>& render,
+                                       const ProgressFn& progress, const CancelToken* cancel,
+                                       const TileDoneFn& tile_done, const TileGate& closed) {
+  std::atomic<size_t> cut{0};
   TileScheduler sched(pool_);
   ScheduleResult sr = sched.run(
       tiles_.size(), threads_,
       [&](size_t i, TraceCounters& c) {
-        integrator_.render_tile(tiles_[i], film_, c, first, count);
+        if (closed && closed()) {
+          cut.fetch_add(1, std::memory_order_relaxed);
+          return;
+        }
+        render(tiles_[i], c);
         if (tile_done) tile_done(tiles_[i], film_);
       },
-      progress,
-      cancel);
+      progress, cancel);
+  sr.tiles_cut = cut.load();
+  return sr;
+}
+
+ScheduleResult RenderSession::add_samples(uint64_t count, const ProgressFn& progress, const CancelToken* cancel,
+                                          const TileDoneFn& tile_done, const TileGate& closed) {
+  // From each pixel's own next sample: after a pass cut short or spread
+  // unevenly the pixels do not all hold done_.
+  const std::vector<uint32_t> counts(film_.samples_taken().size(), uint32_t(count));
+  ScheduleResult sr = run_pass([&](const Tile& t, TraceCounters& c) { integrator_.render_tile(t, film_, c, counts.data()); },
+                               progress, cancel, tile_done, closed);
   done_ += count;
   return sr;
+}
+
+ScheduleResult RenderSession::add_samples(const std::vector<uint32_t>& counts, const ProgressFn& progress,
+                                          const CancelToken* cancel, const TileDoneFn& tile_done,
+                                          const TileGate& closed) {
+  if (cfg_.adaptive.enabled()) film_.keep_spp_channel(true);
+  return run_pass([&](const Tile& t, TraceCounters& c) { integrator_.render_tile(t, film_, c, counts.data()); },
+                  progress, cancel, tile_done, closed);
 }
 
 }  // namespace tessera

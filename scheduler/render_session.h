@@ -36,13 +36,23 @@ class RenderSession {
   /// being written meanwhile).
   using TileDoneFn = std::function<void(const Tile& tile, const Film& film)>;
 
+  /// Asked before each tile: true once no more tiles may start (a time
+  /// limit has passed); the tiles not started keep the samples they had.
+  using TileGate = std::function<bool()>;
+
   /// Renders samples [samples_per_pixel(), samples_per_pixel() + count) of
   /// every pixel. A cancelled pass leaves some tiles without its samples.
   ScheduleResult add_samples(uint64_t count, const ProgressFn& progress = {}, const CancelToken* cancel = nullptr,
-                             const TileDoneFn& tile_done = {});
+                             const TileDoneFn& tile_done = {}, const TileGate& closed = {});
+  /// Renders counts[i] more samples of pixel i (row-major), each from its
+  /// own next sample index: a pass of adaptive sampling.
+  ScheduleResult add_samples(const std::vector<uint32_t>& counts, const ProgressFn& progress = {},
+                             const CancelToken* cancel = nullptr, const TileDoneFn& tile_done = {},
+                             const TileGate& closed = {});
 
   [[nodiscard]] const Film& film() const { return film_; }
   [[nodiscard]] Film& film() { return film_; }
+  /// Samples per pixel of the uniform passes; with adaptive passes, see film().samples_taken().
   [[nodiscard]] uint64_t samples_per_pixel() const { return done_; }
   [[nodiscard]] const std::vector<Tile>& tiles() const { return tiles_; }
   [[nodiscard]] const Accel& accel() const { return prepared_->accel; }
@@ -72,6 +82,10 @@ class RenderSession {
   Film film_;
   int threads_;
   uint64_t done_ = 0;
+
+  /// Runs render(tile) over the tiles, skipping those `closed` shuts out.
+  ScheduleResult run_pass(const std::function<void(const Tile&, TraceCounters&)>& render, const ProgressFn& progress,
+                          const CancelToken* cancel, const TileDoneFn& tile_done, const TileGate& closed);
 };
 
 }  // namespace tessera

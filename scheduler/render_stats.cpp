@@ -12,7 +12,7 @@ nlohmann::json RenderStats::to_json() const {
   using nlohmann::json;
   json passes_json = json::array();
   for (const PassRecord& p : passes) {
-    json pj{{"spp", p.spp}, {"seconds", p.seconds}, {"est_relmse", opt(p.est_relmse)}};
+    json pj{{"spp", p.spp}, {"seconds", p.seconds}, {"est_relmse", opt(p.est_relmse)}, {"active_pixels", p.active}};
     if (p.relmse) pj["relmse"] = *p.relmse;
     passes_json.push_back(pj);
   }
@@ -48,6 +48,9 @@ nlohmann::json RenderStats::to_json() const {
               {"instanced_triangles", instanced_triangles},
               {"instances", instances},
               {"samples_per_pixel", samples_per_pixel},
+              {"spp_per_pixel", {{"min", spp_min}, {"mean", spp_mean}, {"max", spp_max}}},
+              {"tiles_cut", tiles_cut},
+              {"time_limit_used", time_limit_s > 0.0 ? json(render_seconds / time_limit_s) : json(nullptr)},
               {"cancelled", cancelled},
               {"thread_busy_seconds", thread_busy_seconds},
               {"thread_tiles", thread_tiles},
@@ -59,6 +62,7 @@ nlohmann::json RenderStats::to_json() const {
               {"reference", reference.empty() ? json(nullptr) : json(reference)},
               {"mse", opt(mse)},
               {"relmse", opt(relmse)},
+              {"est_relmse_bias", opt(est_relmse_bias)},
               {"flip", opt(flip)},
               {"flip_note", flip_note},
               {"progressive", progressive},

@@ -28,7 +28,11 @@ struct RenderStats {
   uint64_t triangles = 0;            ///< unique, over all meshes
   uint64_t instanced_triangles = 0;  ///< counting each instance
   size_t instances = 0;
-  uint64_t samples_per_pixel = 0;
+  uint64_t samples_per_pixel = 0;  ///< the most any pixel took
+  uint64_t spp_min = 0, spp_max = 0;  ///< samples taken per pixel (they differ under adaptive sampling or a cut pass)
+  double spp_mean = 0.0;
+  double time_limit_s = 0.0;  ///< the config's, for time_limit_used (render_seconds over it)
+  size_t tiles_cut = 0;  ///< tiles a time limit kept from starting their last pass
   bool cancelled = false;
   std::vector<std::string> warnings;
   std::vector<std::string> features_used;      ///< what this scene needs, and why
@@ -44,6 +48,7 @@ struct RenderStats {
   double relmse_epsilon = 0.0;
   std::optional<double> est_relmse;  ///< from the per-pixel sample variance; empty below 2 spp
   std::optional<double> mse, relmse;  ///< against the reference, when one was given
+  std::optional<double> est_relmse_bias;  ///< est_relmse / relmse: how far the estimate is off, with a reference
   std::optional<double> flip;         ///< mean HDR-FLIP against the reference, when computable
   std::string reference;              ///< what the reference was (file name), "" = none
   std::string flip_note;              ///< why flip is missing, or how it was computed

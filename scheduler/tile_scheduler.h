@@ -44,6 +44,7 @@ struct ScheduleResult {
   std::vector<size_t> thread_tiles;        ///< tiles per arena slot
   int threads_used = 0;  ///< slots that rendered at least one tile
   bool cancelled = false;
+  size_t tiles_cut = 0;  ///< tiles the render function left out (RenderSession: past a time limit)
 };
 
 using TileFn = std::function<void(size_t tile_index, TraceCounters& counters)>;

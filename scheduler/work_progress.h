@@ -15,7 +15,7 @@
 namespace tessera {
 
 /// `passes`: the passes done; `pass_samples` and `pass_fraction`: the one
-/// running (samples per pixel it adds, fraction of its tiles done);
+/// running (samples per pixel it adds, adaptive: on average; fraction of its tiles done);
 /// `elapsed_seconds` since the first pass began. Never above 1.
 [[nodiscard]] double planned_work_fraction(const RenderConfig& cfg, const std::vector<PassRecord>& passes,
                                            uint64_t pass_samples, double pass_fraction, double elapsed_seconds);

@@ -489,6 +489,18 @@ components:
         time_limit_s: {type: number, minimum: 0, default: 0}
         target_relmse: {type: number, minimum: 0, default: 0}
         max_spp: {type: integer, minimum: 0, default: 0}
+        adaptive:
+          description: 'Adaptive sampling: null or false (off), or {"threshold": t > 0, "min_spp": 16, "max_spp": 1024}'
+          oneOf:
+            - {type: 'null'}
+            - {type: boolean, enum: [false]}
+            - type: object
+              required: [threshold]
+              additionalProperties: false
+              properties:
+                threshold: {type: number, exclusiveMinimum: 0}
+                min_spp: {type: integer, minimum: 2, maximum: 16777216, default: 16}
+                max_spp: {type: integer, minimum: 2, maximum: 16777216, default: 1024}
         reference: {type: string, description: 'A file in the named scene''s folder', default: ''}
         variant: {type: string, description: '"auto", "full" or a compiled variant''s name', default: auto}
         render_path: {type: string, description: 'Old name of variant, accepted for one release'}

@@ -50,9 +50,12 @@ constexpr const char* kRenderHelpTail = R"(  --stats FILE          also write th
   --no-flip             with a reference, skip FLIP (it takes a second or so)
 
 Progressive rendering: --set time_limit_s=S and/or --set target_relmse=E
-render passes of 1, 1, 2, 4 ... rounds of the spp grid until the next pass
-would end past S seconds or the estimated relMSE is at most E (max_spp caps
-it); the stats list every pass (spp, seconds, est_relmse, relmse).
+render passes that double the samples, the last sized to fill S seconds or
+to reach relMSE E (the true one with a reference, else the estimate);
+max_spp caps them. --set 'adaptive={"threshold":0.02}' stops each pixel once
+its relative standard error and its neighbours' are below the threshold
+(EXR channel spp: the samples each pixel took). The stats list every pass
+(spp, seconds, est_relmse, relmse).
   --quiet               no summary on stdout, no progress bar
   -h, --help            this text
 )";
@@ -77,6 +80,11 @@ void print_summary(const RenderStats& st, const std::string& out) {
                 std::string(stop_reason_name(st.stop_reason)).c_str());
     for (const PassRecord& p : st.passes) std::printf(" %llu", (unsigned long long)p.spp);
     std::printf("\n");
+    if (st.spp_min != st.spp_max)
+      std::printf("spp      per pixel min %llu, mean %.1f, max %llu\n", (unsigned long long)st.spp_min, st.spp_mean,
+                  (unsigned long long)st.spp_max);
+    if (st.time_limit_s > 0.0)
+      std::printf("budget   %.1f%% of time_limit_s %g used\n", 100.0 * st.render_seconds / st.time_limit_s, st.time_limit_s);
   }
   if (st.est_relmse)
     std::printf("noise    est relMSE %.4g (eps %g), est efficiency %.4g /s\n", *st.est_relmse, st.relmse_epsilon,

@@ -79,7 +79,7 @@ int run_scale(int argc, char** argv) {
   check_optional_output(plot_path, "--plot");
 
   const RenderConfig cfg = load_config(config_path, sets);
-  if (cfg.progressive()) throw UsageError("scale measures plain renders: unset time_limit_s and target_relmse");
+  if (cfg.progressive()) throw UsageError("scale measures plain renders: unset time_limit_s, target_relmse and adaptive");
   LoadOptions lo;
   lo.scene_index = cfg.scene_index;
   const Scene scene = load_gltf_file(scene_path, lo);

@@ -10,7 +10,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <iostream>
+#include <map>
 
 namespace tessera {
 namespace {
@@ -30,10 +32,22 @@ const Scene& cornell() {
   return s;
 }
 
+constexpr uint64_t kPixels = 32 * 32;
+
+const Film& empty_film() {
+  static const Film f(32, 32);
+  return f;
+}
+
+/// Passes of a 32×32 render: (samples per pixel, seconds), estimate 1.
 std::vector<PassRecord> passes_with(std::initializer_list<std::pair<uint64_t, double>> spp_seconds) {
   std::vector<PassRecord> v;
-  for (const auto& [spp, s] : spp_seconds) v.push_back({spp, s, 1.0, std::nullopt});
+  for (const auto& [spp, s] : spp_seconds) v.push_back({spp, s, 1.0, std::nullopt, spp * kPixels, kPixels});
   return v;
+}
+
+PassPlan plan(const RenderConfig& c, const std::vector<PassRecord>& done) {
+  return next_progressive_pass(c, done, empty_film());
 }
 
 TEST(ProgressivePlan, PassesAreOneOneTwoFourRounds) {
@@ -43,55 +57,103 @@ TEST(ProgressivePlan, PassesAreOneOneTwoFourRounds) {
   std::vector<PassRecord> done;
   std::vector<uint64_t> sizes;
   for (int k = 0; k < 5; ++k) {
-    const PassDecision d = next_progressive_pass(c, done);
-    sizes.push_back(d.samples);
-    done.push_back({(done.empty() ? 0 : done.back().spp) + d.samples, double(k + 1), 1.0, std::nullopt});
+    const PassPlan d = plan(c, done);
+    sizes.push_back(d.uniform);
+    EXPECT_EQ(d.samples, d.uniform * kPixels);
+    const uint64_t spp = (done.empty() ? 0 : done.back().spp) + d.uniform;
+    done.push_back({spp, double(k + 1), 1.0, std::nullopt, spp * kPixels, kPixels});
   }
   EXPECT_EQ(sizes, (std::vector<uint64_t>{3, 3, 6, 12, 24}));
 }
 
-TEST(ProgressivePlan, TargetStopsOnceTheEstimateReachesIt) {
+TEST(ProgressivePlan, TargetStopsOnceTheMetricReachesIt) {
   RenderConfig c = small_config();
   c.spp = {1, 1};
   c.target_relmse = 0.5;
   std::vector<PassRecord> done = passes_with({{1, 0.1}, {2, 0.2}});
-  done.back().est_relmse = 0.51;
-  EXPECT_EQ(next_progressive_pass(c, done).samples, 2u);
   done.back().est_relmse = 0.5;
-  const PassDecision d = next_progressive_pass(c, done);
-  EXPECT_EQ(d.samples, 0u);
+  const PassPlan d = plan(c, done);
+  EXPECT_TRUE(d.stop());
   EXPECT_EQ(d.reason, StopReason::TargetRelmse);
-  done.back().est_relmse.reset();  // no estimate yet (1 spp): keep going
-  EXPECT_EQ(next_progressive_pass(c, done).samples, 2u);
+  // With a reference its relMSE decides, not the estimate.
+  done.back().relmse = 0.51;
+  EXPECT_FALSE(plan(c, done).stop());
+  done.back().relmse = 0.49;
+  done.back().est_relmse = 0.9;
+  EXPECT_TRUE(plan(c, done).stop());
 }
 
-TEST(ProgressivePlan, TimeLimitPredictsTheNextPassFromTheLastOne) {
+TEST(ProgressivePlan, TargetSizesThePassFromTheFittedCurve) {
+  RenderConfig c = small_config();
+  c.spp = {1, 1};
+  c.target_relmse = 0.1;
+  const double goal = 0.97 * 0.1, n16 = 16.0 * kPixels, n32 = 32.0 * kPixels;
+  const uint64_t lots = 1000 * kPixels;  // what the passes would take without the rule
+  // One pass (16 spp, relMSE 0.3): the steepest fall, 1/N²: 16 · √(0.3 / 0.097) = 28.1 spp, 12.1 more.
+  std::vector<PassRecord> done = passes_with({{16, 1.0}});
+  done[0].est_relmse = 0.3;
+  EXPECT_EQ(budget_samples(c, done, lots, kPixels), uint64_t(std::ceil(n16 * std::sqrt(0.3 / goal) - n16)));
+  // Two: relMSE = a·N^−k through (16, 0.3) and (32, 0.12): k = log2(2.5) = 1.32.
+  done = passes_with({{16, 1.0}, {32, 2.0}});
+  done[0].est_relmse = 0.3;
+  done[1].est_relmse = 0.12;
+  const double k = std::log(2.5) / std::log(2.0);
+  EXPECT_EQ(budget_samples(c, done, lots, kPixels), uint64_t(std::ceil(n32 * std::pow(0.12 / goal, 1.0 / k) - n32)));
+  // A slope below 0.5 is taken as 0.5 (the fit of two close noisy points): (16, 0.3), (32, 0.25).
+  done[1].est_relmse = 0.25;
+  EXPECT_EQ(budget_samples(c, done, lots, kPixels), uint64_t(std::ceil(n32 * std::pow(0.25 / goal, 2.0) - n32)));
+  // With a reference its relMSE is the metric: the same fit on it.
+  done[0].relmse = 0.3;
+  done[1].relmse = 0.12;
+  EXPECT_EQ(budget_samples(c, done, lots, kPixels), uint64_t(std::ceil(n32 * std::pow(0.12 / goal, 1.0 / k) - n32)));
+  // Never more than the pass wanted, never less than a sample per pixel.
+  EXPECT_EQ(budget_samples(c, done, 1000, kPixels), 1000u);
+  done[1].relmse = 0.098;
+  EXPECT_EQ(budget_samples(c, done, lots, kPixels), kPixels);
+}
+
+TEST(ProgressivePlan, TimeLimitSizesThePassToTheTimeLeft) {
   RenderConfig c = small_config();
   c.spp = {1, 1};
   c.time_limit_s = 10.0;
-  // Last pass: 2 samples in 2 s → the next (4 samples) is predicted at 4 s.
+  // Last pass: 2 spp (2048 samples) in 2 s, 1/1024 s a sample.
   const auto done = passes_with({{1, 1.0}, {2, 2.0}, {4, 4.0}});
-  PassDecision d = next_progressive_pass(c, done);
-  EXPECT_EQ(d.samples, 4u);
-  EXPECT_DOUBLE_EQ(d.predicted_seconds, 4.0);  // ends at 8 <= 10: runs
-  c.time_limit_s = 7.9;
-  d = next_progressive_pass(c, done);
-  EXPECT_EQ(d.samples, 0u);
+  PassPlan d = plan(c, done);
+  EXPECT_EQ(d.uniform, 4u);  // 4096 samples fit in 0.97 · 6 s = 5959 samples
+  EXPECT_DOUBLE_EQ(d.predicted_seconds, 4.0);
+  c.time_limit_s = 7.9;  // 0.97 · 3.9 s = 3873 samples: 3 per pixel and 801 pixels one more
+  d = plan(c, done);
+  EXPECT_EQ(d.samples, 3873u);
+  ASSERT_TRUE(d.has_counts());
+  EXPECT_EQ(std::count(d.per_pixel.counts.begin(), d.per_pixel.counts.end(), 4u), 801);
+  EXPECT_EQ(std::count(d.per_pixel.counts.begin(), d.per_pixel.counts.end(), 3u), 1024 - 801);
+  EXPECT_DOUBLE_EQ(d.predicted_seconds, 3873.0 / 1024.0);
+  std::vector<int> rows(32, 0);  // the extra samples spread over the image: every row has some
+  for (size_t i = 0; i < 1024; ++i) rows[i / 32] += d.per_pixel.counts[i] == 4u;
+  EXPECT_GT(*std::min_element(rows.begin(), rows.end()), 15);
+  c.time_limit_s = 4.5;  // 496 samples: half the pixels take one
+  d = plan(c, done);
+  EXPECT_EQ(d.samples, 496u);
+  EXPECT_EQ(d.per_pixel.active, 496u);
+  c.time_limit_s = 4.08;  // 0.08 s left, under 2% of the limit: not worth a pass
+  d = plan(c, done);
+  EXPECT_TRUE(d.stop());
   EXPECT_EQ(d.reason, StopReason::TimeLimit);
-  // The first pass always runs, whatever the limit.
+  // The first pass always runs, one sample per pixel whatever the round.
   c.time_limit_s = 1e-9;
-  EXPECT_EQ(next_progressive_pass(c, {}).samples, 1u);
+  c.spp = {4, 4};
+  EXPECT_EQ(plan(c, {}).uniform, 1u);
 }
 
-TEST(ProgressivePlan, MaxSppCapsInWholeRounds) {
+TEST(ProgressivePlan, MaxSppCapsThePass) {
   RenderConfig c = small_config();
   c.spp = {2, 2};
   c.target_relmse = 1e-9;
-  c.max_spp = 26;  // 6 whole rounds of 4
-  EXPECT_EQ(max_rounds(c), 6u);
-  EXPECT_EQ(next_progressive_pass(c, passes_with({{4, 1}, {8, 2}, {16, 3}})).samples, 8u);  // 4 → capped at 2 rounds
-  const PassDecision d = next_progressive_pass(c, passes_with({{4, 1}, {8, 2}, {16, 3}, {24, 4}}));
-  EXPECT_EQ(d.samples, 0u);
+  c.max_spp = 26;
+  EXPECT_EQ(max_samples_per_pixel(c), 26u);
+  EXPECT_EQ(plan(c, passes_with({{4, 1}, {8, 2}, {16, 3}})).uniform, 10u);  // 16 → capped at 10
+  const PassPlan d = plan(c, passes_with({{4, 1}, {8, 2}, {16, 3}, {26, 4}}));
+  EXPECT_TRUE(d.stop());
   EXPECT_EQ(d.reason, StopReason::MaxSpp);
 }
 
@@ -121,13 +183,12 @@ TEST(ProgressiveRender, TargetReachedStopsAndImageIsAPureFunctionOfSpp) {
   EXPECT_GT(*r.stats.passes[r.stats.passes.size() - 2].est_relmse, c.target_relmse);
   const uint64_t n = r.stats.samples_per_pixel;
   EXPECT_EQ(n, r.stats.passes.back().spp);
-  EXPECT_EQ(n % 4, 0u) << "whole rounds of the 2x2 strata";
 
-  // The same N samples in one pass, on one thread: the same bits.
+  // Each pixel's samples in one pass, on one thread: the same bits.
   RenderConfig one = c;
   one.threads = 1;
   RenderSession session(pool, cornell(), one);
-  (void)session.add_samples(n);
+  (void)session.add_samples(r.film.samples_taken());
   const FilmDiff d = compare_films(r.film, session.film());
   EXPECT_TRUE(d.identical) << d.reason;
 
@@ -149,31 +210,78 @@ TEST(ProgressiveRender, FirstPassEqualsThePlainRender) {
   EXPECT_TRUE(compare_films(plain.film, prog.film).identical);
 }
 
-TEST(ProgressiveRender, TimeLimitIsRespectedWithinAPass) {
+/// A clock that moves only when a tile finishes, by `per_sample` seconds for
+/// each sample the tile took (×`slow` from pass `slow_from` on): the time
+/// rule on exact, repeatable timings. One render thread, so tiles finish in turn.
+struct FakeClock {
+  double per_sample = 0.0;
+  double slow = 1.0;
+  size_t slow_from = SIZE_MAX;
+  double now = 0.0;
+  double longest_tile = 0.0;
+  std::map<std::pair<int, int>, uint64_t> taken;  // per tile, samples so far
+  const std::vector<PassRecord>* passes = nullptr;
+
+  void attach(RenderCallbacks& cb, const std::vector<PassRecord>& done) {
+    passes = &done;
+    cb.clock = [this] { return now; };
+    cb.tile_done = [this](const Tile& t, const Film& film) {
+      uint64_t n = 0;
+      for (int y = t.y0; y < t.y1; ++y)
+        for (int x = t.x0; x < t.x1; ++x) n += film.samples_taken()[size_t(y * film.width() + x)];
+      uint64_t& before = taken[{t.x0, t.y0}];
+      const double seconds = double(n - before) * per_sample * (passes->size() >= slow_from ? slow : 1.0);
+      before = n;
+      now += seconds;
+      longest_tile = std::max(longest_tile, seconds);
+    };
+  }
+};
+
+TEST(ProgressiveRender, TimeLimitIsUsedAndNotOverrun) {
+  ArenaPool pool;
+  for (const double limit : {1.0, 2.0, 5.0, 10.0}) {
+    RenderConfig c = small_config();
+    c.threads = 1;
+    c.spp = {4, 4};
+    c.time_limit_s = limit;
+    RenderCallbacks cb;
+    FakeClock clock;
+    // One round (16 spp) takes twice the limit: the first pass must be smaller than a round.
+    clock.per_sample = 2.0 * limit / double(16 * kPixels);
+    std::vector<PassRecord> seen;
+    cb.pass_done = [&](const PassRecord& p) { seen.push_back(p); };
+    clock.attach(cb, seen);
+    const RenderResult r = render_scene(pool, cornell(), c, cb);
+    EXPECT_EQ(r.stats.stop_reason, StopReason::TimeLimit) << limit;
+    EXPECT_GE(r.stats.render_seconds, 0.9 * limit) << limit;
+    EXPECT_LE(r.stats.render_seconds, limit) << limit;
+    EXPECT_EQ(r.stats.tiles_cut, 0u) << "exact timings: every pass predicted right";
+    EXPECT_LT(r.stats.samples_per_pixel, 16u);
+  }
+}
+
+TEST(ProgressiveRender, APassThatRunsLongIsCutAtTheLimitWithinATile) {
   ArenaPool pool;
   RenderConfig c = small_config();
+  c.threads = 1;
   c.spp = {1, 1};
-  c.time_limit_s = 0.4;
-  const RenderResult r = render_scene(pool, cornell(), c);
-  const auto& p = r.stats.passes;
-  ASSERT_EQ(r.stats.stop_reason, StopReason::TimeLimit);
-  ASSERT_GE(p.size(), 3u);
-  for (size_t i = 1; i < p.size(); ++i) EXPECT_EQ(p[i].spp, 2 * p[i - 1].spp);
-  // The documented rule, worked out here: the total doubles each pass, and a
-  // pass starts only if the seconds per sample of the pass just done, times
-  // its samples, end it inside the limit; the pass after the last would not.
-  const auto predicted_end = [&](size_t done) {  // after passes [0, done), of the next one
-    const double prev_end = done >= 2 ? p[done - 2].seconds : 0.0;
-    const uint64_t prev_spp = done >= 2 ? p[done - 2].spp : 0;
-    const double per_sample = (p[done - 1].seconds - prev_end) / double(p[done - 1].spp - prev_spp);
-    return p[done - 1].seconds + per_sample * double(p[done - 1].spp);
-  };
-  for (size_t i = 0; i < p.size(); ++i) EXPECT_EQ(p[i].spp, uint64_t(1) << i);
-  for (size_t i = 1; i < p.size(); ++i) EXPECT_LE(predicted_end(i), c.time_limit_s * (1.0 + 1e-9)) << "pass " << i;
-  EXPECT_GT(predicted_end(p.size()), c.time_limit_s);
-  EXPECT_EQ(r.stats.samples_per_pixel, p.back().spp);
-  // Overrun only by a misprediction of the last pass (timing on a shared machine).
-  EXPECT_LT(r.stats.render_seconds, 2.0 * c.time_limit_s);
+  c.time_limit_s = 4.0;
+  RenderCallbacks cb;
+  FakeClock clock;
+  clock.per_sample = 0.1 / double(kPixels);  // 0.1 s per sample per pixel…
+  clock.slow = 5.0;                          // …until pass 4, which runs 5× slower than predicted
+  clock.slow_from = 4;
+  std::vector<PassRecord> seen;
+  cb.pass_done = [&](const PassRecord& p) { seen.push_back(p); };
+  clock.attach(cb, seen);
+  const RenderResult r = render_scene(pool, cornell(), c, cb);
+  EXPECT_EQ(r.stats.stop_reason, StopReason::TimeLimit);
+  EXPECT_GT(r.stats.tiles_cut, 0u);
+  EXPECT_GT(r.stats.render_seconds, c.time_limit_s);
+  EXPECT_LE(r.stats.render_seconds, c.time_limit_s + clock.longest_tile);
+  // The tiles it cut keep the passes before: counts differ, so the EXR says them.
+  EXPECT_LT(r.stats.spp_min, r.stats.spp_max);
 }
 
 TEST(ProgressiveRender, ReferenceGivesRelMsePerPassAndItFalls) {
