@@ -230,36 +230,51 @@ std::string read_scene_file(const fs::path& path, const LoadOptions& opt, FsSand
 
 std::span<const uint8_t> text_bytes(const std::string& s) { return {reinterpret_cast<const uint8_t*>(s.data()), s.size()}; }
 
+/// Parses the scene file at `path` and returns use(model, reader), the
+/// reader confined to the file's folder.
+template <typename Use>
+auto with_file_model(const fs::path& path, const LoadOptions& opt, Use use) {
+  FsSandbox box;
+  const std::string text = read_scene_file(path, opt, box);
+  tinygltf::Model model;
+  parse_model(text_bytes(text), path.string(), box.root.string(), box, model);
+  return use(model, image_reader(box));
+}
+
+/// Parses a glTF or GLB held in memory and returns use(model, reader), the
+/// reader refusing every file (such a scene may only embed its data).
+template <typename Use>
+auto with_memory_model(std::span<const uint8_t> bytes, const std::string& name, Use use) {
+  FsSandbox box;
+  tinygltf::Model model;
+  parse_model(bytes, name, "", box, model);
+  return use(model, image_reader(box));
+}
+
 }  // namespace
 
 Scene load_gltf_file(const fs::path& path, const LoadOptions& opt) {
-  FsSandbox box;
-  const std::string text = read_scene_file(path, opt, box);
-  tinygltf::Model model;
-  parse_model(text_bytes(text), path.string(), box.root.string(), box, model);
-  return gltf_to_scene(model, path.string(), opt, image_reader(box));
+  return with_file_model(path, opt, [&](const tinygltf::Model& m, const ImageFileReader& read) {
+    return gltf_to_scene(m, path.string(), opt, read);
+  });
 }
 
 SceneCost check_gltf_file(const fs::path& path, const LoadOptions& opt) {
-  FsSandbox box;
-  const std::string text = read_scene_file(path, opt, box);
-  tinygltf::Model model;
-  parse_model(text_bytes(text), path.string(), box.root.string(), box, model);
-  return check_gltf_model(model, path.string(), opt, image_reader(box));
+  return with_file_model(path, opt, [&](const tinygltf::Model& m, const ImageFileReader& read) {
+    return check_gltf_model(m, path.string(), opt, read);
+  });
 }
 
 Scene load_gltf_memory(std::span<const uint8_t> bytes, const std::string& name, const LoadOptions& opt) {
-  FsSandbox box;  // no file may be read
-  tinygltf::Model model;
-  parse_model(bytes, name, "", box, model);
-  return gltf_to_scene(model, name, opt, image_reader(box));
+  return with_memory_model(bytes, name, [&](const tinygltf::Model& m, const ImageFileReader& read) {
+    return gltf_to_scene(m, name, opt, read);
+  });
 }
 
 SceneCost check_gltf_memory(std::span<const uint8_t> bytes, const std::string& name, const LoadOptions& opt) {
-  FsSandbox box;
-  tinygltf::Model model;
-  parse_model(bytes, name, "", box, model);
-  return check_gltf_model(model, name, opt, image_reader(box));
+  return with_memory_model(bytes, name, [&](const tinygltf::Model& m, const ImageFileReader& read) {
+    return check_gltf_model(m, name, opt, read);
+  });
 }
 
 }  // namespace tessera
