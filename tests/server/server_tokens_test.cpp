@@ -67,11 +67,21 @@ TEST(AccessTokens, HeaderAndCookieParsing) {
   EXPECT_EQ(server::cookie_value("tessera_token_x=1", "tessera_token"), "");
 }
 
-TEST(ServerTokens, EveryApiRouteAndThePageNeedAToken) {
-  TempDir dir;
+server::ServerOptions options_with_tokens(const TempDir& dir) {
   server::ServerOptions o = test_options();
   o.token_file = token_file(dir);
-  TestServer s(o);
+  return o;
+}
+
+/// A test server that admits the token file's two tokens.
+struct TokenServer {
+  TempDir dir;
+  TestServer server{options_with_tokens(dir)};
+};
+
+TEST(ServerTokens, EveryApiRouteAndThePageNeedAToken) {
+  TokenServer ts;
+  TestServer& s = ts.server;
   auto c = s.client();
   // Open: health checks and metrics.
   EXPECT_EQ(c.Get("/healthz")->status, 200);
@@ -110,11 +120,8 @@ TEST(ServerTokens, EveryApiRouteAndThePageNeedAToken) {
 }
 
 TEST(ServerTokens, ThePageTakesTheTokenFromALinkIntoACookie) {
-  TempDir dir;
-  server::ServerOptions o = test_options();
-  o.token_file = token_file(dir);
-  TestServer s(o);
-  auto c = s.client();
+  TokenServer ts;
+  auto c = ts.server.client();
   EXPECT_EQ(c.Get(("/?token=" + kAlice + "0").c_str())->status, 401);
   auto login = c.Get(("/?token=" + kAlice).c_str());
   ASSERT_TRUE(login);
