@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstring>
 #include <iostream>
 #include <map>
 
@@ -282,6 +283,18 @@ TEST(ProgressiveRender, APassThatRunsLongIsCutAtTheLimitWithinATile) {
   EXPECT_LE(r.stats.render_seconds, c.time_limit_s + clock.longest_tile);
   // The tiles it cut keep the passes before: counts differ, so the EXR says them.
   EXPECT_LT(r.stats.spp_min, r.stats.spp_max);
+  // A pixel of each count holds its own first samples: the same bits as it
+  // alone rendered with that many in one pass.
+  RenderSession session(pool, cornell(), c);
+  const std::vector<uint32_t>& taken = r.film.samples_taken();
+  for (const auto it : {std::min_element(taken.begin(), taken.end()), std::max_element(taken.begin(), taken.end())}) {
+    const size_t i = size_t(it - taken.begin());
+    const int x = int(i % 32), y = int(i / 32);
+    Film alone(32, 32);
+    TraceCounters counters;
+    session.integrator().render_tile(Tile{x, y, x + 1, y + 1}, alone, counters, 0, taken[i]);
+    EXPECT_EQ(std::memcmp(&alone.at(x, y), &r.film.at(x, y), sizeof(FilmPixel)), 0) << "pixel " << x << "," << y;
+  }
 }
 
 TEST(ProgressiveRender, ReferenceGivesRelMsePerPassAndItFalls) {
