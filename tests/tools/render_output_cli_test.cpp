@@ -5,6 +5,7 @@
 #include "support/cli_run.h"
 #include "support/test_scenes.h"
 
+#include <Imath/half.h>
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
@@ -14,6 +15,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstring>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -143,6 +145,50 @@ TEST_F(RenderOutputCliTest, PngIsTheExrThroughExposureClampAndSrgb) {
   EXPECT_EQ(std::string(in->format_name()), "openexr");
   EXPECT_EQ(in->spec().format, OIIO::TypeDesc::FLOAT);
   EXPECT_GT(in->spec().get_float_attribute("tessera:render_seconds", -1.0f), 0.0f);
+}
+
+// half_float: every channel of the EXR is stored as HALF, and each value is
+// the float render's value rounded to the nearest half (the render itself
+// is deterministic, so the float run is the same image before rounding).
+TEST_F(RenderOutputCliTest, HalfFloatStoresEveryChannelAsTheFloatRenderRoundedToHalf) {
+  const std::string full = path("full.exr"), half = path("half.exr");
+  // A small closed box that emits and reflects: noisy values, few of them exact halves.
+  const std::string box = (root_ / "box.gltf").string();
+  test::furnace_box(vec3(0.5f), vec3(0.5f)).write(box);
+  Outcome r = run("render " + quote(box) + kTinyRender + "-o " + quote(full));
+  ASSERT_EQ(r.code, 0) << r.err;
+  r = run("render " + quote(box) + kTinyRender + "--set half_float=true -o " + quote(half));
+  ASSERT_EQ(r.code, 0) << r.err;
+
+  auto read_all = [](const std::string& file, OIIO::ImageSpec& spec) {
+    auto in = OIIO::ImageInput::open(file);
+    EXPECT_TRUE(in) << file << ": " << OIIO::geterror();
+    std::vector<float> v;
+    if (!in) return v;
+    spec = in->spec();
+    v.resize(size_t(spec.width) * spec.height * spec.nchannels);
+    EXPECT_TRUE(in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, v.data()));
+    return v;
+  };
+  OIIO::ImageSpec fs_spec, hs_spec;
+  const std::vector<float> f = read_all(full, fs_spec), h = read_all(half, hs_spec);
+  EXPECT_EQ(fs_spec.format, OIIO::TypeDesc::FLOAT);
+  EXPECT_EQ(hs_spec.format, OIIO::TypeDesc::HALF);
+  ASSERT_EQ(hs_spec.nchannels, fs_spec.nchannels);
+  EXPECT_GE(hs_spec.nchannels, 4);  // R, G, B, A
+  for (int c = 0; c < hs_spec.nchannels; ++c)
+    EXPECT_EQ(hs_spec.channelformat(c), OIIO::TypeDesc::HALF) << hs_spec.channelnames[c];
+  // The stats still ride along in the header.
+  EXPECT_GT(hs_spec.get_float_attribute("tessera:render_seconds", -1.0f), 0.0f);
+  ASSERT_EQ(h.size(), f.size());
+  size_t differ = 0, not_exact_half = 0;
+  for (size_t i = 0; i < f.size(); ++i) {
+    const float rounded = float(Imath::half(f[i]));
+    differ += std::memcmp(&rounded, &h[i], sizeof(float)) != 0;
+    not_exact_half += float(Imath::half(f[i])) != f[i];
+  }
+  EXPECT_EQ(differ, 0u) << "of " << f.size() << " values";
+  EXPECT_GT(not_exact_half, f.size() / 4) << "the float render has values half cannot hold";
 }
 
 TEST_F(RenderOutputCliTest, JpegAndTheAcesCurve) {
