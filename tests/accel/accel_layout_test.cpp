@@ -193,6 +193,54 @@ TEST(AccelLayouts, CostModelPrefersTheListForOneInstance) {
   }
 }
 
+// tlas "auto" on cornell-bunny (7 instances), per layout: the choice is the
+// cheaper of the cost model's two estimates, built from the constants the
+// model documents (accel/accel.cpp: 4.9 ns per listed box; a TLAS a + b per
+// node visit), it is the one the README states (a list for bvh2 and bvh4, a
+// TLAS for bvh8), and a render's stats report that choice and those figures.
+TEST(AccelLayouts, AutoOnCornellBunnyTakesTheCheaperEstimateAndTheStatsSaySo) {
+  const Scene scene = load_gltf_file(test::source_path("scenes/cornell-bunny.gltf"));
+  ASSERT_EQ(scene.instances.size(), 7u);
+  struct Layout {
+    AccelType type;
+    double tlas_fixed_ns, tlas_visit_ns;
+    bool readme_tlas;
+  };
+  for (const Layout& l : {Layout{AccelType::Bvh2, 4.6, 21.3, false}, Layout{AccelType::Bvh4, -5.2, 17.3, false},
+                          Layout{AccelType::Bvh8, -4.4, 18.6, true}}) {
+    const std::string name(accel_type_name(l.type));
+    SCOPED_TRACE(name);
+    RenderConfig cfg;
+    cfg.width = cfg.height = 4;
+    cfg.spp = {1, 1};
+    cfg.accel = l.type;
+    cfg.tlas = TlasMode::Auto;
+    ArenaPool pool;
+    const nlohmann::json st = render_scene(pool, scene, cfg).stats.to_json();
+    const std::string reason = st["tlas_reason"];
+    const double list_ns = st["tlas_cost_ns"]["list"], tlas_ns = st["tlas_cost_ns"]["tlas"];
+    // The node visits the model estimated, as the reason prints them.
+    const size_t open = reason.find(" node visits)");
+    ASSERT_NE(open, std::string::npos) << reason;
+    const double visits = std::stod(reason.substr(reason.rfind('(', open) + 1));
+    EXPECT_GE(visits, 1.0) << "every ray visits the root";
+    EXPECT_LE(visits, 6.0) << "7 leaves need at most 6 inner nodes";
+    if (l.type == AccelType::Bvh8) {
+      EXPECT_EQ(visits, 1.0) << "7 instances fit one 8-wide root";
+    }
+    EXPECT_NEAR(list_ns, 7 * 4.9, 1e-9);
+    // The reason prints the visits to 2 decimals.
+    EXPECT_NEAR(tlas_ns, l.tlas_fixed_ns + visits * l.tlas_visit_ns, 0.005 * l.tlas_visit_ns + 1e-9);
+    const bool cheaper_tlas = tlas_ns < list_ns;
+    EXPECT_EQ(st["tlas"], cheaper_tlas ? "on" : "off") << reason;
+    EXPECT_EQ(cheaper_tlas, l.readme_tlas) << reason;
+    EXPECT_EQ(st["accel"], name);
+    EXPECT_NE(reason.find(cheaper_tlas ? "built a TLAS" : "linear list is cheaper"), std::string::npos) << reason;
+    // The accel built on its own makes the same choice as the render reports.
+    EXPECT_EQ(Accel(scene, TlasMode::Auto, l.type).info().tlas_used, cheaper_tlas);
+  }
+}
+
 TEST(AccelLayouts, InfoReportsLayoutMemoryAndBuild) {
   const Scene scene = load_gltf_file(test::source_path("scenes/cornell-bunny.gltf"));
   for (AccelType t : {AccelType::Bvh2, AccelType::Bvh4, AccelType::Bvh8}) {
