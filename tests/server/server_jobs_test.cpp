@@ -11,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <future>
 
 namespace tessera::test {
 namespace {
@@ -43,6 +44,30 @@ using namespace std::chrono_literals;
 nlohmann::json slow_body() {
   return render_body(named("cornell-bunny"),
                      {{"width", 256}, {"height", 256}, {"spp", {8, 8}}, {"tile_size", 8}, {"max_depth", 10}});
+}
+
+/// A job that renders progressive passes for about `seconds`, whatever the machine.
+nlohmann::json timed_body(double seconds) {
+  nlohmann::json cfg = tiny_config(32);
+  cfg["time_limit_s"] = seconds;
+  return render_body(inline_box(), cfg);
+}
+
+std::string id_of(const httplib::Result& r) {
+  const nlohmann::json j = json_of(r);
+  return j.is_object() && j.contains("id") ? j["id"].get<std::string>() : "";
+}
+
+/// Polls a job's status until its state is `state` (or 30 s pass).
+nlohmann::json wait_state(const TestServer& s, const std::string& id, const std::string& state) {
+  auto c = s.client();
+  nlohmann::json st;
+  for (int i = 0; i < 3000; ++i) {
+    st = json_of(c.Get(("/v1/jobs/" + id).c_str()));
+    if (st.is_object() && st["state"] == state) break;
+    std::this_thread::sleep_for(10ms);
+  }
+  return st;
 }
 
 TEST(ServerJobs, LifecycleFromQueuedToDoneWithImageAndPreview) {
@@ -100,6 +125,7 @@ TEST(ServerJobs, LifecycleFromQueuedToDoneWithImageAndPreview) {
   auto del = c.Delete(("/v1/jobs/" + id).c_str());
   ASSERT_TRUE(del);
   EXPECT_EQ(del->status, 409);
+  EXPECT_EQ(error_code(del), "finished");
   auto missing = c.Get("/v1/jobs/j0000000000000000");
   ASSERT_TRUE(missing);
   EXPECT_EQ(missing->status, 404);
@@ -274,6 +300,107 @@ TEST(ServerJobs, ListedBatchAndAFullQueue) {
   EXPECT_EQ(error_code(too_big), "limit_exceeded");
   for (const std::string& id : ids) c.Delete(("/v1/jobs/" + id).c_str());
   for (const std::string& id : ids) EXPECT_EQ(wait_job(s, id, 10s)["state"], "cancelled");
+  expect_still_serves(s);
+}
+
+// A job's status names its scene and batch, and splits its life into the
+// time it waited and the time it ran: each matches its timestamps, and a job
+// queued behind another waited at least until that one finished.
+TEST(ServerJobs, StatusCarriesSceneBatchAndQueuedAndRunningSeconds) {
+  TestServer s;
+  auto c = s.client();
+  const std::string blocker = id_of(post_json(c, "/v1/jobs", timed_body(0.5)));
+  ASSERT_FALSE(blocker.empty());
+  ASSERT_EQ(wait_state(s, blocker, "running")["state"], "running");
+  auto b = post_json(c, "/v1/batches",
+                     {{"jobs", {render_body(named("cornell-bunny"), tiny_config(16, 1)), render_body(inline_box())}}});
+  ASSERT_TRUE(b);
+  ASSERT_EQ(b->status, 202) << b->body;
+  const nlohmann::json batch = json_of(b);
+  const std::string lone = id_of(post_json(c, "/v1/jobs", render_body(named("cornell-bunny"), tiny_config(16, 1))));
+  ASSERT_FALSE(lone.empty());
+
+  const nlohmann::json queued = json_of(c.Get(("/v1/jobs/" + lone).c_str()));
+  ASSERT_EQ(queued["state"], "queued") << queued.dump();
+  EXPECT_EQ(queued["running_seconds"], 0.0);
+  EXPECT_TRUE(queued["started_at"].is_null());
+  EXPECT_GE(queued["queued_seconds"].get<double>(), 0.0);
+
+  const nlohmann::json first = wait_job(s, blocker);
+  ASSERT_EQ(first["state"], "done");
+  struct Want {
+    std::string id, scene;
+    nlohmann::json batch;
+  };
+  const std::vector<Want> wants = {{batch["jobs"][0]["id"], "cornell-bunny", batch["id"]},
+                                   {batch["jobs"][1]["id"], "inline glTF", batch["id"]},
+                                   {lone, "cornell-bunny", nullptr}};
+  for (const Want& w : wants) {
+    const nlohmann::json st = wait_job(s, w.id);
+    SCOPED_TRACE(st.dump());
+    ASSERT_EQ(st["state"], "done");
+    EXPECT_EQ(st["scene"], w.scene);
+    EXPECT_EQ(st["batch"], w.batch);
+    const double created = st["created_at"], started = st["started_at"], finished = st["finished_at"];
+    const double queued_s = st["queued_seconds"], running_s = st["running_seconds"];
+    // Durations come from a monotonic clock, timestamps from the wall clock: the same to within a few ms.
+    EXPECT_NEAR(queued_s, started - created, 0.02);
+    EXPECT_NEAR(running_s, finished - started, 0.02);
+    EXPECT_GE(queued_s, first["finished_at"].get<double>() - created - 0.02) << "it could not start before the blocker ended";
+    EXPECT_GE(running_s, st["stats"]["render_seconds"].get<double>());
+  }
+  EXPECT_TRUE(first["batch"].is_null());
+}
+
+// A batch whose jobs have all ended, not all done, is "partial".
+TEST(ServerJobs, ABatchWithACancelledJobEndsPartial) {
+  TestServer s;
+  auto c = s.client();
+  auto b = post_json(c, "/v1/batches", {{"jobs", {timed_body(0.3), render_body(inline_box())}}});
+  ASSERT_TRUE(b);
+  ASSERT_EQ(b->status, 202) << b->body;
+  const nlohmann::json batch = json_of(b);
+  const std::string url = "/v1/batches/" + batch["id"].get<std::string>();
+  const std::string running = batch["jobs"][0]["id"], queued = batch["jobs"][1]["id"];
+  ASSERT_EQ(wait_state(s, running, "running")["state"], "running");
+  EXPECT_EQ(json_of(c.Get(url.c_str()))["state"], "running");
+  auto d = c.Delete(("/v1/jobs/" + queued).c_str());
+  ASSERT_TRUE(d);
+  EXPECT_EQ(d->status, 202);
+  EXPECT_EQ(json_of(d)["state"], "cancelled");
+  // One job cancelled, one still running: not yet partial.
+  EXPECT_EQ(json_of(c.Get(url.c_str()))["state"], "running");
+  EXPECT_EQ(wait_job(s, running)["state"], "done");
+  const nlohmann::json rep = json_of(c.Get(url.c_str()));
+  EXPECT_EQ(rep["state"], "partial") << rep.dump();
+  EXPECT_EQ(rep["jobs"][0]["state"], "done");
+  EXPECT_EQ(rep["jobs"][1]["state"], "cancelled");
+}
+
+// A client waiting on POST /v1/render whose job is cancelled by someone else
+// is told so: 409 cancelled, naming the job.
+TEST(ServerJobs, AWaitedForRenderThatIsCancelledAnswers409Cancelled) {
+  TestServer s;
+  auto waiting = std::async(std::launch::async, [&] {
+    auto c = s.client();
+    return post_json(c, "/v1/render", slow_body());
+  });
+  auto c = s.client();
+  std::string id;
+  for (int i = 0; i < 3000 && id.empty(); ++i) {
+    const nlohmann::json l = json_of(c.Get("/v1/jobs?state=running"));
+    if (l.is_object() && !l["jobs"].empty()) id = l["jobs"][0]["id"];
+    else std::this_thread::sleep_for(10ms);
+  }
+  ASSERT_FALSE(id.empty()) << "the render never ran";
+  auto d = c.Delete(("/v1/jobs/" + id).c_str());
+  ASSERT_TRUE(d);
+  EXPECT_EQ(d->status, 202);
+  const httplib::Result r = waiting.get();
+  ASSERT_TRUE(r);
+  EXPECT_EQ(r->status, 409) << r->body;
+  EXPECT_EQ(error_code(r), "cancelled");
+  EXPECT_EQ(r->get_header_value("X-Tessera-Job"), id);
   expect_still_serves(s);
 }
 
