@@ -3,12 +3,16 @@
 // for bit; the JSON form carries the same image; stats, metrics, scenes.
 #include "server/base64.h"
 #include "support/server_fixture.h"
+#include "support/temp_dir.h"
 #include "io/exr_io.h"
 
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+
+#include <OpenImageIO/imageio.h>
 
 namespace tessera::test {
 namespace {
@@ -224,6 +228,32 @@ TEST(ServerRender, AnInlineSceneSentAgainIsLoadedAndBuiltOnce) {
   // The second is the first scene object again (content hash), so its build is reused; the third is new.
   EXPECT_EQ(metric(m->body, "tessera_scene_cache_hits_total"), 1.0) << m->body;
   EXPECT_EQ(metric(m->body, "tessera_scene_cache_misses_total"), 2.0) << m->body;
+}
+
+// A named scene is cached by its file's identity, not its name: the same
+// path with new content renders the new content (a new build), and an
+// unchanged file keeps using the cached one.
+TEST(ServerRender, ANamedSceneFileChangedOnDiskIsReloaded) {
+  TempDir dir;
+  server::ServerOptions o = test_options();
+  o.scenes_dir = dir.path().string();
+  TestServer s(o);
+  auto c = s.client();
+  // A closed box of black walls that emit `le`: every sample of every pixel is exactly le.
+  auto write_box = [&](float le) { furnace_box(vec3(0.0f), vec3(le)).write((dir / "box.gltf").string()); };
+  auto render = [&](double want_mean, bool want_cached) {
+    auto r = post_json(c, "/v1/render", render_body(named("box"), tiny_config(8, 1)));
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 200) << r->body;
+    EXPECT_EQ(mean_of(decode(r->body)), want_mean);
+    EXPECT_EQ(nlohmann::json::parse(r->get_header_value("X-Tessera-Stats"))["accel_cached"], want_cached);
+  };
+  write_box(0.5f);
+  render(0.5, false);
+  render(0.5, true);  // unchanged: the cached scene and build
+  write_box(0.25f);
+  render(0.25, false);  // changed: loaded and built again
+  render(0.25, true);
 }
 
 }  // namespace
