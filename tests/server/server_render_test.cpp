@@ -256,5 +256,65 @@ TEST(ServerRender, ANamedSceneFileChangedOnDiskIsReloaded) {
   render(0.25, true);
 }
 
+std::string warnings_attribute(const std::string& exr_bytes, const TempDir& dir) {
+  const std::string file = (dir / "job.exr").string();
+  std::ofstream(file, std::ios::binary) << exr_bytes;
+  auto in = OIIO::ImageInput::open(file);
+  EXPECT_TRUE(in) << OIIO::geterror();
+  return in ? in->spec().get_string_attribute("tessera:warnings") : "";
+}
+
+// Stats too long for an HTTP header (over 7000 bytes) are shortened there,
+// their lists replaced by counts and marked truncated, while the job status
+// and the EXR header keep the whole document.
+TEST(ServerRender, LongStatsAreShortenedInTheHttpHeaderOnlyKeptWholeInTheStatusAndExr) {
+  TempDir dir;
+  TestServer s;
+  auto c = s.client();
+  auto box_with_extensions = [](int n) {
+    GltfBuilder b = furnace_box(vec3(0.5f), vec3(0.5f));
+    // Each unknown extension is one warning of ~70 bytes.
+    for (int i = 0; i < n; ++i) b.use_extension("EXT_not_a_real_extension_number_" + std::to_string(1000 + i));
+    return nlohmann::json{{"gltf", b.json()}};
+  };
+  constexpr int kMany = 200;
+  const std::string id = json_of(post_json(c, "/v1/jobs", render_body(box_with_extensions(kMany))))["id"];
+  const nlohmann::json st = wait_job(s, id);
+  ASSERT_EQ(st["state"], "done") << st.dump();
+  const nlohmann::json& full = st["stats"];
+  ASSERT_GE(full["warnings"].size(), size_t(kMany));
+  ASSERT_GT(full.dump().size(), 7000u);
+
+  auto img = c.Get(("/v1/jobs/" + id + "/image.exr").c_str());
+  ASSERT_TRUE(img);
+  ASSERT_EQ(img->status, 200);
+  const std::string header = img->get_header_value("X-Tessera-Stats");
+  EXPECT_LE(header.size(), 7000u);
+  const nlohmann::json shortened = nlohmann::json::parse(header);
+  EXPECT_EQ(shortened["truncated"], true);
+  EXPECT_FALSE(shortened.contains("warnings"));
+  EXPECT_EQ(shortened["warnings_count"], full["warnings"].size());
+  EXPECT_EQ(shortened["rays"], full["rays"]) << "the rest is kept";
+  EXPECT_EQ(shortened["config"], full["config"]);
+  // The EXR header has every warning.
+  EXPECT_EQ(nlohmann::json::parse(warnings_attribute(img->body, dir)), full["warnings"]);
+
+  // POST /v1/render shortens its header the same way.
+  auto r = post_json(c, "/v1/render", render_body(box_with_extensions(kMany)));
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200);
+  EXPECT_LE(r->get_header_value("X-Tessera-Stats").size(), 7000u);
+  EXPECT_EQ(nlohmann::json::parse(r->get_header_value("X-Tessera-Stats"))["truncated"], true);
+  EXPECT_EQ(nlohmann::json::parse(warnings_attribute(r->body, dir)).size(), full["warnings"].size());
+
+  // Short stats go out whole.
+  auto few = post_json(c, "/v1/render", render_body(box_with_extensions(3)));
+  ASSERT_TRUE(few);
+  ASSERT_EQ(few->status, 200);
+  const nlohmann::json whole = nlohmann::json::parse(few->get_header_value("X-Tessera-Stats"));
+  EXPECT_FALSE(whole.contains("truncated"));
+  EXPECT_GE(whole["warnings"].size(), 3u);
+}
+
 }  // namespace
 }  // namespace tessera::test
