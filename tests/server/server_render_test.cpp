@@ -316,5 +316,37 @@ TEST(ServerRender, LongStatsAreShortenedInTheHttpHeaderOnlyKeptWholeInTheStatusA
   EXPECT_GE(whole["warnings"].size(), 3u);
 }
 
+// tessera_renders_total counts renders run, to the end or cancelled while
+// running; a refused request and a job cancelled before it ran are none.
+TEST(ServerRender, RendersTotalCountsEachRenderRun) {
+  TestServer s;
+  auto c = s.client();
+  auto renders = [&] { return server_metric(s, "tessera_renders_total"); };
+  EXPECT_EQ(renders(), 0.0);
+  auto r = post_json(c, "/v1/render", render_body(inline_box()));
+  ASSERT_TRUE(r);
+  ASSERT_EQ(r->status, 200);
+  EXPECT_EQ(renders(), 1.0);
+  const std::string job = json_of(post_json(c, "/v1/jobs", render_body(named("cornell-bunny"), tiny_config())))["id"];
+  EXPECT_EQ(wait_job(s, job)["state"], "done");
+  EXPECT_EQ(renders(), 2.0);
+  auto refused = post_json(c, "/v1/jobs", render_body(inline_box(), {{"width", 0}}));
+  ASSERT_TRUE(refused);
+  EXPECT_EQ(refused->status, 422);
+  EXPECT_EQ(renders(), 2.0);
+
+  // A long job cancelled while it runs is counted; the one queued behind it, cancelled first, is not.
+  const nlohmann::json slow = render_body(named("cornell-bunny"), {{"width", 256}, {"height", 256}, {"spp", {8, 8}}, {"tile_size", 8}});
+  const std::string running = json_of(post_json(c, "/v1/jobs", slow))["id"];
+  const std::string queued = json_of(post_json(c, "/v1/jobs", slow))["id"];
+  for (int i = 0; i < 3000 && json_of(c.Get(("/v1/jobs/" + running).c_str()))["state"] != "running"; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  c.Delete(("/v1/jobs/" + queued).c_str());
+  c.Delete(("/v1/jobs/" + running).c_str());
+  EXPECT_EQ(wait_job(s, running)["state"], "cancelled");
+  EXPECT_EQ(wait_job(s, queued)["state"], "cancelled");
+  EXPECT_EQ(renders(), 3.0);
+}
+
 }  // namespace
 }  // namespace tessera::test
