@@ -7,6 +7,7 @@
 #include "io/exr_io.h"
 
 #include <atomic>
+#include <thread>
 #include <cstring>
 #include <set>
 
@@ -102,6 +103,50 @@ TEST(ServerConcurrency, ThirtyTwoClientsGetTheirOwnImages) {
   const std::string answered = "tessera_http_requests_total{route=\"POST /v1/render\",code=\"200\"}";
   EXPECT_EQ(wait_metric(s, answered, double(kClients)), double(kClients));
   EXPECT_EQ(server_metric(s, "tessera_queue_length"), 0.0);
+}
+
+// One dispatcher: jobs of one priority start in the order they arrived,
+// each only after the one before it has finished, and no two are ever
+// running at once (sampled from /metrics while they run).
+TEST(ServerConcurrency, JobsRunOneAtATimeInArrivalOrder) {
+  TestServer s;
+  auto c = s.client();
+  std::atomic<bool> done{false};
+  std::atomic<double> most_running{0.0};
+  std::atomic<int> samples{0};
+  std::thread watcher([&] {
+    while (!done) {
+      const double n = server_metric(s, "tessera_jobs{state=\"running\"}");
+      if (n > most_running) most_running = n;
+      ++samples;
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  });
+  std::vector<std::string> ids;
+  for (int i = 0; i < 6; ++i) {
+    // Progressive passes for 0.1 s each, on 1 or 2 threads.
+    nlohmann::json cfg = tiny_config(16 + 4 * i);
+    cfg["time_limit_s"] = 0.1;
+    cfg["threads"] = 1 + i % 2;
+    auto r = post_json(c, "/v1/jobs", render_body(inline_box(), cfg));
+    ASSERT_TRUE(r);
+    ASSERT_EQ(r->status, 202) << r->body;
+    ids.push_back(json_of(r)["id"]);
+  }
+  std::vector<nlohmann::json> st;
+  for (const std::string& id : ids) st.push_back(wait_job(s, id));
+  done = true;
+  watcher.join();
+  for (size_t i = 0; i < st.size(); ++i) {
+    ASSERT_EQ(st[i]["state"], "done") << st[i].dump();
+    EXPECT_LE(st[i]["started_at"].get<double>(), st[i]["finished_at"].get<double>());
+    if (i == 0) continue;
+    EXPECT_LT(st[i - 1]["created_at"].get<double>(), st[i]["started_at"].get<double>());
+    // Started only once the one that arrived before it had finished.
+    EXPECT_LE(st[i - 1]["finished_at"].get<double>(), st[i]["started_at"].get<double>()) << "jobs " << i - 1 << " and " << i;
+  }
+  EXPECT_GT(samples.load(), 10);
+  EXPECT_EQ(most_running.load(), 1.0);
 }
 
 }  // namespace
