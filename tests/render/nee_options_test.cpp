@@ -93,14 +93,18 @@ TEST(NeeAtMaxDepth, OffKeepsTheImageMean) {
 
 TEST(LightSamples, TwoByTwoKeepsTheMeanAndLowersTheNoise) {
   const Scene scene = lit_box();
-  const RenderResult one = render(scene, 3, 2, true, {1, 1});
-  const RenderResult four = render(scene, 4, 2, true, {2, 2});
+  // Direct light alone (max_depth 1), where a light-sample count wrongly
+  // weighed against BSDF sampling shows most; [1,1] at 12×12 spp sends as
+  // many shadow rays per pixel as [2,2] at 6×6.
+  const RenderResult one = render(scene, 3, 1, true, {1, 1}, 12);
+  const RenderResult four = render(scene, 4, 1, true, {2, 2}, 6);
   const test::FilmMean a = test::film_mean(one.film), b = test::film_mean(four.film);
   EXPECT_EQ(four.stats.counters.nonfinite_samples, 0u);
   EXPECT_LT(z_of_difference(a, b), 4.0) << "light_samples [1,1] " << a.mean[1] << " ± " << a.stderr_[1] << ", [2,2] "
                                         << b.mean[1] << " ± " << b.stderr_[1];
-  // Four shadow rays per vertex instead of one.
-  EXPECT_GT(double(four.stats.counters.shadow_rays), 3.0 * double(one.stats.counters.shadow_rays));
+  // Four shadow rays per vertex instead of one (per camera sample).
+  EXPECT_GT(double(four.stats.counters.shadow_rays) / double(four.stats.counters.camera_rays),
+            3.0 * double(one.stats.counters.shadow_rays) / double(one.stats.counters.camera_rays));
   // Per camera sample, four light samples leave less variance than one:
   // lower by more than four standard errors of the difference.
   const NoisePerSample n1 = noise_per_sample(one.film), n4 = noise_per_sample(four.film);
