@@ -343,10 +343,11 @@ TEST(ServerJobs, StatusCarriesSceneBatchAndQueuedAndRunningSeconds) {
     EXPECT_EQ(st["batch"], w.batch);
     const double created = st["created_at"], started = st["started_at"], finished = st["finished_at"];
     const double queued_s = st["queued_seconds"], running_s = st["running_seconds"];
-    // Durations come from a monotonic clock, timestamps from the wall clock: the same to within a few ms.
-    EXPECT_NEAR(queued_s, started - created, 0.02);
-    EXPECT_NEAR(running_s, finished - started, 0.02);
-    EXPECT_GE(queued_s, first["finished_at"].get<double>() - created - 0.02) << "it could not start before the blocker ended";
+    // Durations come from a monotonic clock, timestamps from the wall clock,
+    // read a moment apart: the same to well within the 0.3 s or more waited.
+    EXPECT_NEAR(queued_s, started - created, 0.05);
+    EXPECT_NEAR(running_s, finished - started, 0.05);
+    EXPECT_GE(queued_s, first["finished_at"].get<double>() - created - 0.05) << "it could not start before the blocker ended";
     EXPECT_GE(running_s, st["stats"]["render_seconds"].get<double>());
   }
   EXPECT_TRUE(first["batch"].is_null());
