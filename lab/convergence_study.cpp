@@ -3,9 +3,9 @@
 #include "render/error_metrics.h"
 #include "scheduler/render_session.h"
 
-#include <chrono>
 #include <cmath>
 #include <map>
+#include <memory>
 
 namespace tessera {
 namespace {
@@ -16,32 +16,146 @@ struct Point {
   std::optional<double> est;
 };
 
-/// One seed's progressive render: passes of 1, 1, 2, 4 … samples until the
-/// next pass would pass `spp_cap` or (predicted) `max_seconds`. The scene's
-/// accel and light table are `prepared`, built once for the whole study.
-std::vector<Point> one_seed(ArenaPool& pool, const Scene& scene, const RenderConfig& cfg, const RgbImage& reference,
-                            uint64_t spp_cap, double max_seconds, const std::shared_ptr<const PreparedScene>& prepared) {
-  std::vector<Point> pts;
-  RenderSession session(pool, scene, cfg, nullptr, prepared);
-  check_same_size(session.film(), reference, "reference");
-  double elapsed = 0.0, last_pass = 0.0;
-  uint64_t last_count = 0;
-  for (;;) {
-    const uint64_t done = session.samples_per_pixel();
-    const uint64_t count = std::max<uint64_t>(1, done);
-    if (done + count > spp_cap) break;
-    if (last_count && elapsed + last_pass / double(last_count) * double(count) > max_seconds) break;
-    const ScheduleResult sr = session.add_samples(count);
-    elapsed += sr.seconds;
-    last_pass = sr.seconds;
-    last_count = count;
-    const ReferenceError e = reference_error(session.film(), reference);
-    pts.push_back({session.samples_per_pixel(), elapsed, e.mse, e.relmse, estimated_relmse(session.film())});
+double seconds_between(StudyClock::time_point a, StudyClock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+/// One seed's progressive render, a pass at a time: 1, 1, 2, 4 … samples per
+/// pixel, up to `cap`.
+struct SeedRun {
+  RenderConfig cfg;
+  uint64_t cap = 0;
+  std::unique_ptr<RenderSession> session;  ///< made at the first pass, dropped when the seed stops
+  std::vector<Point> points;
+  double render_seconds = 0.0;  ///< cumulative
+  bool alive = true;
+
+  [[nodiscard]] uint64_t next_count() const { return std::max<uint64_t>(1, session ? session->samples_per_pixel() : 0); }
+  [[nodiscard]] bool next_within_cap() const {
+    return (session ? session->samples_per_pixel() : 0) + next_count() <= cap;
   }
-  return pts;
+  void stop() {
+    alive = false;
+    session.reset();
+  }
+};
+
+/// Renders the run's next pass and measures its error; a pass still running
+/// at `end` is cancelled, and then the run stops and nothing is returned.
+/// The accel and light table are `prepared`, built once for the whole study.
+std::optional<PassCost> render_pass(ArenaPool& pool, const Scene& scene, const RgbImage& reference,
+                                    const std::shared_ptr<const PreparedScene>& prepared, SeedRun& run,
+                                    StudyClock::time_point end) {
+  const auto t0 = StudyClock::now();
+  if (!run.session) {
+    run.session = std::make_unique<RenderSession>(pool, scene, run.cfg, nullptr, prepared);
+    check_same_size(run.session->film(), reference, "reference");
+  }
+  const uint64_t count = run.next_count();
+  CancelToken cancel;
+  const ProgressFn at_end = [&](size_t, size_t) {
+    if (StudyClock::now() >= end) cancel.cancel();
+  };
+  const auto t1 = StudyClock::now();
+  const ScheduleResult sr = run.session->add_samples(count, at_end, &cancel);
+  const auto t2 = StudyClock::now();
+  if (sr.cancelled) {
+    run.stop();
+    return std::nullopt;
+  }
+  run.render_seconds += sr.seconds;
+  const ReferenceError e = reference_error(run.session->film(), reference);
+  run.points.push_back({run.session->samples_per_pixel(), run.render_seconds, e.mse, e.relmse,
+                        estimated_relmse(run.session->film())});
+  return PassCost{count, seconds_between(t1, t2), seconds_between(t0, t1) + seconds_between(t2, StudyClock::now())};
+}
+
+/// Whether two seeds' first images have the same error: the sampler ignores the seed.
+bool same_error(const Point& a, const Point& b) { return a.relmse == b.relmse && a.mse == b.mse; }
+
+/// Row `level` of a sampler: the mean over the seeds that got that far.
+ConvergenceRow row_at(SamplerType s, const std::vector<SeedRun>& runs, size_t level) {
+  ConvergenceRow row;
+  row.sampler = s;
+  row.spp = runs[0].points[level].spp;
+  double est_sum = 0.0;
+  int est_n = 0;
+  for (const SeedRun& run : runs) {
+    if (level >= run.points.size()) continue;
+    const Point& p = run.points[level];
+    ++row.seeds;
+    row.seconds += p.seconds;
+    row.mse += p.mse;
+    row.relmse += p.relmse;
+    if (p.est) {
+      est_sum += *p.est;
+      ++est_n;
+    }
+  }
+  row.seconds /= row.seeds;
+  row.mse /= row.seeds;
+  row.relmse /= row.seeds;
+  if (est_n) row.est_relmse = est_sum / est_n;
+  return row;
+}
+
+/// One sampler's rows within its share, which ends at `end` (see the header).
+std::vector<ConvergenceRow> sampler_rows(ArenaPool& pool, const Scene& scene, const RenderConfig& base,
+                                         const RgbImage& reference, const ConvergenceOptions& opt, SamplerType s,
+                                         const std::shared_ptr<const PreparedScene>& prepared,
+                                         StudyClock::time_point end,
+                                         const std::function<void(const ConvergenceRow&)>& on_row) {
+  std::vector<SeedRun> runs(size_t(std::max(1, opt.seeds)));
+  for (size_t k = 0; k < runs.size(); ++k) {
+    runs[k].cfg = base;
+    runs[k].cfg.sampler = s;
+    runs[k].cfg.spp = {1, 1};
+    runs[k].cfg.seed = base.seed + uint64_t(k);
+    runs[k].cap = k == 0 ? opt.max_spp : std::min(opt.multi_seed_max_spp, opt.max_spp);
+  }
+  std::vector<ConvergenceRow> rows;
+  std::optional<PassCost> last;
+  for (size_t level = 0; runs[0].alive; ++level) {
+    for (size_t k = 0; k < runs.size() && runs[0].alive; ++k) {
+      SeedRun& run = runs[k];
+      if (!run.alive) continue;
+      const bool fits = !last || next_pass_fits(*last, run.next_count(), seconds_between(StudyClock::now(), end));
+      if (!run.next_within_cap() || !fits) {
+        run.stop();
+        continue;
+      }
+      // The first pass runs to its end, whatever the share: a row per sampler.
+      const auto cost = render_pass(pool, scene, reference, prepared, run, last ? end : StudyClock::time_point::max());
+      if (!cost) continue;
+      last = cost;
+      if (level == 0 && k == 1 && same_error(runs[0].points[0], run.points[0]))
+        for (size_t j = 1; j < runs.size(); ++j) {
+          runs[j].stop();
+          runs[j].points.clear();
+        }
+    }
+    if (level >= runs[0].points.size()) break;
+    rows.push_back(row_at(s, runs, level));
+    if (on_row) on_row(rows.back());
+  }
+  return rows;
 }
 
 }  // namespace
+
+double predicted_pass_seconds(const PassCost& last, uint64_t samples) {
+  const double per_sample = last.samples ? last.render_seconds / double(last.samples) : last.render_seconds;
+  return per_sample * double(samples) + last.fixed_seconds;
+}
+
+bool next_pass_fits(const PassCost& last, uint64_t samples, double seconds_left) {
+  return predicted_pass_seconds(last, samples) <= seconds_left;
+}
+
+StudyClock::time_point share_end(StudyClock::time_point now, StudyClock::time_point deadline, size_t samplers_left) {
+  if (deadline <= now || samplers_left == 0) return now;
+  return now + (deadline - now) / samplers_left;
+}
 
 LogLogFit fit_log_log(const std::vector<double>& x, const std::vector<double>& y) {
   LogLogFit f;
@@ -89,52 +203,34 @@ std::vector<SamplerSlopes> convergence_slopes(const std::vector<ConvergenceRow>&
   return out;
 }
 
+std::vector<EqualErrorRow> equal_error_table(const std::vector<ConvergenceRow>& rows, std::span<const double> targets) {
+  std::vector<SamplerType> order;
+  std::map<SamplerType, std::vector<ErrorAtTime>> curves;
+  for (const ConvergenceRow& r : rows) {
+    auto [it, added] = curves.try_emplace(r.sampler);
+    if (added) order.push_back(r.sampler);
+    it->second.push_back({r.seconds, r.relmse});
+  }
+  std::vector<EqualErrorRow> out;
+  for (const SamplerType s : order)
+    for (const double target : targets) {
+      EqualErrorRow row{s, target, time_to_error(curves[s], target), std::nullopt};
+      const std::optional<double> base = time_to_error(curves[order[0]], target).reached();
+      if (base && row.time.reached()) row.speedup = *base / row.time.seconds;
+      out.push_back(row);
+    }
+  return out;
+}
+
 std::vector<ConvergenceRow> run_convergence(ArenaPool& pool, const Scene& scene, const RenderConfig& base,
                                             const RgbImage& reference, const ConvergenceOptions& opt,
                                             const std::function<void(const ConvergenceRow&)>& on_row) {
   std::vector<ConvergenceRow> rows;
   const auto prepared = std::make_shared<const PreparedScene>(scene, base.tlas, base.accel);
-  for (const SamplerType s : opt.samplers) {
-    RenderConfig cfg = base;
-    cfg.sampler = s;
-    cfg.spp = {1, 1};
-    std::vector<std::vector<Point>> runs;
-    runs.push_back(one_seed(pool, scene, cfg, reference, opt.max_spp, opt.max_seconds, prepared));
-    for (int k = 1; k < opt.seeds; ++k) {
-      cfg.seed = base.seed + uint64_t(k);
-      runs.push_back(one_seed(pool, scene, cfg, reference, std::min(opt.multi_seed_max_spp, opt.max_spp),
-                              opt.max_seconds, prepared));
-      // The same error at 1 spp under another seed: the image ignores the seed.
-      if (k == 1 && !runs[0].empty() && !runs[1].empty() && runs[1][0].relmse == runs[0][0].relmse &&
-          runs[1][0].mse == runs[0][0].mse) {
-        runs.pop_back();
-        break;
-      }
-    }
-    for (size_t i = 0; i < runs[0].size(); ++i) {
-      ConvergenceRow row;
-      row.sampler = s;
-      row.spp = runs[0][i].spp;
-      double est_sum = 0.0;
-      int est_n = 0;
-      for (const auto& run : runs) {
-        if (i >= run.size()) continue;
-        ++row.seeds;
-        row.seconds += run[i].seconds;
-        row.mse += run[i].mse;
-        row.relmse += run[i].relmse;
-        if (run[i].est) {
-          est_sum += *run[i].est;
-          ++est_n;
-        }
-      }
-      row.seconds /= row.seeds;
-      row.mse /= row.seeds;
-      row.relmse /= row.seeds;
-      if (est_n) row.est_relmse = est_sum / est_n;
-      rows.push_back(row);
-      if (on_row) on_row(row);
-    }
+  for (size_t i = 0; i < opt.samplers.size(); ++i) {
+    const auto end = share_end(StudyClock::now(), opt.deadline, opt.samplers.size() - i);
+    for (ConvergenceRow& r : sampler_rows(pool, scene, base, reference, opt, opt.samplers[i], prepared, end, on_row))
+      rows.push_back(r);
   }
   return rows;
 }

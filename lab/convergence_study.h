@@ -7,22 +7,50 @@
 ///  - At low spp the error of one image is itself noisy, so each point up to
 ///    `multi_seed_max_spp` is the mean over `seeds` seeds (seed, seed+1, …);
 ///    a sampler whose image does not depend on the seed (halton-none) gets one.
-///  - Seconds are cumulative render seconds to reach that spp; the doubling
-///    stops before a pass predicted to take the total past max_seconds.
+///  - Seconds are cumulative render seconds to reach that spp.
+///  - The study ends by `deadline` (wall clock). Each sampler in turn gets an
+///    equal share of the time left, so one that stops early leaves its rest to
+///    those after it. The seeds render pass by pass in turn (1 spp for each
+///    seed, then 2, …); a pass starts only if it is predicted to end inside
+///    the share (next_pass_fits), and a pass still running at the share's end
+///    is cancelled and dropped, so a wrong prediction costs at most one tile.
+///    A seed that misses a pass stops; the sampler stops when its first seed
+///    does. The first seed's first pass always runs: every sampler has a row.
+#include "lab/equal_error.h"
 #include "scheduler/arena_pool.h"
 #include "core/image.h"
 #include "render/render_config.h"
 #include "scene/scene.h"
 
+#include <array>
+#include <chrono>
 #include <functional>
 #include <optional>
+#include <span>
 #include <vector>
 
 namespace tessera {
 
+/// The samplers `tessera converge` compares when not told: all of them, plain
+/// Monte Carlo (independent) first as the baseline of the time-to-equal-error
+/// speed-ups, then the others in the sampler table's order.
+inline constexpr std::array<SamplerType, std::size(kAllSamplerTypes)> kDefaultConvergeSamplers = [] {
+  std::array<SamplerType, std::size(kAllSamplerTypes)> out{};
+  size_t n = 0;
+  out[n++] = SamplerType::Independent;
+  for (const SamplerType s : kAllSamplerTypes)
+    if (s != SamplerType::Independent) out[n++] = s;
+  return out;
+}();
+
+/// The relMSE levels at which the time-to-equal-error table compares them.
+inline constexpr double kEqualErrorTargets[] = {1e-2, 1e-3};
+
+using StudyClock = std::chrono::steady_clock;
+
 struct ConvergenceOptions {
   std::vector<SamplerType> samplers;
-  double max_seconds = 30.0;  ///< per sampler
+  StudyClock::time_point deadline = StudyClock::time_point::max();  ///< the whole study ends by then
   int seeds = 4;
   uint64_t multi_seed_max_spp = 8;
   uint64_t max_spp = 1 << 16;
@@ -39,6 +67,28 @@ struct ConvergenceRow {
   [[nodiscard]] double efficiency() const { return 1.0 / (relmse * seconds); }
 };
 
+/// What one pass cost in wall seconds: the tile loop, and what does not grow
+/// with the samples (the error metrics after it; at a seed's first pass, its
+/// session's setup too).
+struct PassCost {
+  uint64_t samples = 0;  ///< per pixel
+  double render_seconds = 0.0;
+  double fixed_seconds = 0.0;
+};
+
+/// The wall seconds a pass of `samples` per pixel is predicted to take after
+/// `last`: render time in proportion to the samples, the fixed part as long
+/// as last time.
+[[nodiscard]] double predicted_pass_seconds(const PassCost& last, uint64_t samples);
+
+/// Whether that pass, started with `seconds_left` of the sampler's share,
+/// is predicted to end inside it.
+[[nodiscard]] bool next_pass_fits(const PassCost& last, uint64_t samples, double seconds_left);
+
+/// An equal share of what is left before `deadline` for each of `samplers_left`.
+[[nodiscard]] StudyClock::time_point share_end(StudyClock::time_point now, StudyClock::time_point deadline,
+                                               size_t samplers_left);
+
 /// Least-squares fit of log y = slope · log x + intercept.
 struct LogLogFit {
   double slope = 0.0, intercept = 0.0;
@@ -52,6 +102,20 @@ struct SamplerSlopes {
   LogLogFit vs_spp;      ///< log relMSE against log spp (free of timing noise)
 };
 [[nodiscard]] std::vector<SamplerSlopes> convergence_slopes(const std::vector<ConvergenceRow>& rows);
+
+/// One sampler's time to one relMSE level, read off its rows (time_to_error).
+struct EqualErrorRow {
+  SamplerType sampler;
+  double target = 0.0;
+  TimeToError time;
+  /// The baseline's seconds / this sampler's (above 1: faster), when both reached it.
+  std::optional<double> speedup;
+};
+
+/// For each sampler, in the order of `rows`, and each target: the baseline is
+/// the first sampler.
+[[nodiscard]] std::vector<EqualErrorRow> equal_error_table(const std::vector<ConvergenceRow>& rows,
+                                                           std::span<const double> targets);
 
 /// Runs the study; `on_row` sees each row as it is finished.
 [[nodiscard]] std::vector<ConvergenceRow> run_convergence(ArenaPool& pool, const Scene& scene, const RenderConfig& base,

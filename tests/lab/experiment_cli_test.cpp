@@ -1,6 +1,7 @@
 // The `tessera converge`, `tessera scale` and `render --reference` commands
 // end to end through the binary, on a tiny cornell-bunny.
 #include "io/exr_io.h"
+#include "lab/convergence_study.h"
 #include "support/cli_run.h"
 #include "support/image_error.h"
 #include "support/test_scenes.h"
@@ -8,6 +9,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -58,7 +60,7 @@ TEST_F(ExperimentCli, ConvergeWritesDoublingRowsWithFallingError) {
   const fs::path csv = dir_ / "conv.csv";
   const fs::path png = dir_ / "conv.png";
   const CliRun r = run_tessera("converge " + scene_path() + " --reference " + (dir_ / "ref.exr").string() + " " + kSmall +
-                    " --samplers independent,halton-owen --max-seconds 0.3 --max-spp 64 --seeds 2 --seed-spp 4 --csv " +
+                    " --samplers independent,halton-owen --max-seconds 60 --max-spp 64 --seeds 2 --seed-spp 4 --csv " +
                     csv.string() + " --plot " + png.string());
   ASSERT_EQ(r.code, 0) << r.out;
   EXPECT_NE(r.out.find("slope vs seconds"), std::string::npos) << r.out;
@@ -88,6 +90,26 @@ TEST_F(ExperimentCli, ConvergeWritesDoublingRowsWithFallingError) {
   } else {
     EXPECT_NE(r.out.find("note: no plot"), std::string::npos) << r.out;
   }
+}
+
+// --max-seconds bounds the whole process: the command counts from the
+// process's start time, so start-up and loading are inside it. What may
+// follow the budget's end: the tables, the CSV written and synced and the
+// process's exit (0.02-0.04 s measured on a loaded 2-core machine), a pass
+// cancelled within one 8x8 tile, and each sampler's first 1-spp pass, which
+// runs whatever is left (milliseconds at 24x24). 0.5 s is ten times that.
+TEST_F(ExperimentCli, ConvergeEndsWithinItsWallTimeBudgetWithARowPerSampler) {
+  constexpr double kBudget = 3.0, kAllowance = 0.5;
+  const fs::path csv = dir_ / "budget.csv";
+  const test::CliOutcome r = test::run_tessera_logged(
+      dir_, "converge " + scene_path() + " --reference " + (dir_ / "ref.exr").string() + " " + kSmall +
+                " --max-seconds " + std::to_string(kBudget) + " --csv " + csv.string());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_LE(r.seconds, kBudget + kAllowance) << r.out;
+  const auto rows = read_csv(csv);
+  for (const SamplerType s : kDefaultConvergeSamplers)
+    EXPECT_GE(std::count_if(rows.begin(), rows.end(), [&](const auto& row) { return row[0] == sampler_type_name(s); }), 1)
+        << sampler_type_name(s) << "\n" << r.out;
 }
 
 TEST_F(ExperimentCli, ConvergeNeedsAMatchingReference) {

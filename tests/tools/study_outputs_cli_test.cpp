@@ -60,6 +60,10 @@ TEST_F(StudyOutputsCliTest, ConvergeChecksItsOutputsFirst) {
   const std::string cmd = "converge " + scene() + kSlow + "--reference " + out("missing.exr");
   expect_refused_before_work(cmd + " --csv " + out("no/such/c.csv"), {"--csv", "does not exist"});
   expect_refused_before_work(cmd + " --plot " + out("no/such/c.png"), {"--plot", "does not exist"});
+  expect_refused_before_work(cmd + " --csv " + out("c.csv") + " --equal-error-csv " + out("no/such/e.csv"),
+                             {"--equal-error-csv", "does not exist"});
+  expect_refused_before_work(cmd + " --csv " + out("c.csv") + " --equal-error-csv " + out("c.csv"),
+                             {"--equal-error-csv", "the same file as --csv"});
 }
 
 TEST_F(StudyOutputsCliTest, BenchChecksItsOutputsFirst) {
