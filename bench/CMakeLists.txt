@@ -34,7 +34,8 @@ target_compile_definitions(variant_bench PRIVATE TESSERA_SOURCE_DIR="${PROJECT_S
 
 # Tessera beside Mitsuba 3 on the reference setup: time ratio and time to equal error.
 add_executable(tessera_peer_bench peer_bench.cpp)
-target_link_libraries(tessera_peer_bench PRIVATE tessera_scheduler)
+# The lab for time_to_error and converge's sampler list, so both compare alike.
+target_link_libraries(tessera_peer_bench PRIVATE tessera_scheduler tessera_lab)
 target_compile_definitions(tessera_peer_bench PRIVATE TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The job store: accept latency with the durable commit, listing, restart time,
