@@ -114,8 +114,11 @@ void check_optional_output(const std::string& path, const std::string& option) {
   if (!path.empty()) check_output_path(path, option);
 }
 
-void draw_plot(const std::string& script, const std::string& csv, const std::string& png) {
-  const ScriptResult r = run_tool_script(script, {"-", png}, csv);
+void draw_plot(const std::string& script, const std::string& csv, const std::string& png,
+               const std::vector<std::string>& extra_args) {
+  std::vector<std::string> args = {"-", png};
+  args.insert(args.end(), extra_args.begin(), extra_args.end());
+  const ScriptResult r = run_tool_script(script, args, csv);
   if (r.ok()) {
     std::printf("wrote %s\n", png.c_str());
   } else if (!r.started) {

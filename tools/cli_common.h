@@ -52,9 +52,10 @@ class ProgressBar {
 /// An optional output ("" = none) checked before any work, as
 /// check_output_path does: exit code 2 naming `option` when it cannot be written.
 void check_optional_output(const std::string& path, const std::string& option);
-/// Runs tools/<script> - PNG with `csv` on its standard input; prints what
+/// Runs tools/<script> - PNG [extra_args] with `csv` on its standard input; prints what
 /// happened (a missing matplotlib is a note, not an error).
-void draw_plot(const std::string& script, const std::string& csv, const std::string& png);
+void draw_plot(const std::string& script, const std::string& csv, const std::string& png,
+               const std::vector<std::string>& extra_args = {});
 
 int run_render(int argc, char** argv);
 int run_serve(int argc, char** argv);

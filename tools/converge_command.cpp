@@ -238,7 +238,8 @@ int run_converge(int argc, char** argv) {
   out.commit();
   for (const std::string& p : {csv_path, equal_error_path})
     if (!p.empty()) std::printf("wrote %s\n", p.c_str());
-  if (!plot_path.empty()) draw_plot("plot_convergence.py", csv, plot_path);
+  if (!plot_path.empty())
+    draw_plot("plot_convergence.py", csv, plot_path, {"--targets", joined_numbers(kEqualErrorTargets, ",")});
   return 0;
 }
 

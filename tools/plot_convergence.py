@@ -1,10 +1,12 @@
 #!/usr/bin/env python3
 """Log-log plot of relMSE against render seconds, one line per sampler.
 
-usage: plot_convergence.py CSV|- OUT.png [--title TEXT]
+usage: plot_convergence.py CSV|- OUT.png [--title TEXT] [--targets E1,E2,...]
 The CSV is what `tessera converge --csv` writes (sampler, spp, seeds, seconds,
 mse, relmse, est_relmse, efficiency). The legend gives each sampler's fitted
-slope of log relMSE against log seconds. Exit 3 when matplotlib is missing.
+slope of log relMSE against log seconds. --targets draws the relMSE levels of
+converge's time-to-equal-error table as dashed lines (converge passes them).
+Exit 3 when matplotlib is missing.
 """
 import math
 import sys
@@ -28,6 +30,7 @@ def main(argv):
     if isinstance(started, int):
         return started
     plt, rows, title = started
+    targets = [float(t) for t in argv[argv.index("--targets") + 1].split(",")] if "--targets" in argv[3:-1] else []
     samplers = []
     for r in rows:
         if r["sampler"] not in samplers:
@@ -38,6 +41,10 @@ def main(argv):
         pts = [p for p in pts if p[0] > 0 and p[1] > 0]
         xs, ys = [p[0] for p in pts], [p[1] for p in pts]
         ax.plot(xs, ys, marker="o", markersize=3, label=f"{s} (slope {slope(xs, ys):.2f})")
+    for t in targets:
+        ax.axhline(t, color="0.5", linestyle="--", linewidth=0.8)
+        ax.annotate(f"relMSE {t:g}", (0.99, t), xycoords=("axes fraction", "data"), ha="right", va="bottom",
+                    fontsize=8, color="0.4")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("render seconds (cumulative, doubling spp)")
