@@ -30,10 +30,9 @@ struct SeedRun {
   double render_seconds = 0.0;  ///< cumulative
   bool alive = true;
 
-  [[nodiscard]] uint64_t next_count() const { return std::max<uint64_t>(1, session ? session->samples_per_pixel() : 0); }
-  [[nodiscard]] bool next_within_cap() const {
-    return (session ? session->samples_per_pixel() : 0) + next_count() <= cap;
-  }
+  [[nodiscard]] uint64_t spp() const { return session ? session->samples_per_pixel() : 0; }
+  [[nodiscard]] uint64_t next_count() const { return std::max<uint64_t>(1, spp()); }
+  [[nodiscard]] bool next_within_cap() const { return spp() + next_count() <= cap; }
   void stop() {
     alive = false;
     session.reset();
