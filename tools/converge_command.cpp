@@ -9,6 +9,7 @@
 #include "io/output_files.h"
 #include "io/reference_image.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <ctime>
@@ -37,17 +38,18 @@ over the baseline, the first sampler: its seconds / the sampler's.
 options:
   --reference FILE     the reference image (required; the render's size)
   --samplers A,B,...   default @DEFAULTS@ (the first is the baseline)
-  --max-seconds S      wall-time budget of the whole command (default 120): from
-                       the process's start (as the kernel records it) to the
-                       end of its output: start-up, loading the scene and the
-                       reference, the accel, every
-                       sampler, seed and pass, the error metrics, the tables and
-                       the CSVs; not the --plot, drawn after by a separate
-                       Python process. Each sampler in turn gets an equal share
-                       of the time left; a pass starts only if predicted to end
-                       inside it, and one still running at its end is cancelled
-                       and dropped. Each sampler's first pass (1 spp, one seed)
-                       runs whatever the budget, so each has a row.
+  --max-seconds S      wall-time budget of the whole command (default 120),
+                       from the process's start (as the kernel records it) to
+                       its exit: start-up, loading the scene and the reference,
+                       the accel, every sampler, seed and pass, the error
+                       metrics, the tables and the CSVs (the passes end 0.1 s
+                       early to leave those their time); not the --plot, drawn
+                       after by a separate Python process. Each sampler in turn
+                       gets an equal share of the time left; a pass starts only
+                       if predicted to end inside it, and one still running at
+                       its end is cancelled and dropped. Each sampler's first
+                       pass (1 spp, one seed) runs whatever the budget, so each
+                       has a row.
   --seeds N            seeds averaged at low spp (default 4)
   --seed-spp N         average seeds up to this spp (default 8)
   --max-spp N          stop doubling here (default 65536)
@@ -209,7 +211,12 @@ int run_converge(int argc, char** argv) {
     if (!t) throw UsageError("--samplers: unknown sampler '" + name + "'");
     opt.samplers.push_back(*t);
   }
-  opt.deadline = start + std::chrono::duration_cast<StudyClock::duration>(std::chrono::duration<double>(max_seconds));
+  // The passes end this much before the budget does, for what follows them:
+  // the tables, the CSVs written and synced, the exit (0.02-0.05 s measured
+  // on a loaded 2-core machine).
+  constexpr double kOutputReserveSeconds = 0.1;
+  opt.deadline = start + std::chrono::duration_cast<StudyClock::duration>(
+                             std::chrono::duration<double>(std::max(0.0, max_seconds - kOutputReserveSeconds)));
 
   check_optional_output(csv_path, "--csv");
   if (!csv_path.empty() && csv_path == equal_error_path)
