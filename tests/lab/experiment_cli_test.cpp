@@ -93,11 +93,13 @@ TEST_F(ExperimentCli, ConvergeWritesDoublingRowsWithFallingError) {
 }
 
 // --max-seconds bounds the whole process: the command counts from the
-// process's start time, so start-up and loading are inside it. What may
-// follow the budget's end: the tables, the CSV written and synced and the
-// process's exit (0.02-0.04 s measured on a loaded 2-core machine), a pass
-// cancelled within one 8x8 tile, and each sampler's first 1-spp pass, which
-// runs whatever is left (milliseconds at 24x24). 0.5 s is ten times that.
+// process's start time, so start-up (0.9-1.8 s here, two executables' dynamic
+// linking) and loading are inside it, and its passes end 0.1 s early for the
+// tables, the CSV and the exit (0.02-0.05 s measured on a loaded 2-core
+// machine). What the allowance covers: those taking longer than the reserve,
+// a pass cancelled within one 8x8 tile, and each sampler's first 1-spp pass,
+// which runs whatever is left (milliseconds at 24x24). Measured: 2.87-2.89 s
+// for a 3 s budget.
 TEST_F(ExperimentCli, ConvergeEndsWithinItsWallTimeBudgetWithARowPerSampler) {
   constexpr double kBudget = 3.0, kAllowance = 0.5;
   const fs::path csv = dir_ / "budget.csv";
