@@ -137,15 +137,6 @@ TimeToError seconds_to(const std::vector<Rung>& ladder, double target) {
   return time_to_error(curve, target);
 }
 
-std::string joined_names(std::span<const SamplerType> samplers) {
-  std::string out;
-  for (const SamplerType s : samplers) {
-    if (!out.empty()) out += ',';
-    out += sampler_type_name(s);
-  }
-  return out;
-}
-
 std::vector<SamplerType> parse_samplers(const std::string& list) {
   std::vector<SamplerType> out;
   std::stringstream ss(list);
@@ -161,7 +152,7 @@ std::vector<SamplerType> parse_samplers(const std::string& list) {
 std::string help_text() {
   std::string h = kHelp;
   const std::string key = "@DEFAULTS@";
-  return h.replace(h.find(key), key.size(), joined_names(kDefaultConvergeSamplers));
+  return h.replace(h.find(key), key.size(), sampler_list(kDefaultConvergeSamplers));
 }
 
 /// One sampler's time to Mitsuba's error, and how many times faster than Mitsuba that is.

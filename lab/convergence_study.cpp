@@ -142,6 +142,15 @@ std::vector<ConvergenceRow> sampler_rows(ArenaPool& pool, const Scene& scene, co
 
 }  // namespace
 
+std::string sampler_list(std::span<const SamplerType> samplers) {
+  std::string out;
+  for (const SamplerType s : samplers) {
+    if (!out.empty()) out += ',';
+    out += sampler_type_name(s);
+  }
+  return out;
+}
+
 double predicted_pass_seconds(const PassCost& last, uint64_t samples) {
   const double per_sample = last.samples ? last.render_seconds / double(last.samples) : last.render_seconds;
   return per_sample * double(samples) + last.fixed_seconds;

@@ -27,6 +27,7 @@
 #include <functional>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 namespace tessera {
@@ -42,6 +43,9 @@ inline constexpr std::array<SamplerType, std::size(kAllSamplerTypes)> kDefaultCo
     if (s != SamplerType::Independent) out[n++] = s;
   return out;
 }();
+
+/// "a,b,c": the names as --samplers takes them.
+[[nodiscard]] std::string sampler_list(std::span<const SamplerType> samplers);
 
 /// The relMSE levels at which the time-to-equal-error table compares them.
 inline constexpr double kEqualErrorTargets[] = {1e-2, 1e-3};

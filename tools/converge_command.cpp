@@ -63,15 +63,6 @@ options:
   -h, --help           this text
 )";
 
-std::string joined_names(std::span<const SamplerType> samplers) {
-  std::string out;
-  for (const SamplerType s : samplers) {
-    if (!out.empty()) out += ',';
-    out += sampler_type_name(s);
-  }
-  return out;
-}
-
 std::string joined_numbers(std::span<const double> values, const char* sep) {
   std::string out;
   for (const double v : values) {
@@ -85,7 +76,7 @@ std::string help_text() {
   std::string h = kConvergeHelp;
   auto put = [&h](const std::string& key, const std::string& value) { h.replace(h.find(key), key.size(), value); };
   put("@TARGETS@", joined_numbers(kEqualErrorTargets, " and "));
-  put("@DEFAULTS@", joined_names(kDefaultConvergeSamplers));
+  put("@DEFAULTS@", sampler_list(kDefaultConvergeSamplers));
   return h;
 }
 
@@ -107,7 +98,7 @@ StudyClock::time_point process_start() {
   timespec boot{};
   if (!(fields >> start_ticks) || clock_gettime(CLOCK_BOOTTIME, &boot) != 0) return now;
   const double since = double(boot.tv_sec) + 1e-9 * double(boot.tv_nsec) - double(start_ticks) / double(sysconf(_SC_CLK_TCK));
-  if (!(since > 0.0) || since > 3600.0) return now;
+  if (!(since > 0.0) || since > 3600.0) return now;  // an hour's start-up: the clocks disagree
   return now - std::chrono::duration_cast<StudyClock::duration>(std::chrono::duration<double>(since));
 }
 
@@ -185,7 +176,7 @@ int run_converge(int argc, char** argv) {
   std::vector<std::string> sets;
   ConvergenceOptions opt;
   double max_seconds = 120.0;
-  std::string samplers = joined_names(kDefaultConvergeSamplers);
+  std::string samplers = sampler_list(kDefaultConvergeSamplers);
   for (ArgCursor args(argc, argv, "converge"); args.next();) {
     const std::string& a = args.arg();
     if (args.help()) {

@@ -79,5 +79,11 @@ TEST(ConvergenceDefaults, EverySamplerOncePlainMonteCarloFirst) {
         << sampler_type_name(s);
 }
 
+TEST(ConvergenceDefaults, ListsSamplersAsSamplersTakesThem) {
+  const SamplerType two[] = {SamplerType::SobolOwen, SamplerType::Independent};
+  EXPECT_EQ(sampler_list(two), "sobol-owen,independent");
+  EXPECT_EQ(sampler_list({}), "");
+}
+
 }  // namespace
 }  // namespace tessera
