@@ -1,6 +1,7 @@
 #include "lab/convergence_study.h"
 
 #include "render/error_metrics.h"
+#include "scheduler/render_scene.h"
 #include "scheduler/render_session.h"
 
 #include <cmath>
@@ -75,7 +76,7 @@ bool same_error(const Point& a, const Point& b) { return a.relmse == b.relmse &&
 /// Row `level` of a sampler: the mean over the seeds that got that far.
 ConvergenceRow row_at(SamplerType s, const std::vector<SeedRun>& runs, size_t level) {
   ConvergenceRow row;
-  row.sampler = s;
+  row.method = {false, s};
   row.spp = runs[0].points[level].spp;
   double est_sum = 0.0;
   int est_n = 0;
@@ -140,7 +141,95 @@ std::vector<ConvergenceRow> sampler_rows(ArenaPool& pool, const Scene& scene, co
   return rows;
 }
 
+/// Adaptive sampling's rows within its share, which ends at `end`: one render
+/// per threshold (see the header). The config's sampler, and its adaptive
+/// min_spp and max_spp when it sets them.
+std::vector<ConvergenceRow> adaptive_rows(ArenaPool& pool, const Scene& scene, const RenderConfig& base,
+                                          const RgbImage& reference, const ConvergenceOptions& opt,
+                                          const std::shared_ptr<const PreparedScene>& prepared,
+                                          StudyClock::time_point end,
+                                          const std::function<void(const ConvergenceRow&)>& on_row) {
+  constexpr double kFirstThreshold = 0.1;
+  constexpr uint64_t kMinSpp = 4;  // enough for a first variance estimate
+  RenderConfig cfg = base;
+  cfg.spp = {1, 1};
+  cfg.time_limit_s = 0.0;
+  cfg.target_relmse = 0.0;
+  cfg.adaptive.min_spp = base.adaptive.enabled() ? base.adaptive.min_spp : std::min(kMinSpp, opt.max_spp);
+  cfg.adaptive.max_spp = base.adaptive.enabled() ? base.adaptive.max_spp : std::max(cfg.adaptive.min_spp, opt.max_spp);
+  std::vector<ConvergenceRow> rows;
+  std::vector<double> seconds;
+  double fixed_seconds = 0.0;  // what a render costs beyond its tile loops
+  for (double t = kFirstThreshold;; t /= std::sqrt(2.0)) {
+    const double left = seconds_between(StudyClock::now(), end);
+    if (!seconds.empty() && predicted_next_render_seconds(seconds) + fixed_seconds > left) break;
+    cfg.adaptive.threshold = t;
+    CancelToken cancel;
+    RenderCallbacks cb;
+    cb.reference = &reference;
+    cb.prepared = prepared;
+    cb.prepared_reused = true;
+    cb.cancel = &cancel;
+    // The first render runs to its end, whatever the share: a row per method.
+    if (!seconds.empty())
+      cb.progress = [&](size_t, size_t) {
+        if (StudyClock::now() >= end) cancel.cancel();
+      };
+    const auto t0 = StudyClock::now();
+    const RenderResult r = render_scene(pool, scene, cfg, cb);
+    if (cancel.is_cancelled()) break;
+    seconds.push_back(r.stats.render_seconds);
+    fixed_seconds = std::max(0.0, seconds_between(t0, StudyClock::now()) - r.stats.render_seconds);
+    ConvergenceRow row;
+    row.method = {true, base.sampler};
+    row.spp = uint64_t(std::llround(r.stats.spp_mean));
+    row.seeds = 1;
+    row.seconds = r.stats.render_seconds;
+    row.mse = r.stats.mse.value_or(0.0);
+    row.relmse = r.stats.relmse.value_or(0.0);
+    row.est_relmse = r.stats.est_relmse;
+    rows.push_back(row);
+    if (on_row) on_row(row);
+    if (r.stats.spp_min >= cfg.adaptive.max_spp) break;  // every pixel at the cap: a lower threshold adds nothing
+  }
+  return rows;
+}
+
 }  // namespace
+
+std::string method_name(const ConvergenceMethod& m) {
+  return m.adaptive ? std::string(kAdaptiveMethodName) : std::string(sampler_type_name(m.sampler));
+}
+
+std::optional<ConvergenceMethod> parse_method(std::string_view name) {
+  if (name == kAdaptiveMethodName) return ConvergenceMethod{true, SamplerType::Independent};
+  if (const auto s = parse_sampler_type(name)) return ConvergenceMethod{false, *s};
+  return std::nullopt;
+}
+
+std::vector<ConvergenceMethod> default_convergence_methods() {
+  std::vector<ConvergenceMethod> out;
+  for (const SamplerType s : kDefaultConvergeSamplers) out.push_back({false, s});
+  out.push_back({true, SamplerType::Independent});
+  return out;
+}
+
+std::string method_list(std::span<const ConvergenceMethod> methods) {
+  std::string out;
+  for (const ConvergenceMethod& m : methods) {
+    if (!out.empty()) out += ',';
+    out += method_name(m);
+  }
+  return out;
+}
+
+double predicted_next_render_seconds(std::span<const double> render_seconds) {
+  const size_t n = render_seconds.size();
+  if (n == 0) return 0.0;
+  const double last = render_seconds[n - 1];
+  if (n == 1 || !(render_seconds[n - 2] > 0.0)) return 2.0 * last;
+  return last * std::max(1.0, last / render_seconds[n - 2]);  // a lower threshold never costs less
+}
 
 std::string sampler_list(std::span<const SamplerType> samplers) {
   std::string out;
@@ -190,12 +279,12 @@ LogLogFit fit_log_log(const std::vector<double>& x, const std::vector<double>& y
 
 std::vector<SamplerSlopes> convergence_slopes(const std::vector<ConvergenceRow>& rows) {
   std::vector<SamplerSlopes> out;
-  std::map<SamplerType, size_t> index;
+  std::map<std::string, size_t> index;
   std::vector<std::vector<double>> secs, spps, errs;
   for (const ConvergenceRow& r : rows) {
-    auto [it, added] = index.try_emplace(r.sampler, out.size());
+    auto [it, added] = index.try_emplace(method_name(r.method), out.size());
     if (added) {
-      out.push_back({r.sampler, {}, {}});
+      out.push_back({r.method, {}, {}});
       secs.emplace_back();
       spps.emplace_back();
       errs.emplace_back();
@@ -212,18 +301,18 @@ std::vector<SamplerSlopes> convergence_slopes(const std::vector<ConvergenceRow>&
 }
 
 std::vector<EqualErrorRow> equal_error_table(const std::vector<ConvergenceRow>& rows, std::span<const double> targets) {
-  std::vector<SamplerType> order;
-  std::map<SamplerType, std::vector<ErrorAtTime>> curves;
+  std::vector<ConvergenceMethod> order;
+  std::map<std::string, std::vector<ErrorAtTime>> curves;
   for (const ConvergenceRow& r : rows) {
-    auto [it, added] = curves.try_emplace(r.sampler);
-    if (added) order.push_back(r.sampler);
+    auto [it, added] = curves.try_emplace(method_name(r.method));
+    if (added) order.push_back(r.method);
     it->second.push_back({r.seconds, r.relmse});
   }
   std::vector<EqualErrorRow> out;
-  for (const SamplerType s : order)
+  for (const ConvergenceMethod& m : order)
     for (const double target : targets) {
-      EqualErrorRow row{s, target, time_to_error(curves[s], target), std::nullopt};
-      const std::optional<double> base = time_to_error(curves[order[0]], target).reached();
+      EqualErrorRow row{m, target, time_to_error(curves[method_name(m)], target), std::nullopt};
+      const std::optional<double> base = time_to_error(curves[method_name(order[0])], target).reached();
       if (base && row.time.reached()) row.speedup = *base / row.time.seconds;
       out.push_back(row);
     }
@@ -235,9 +324,11 @@ std::vector<ConvergenceRow> run_convergence(ArenaPool& pool, const Scene& scene,
                                             const std::function<void(const ConvergenceRow&)>& on_row) {
   std::vector<ConvergenceRow> rows;
   const auto prepared = std::make_shared<const PreparedScene>(scene, base.tlas, base.accel);
-  for (size_t i = 0; i < opt.samplers.size(); ++i) {
-    const auto end = share_end(StudyClock::now(), opt.deadline, opt.samplers.size() - i);
-    for (ConvergenceRow& r : sampler_rows(pool, scene, base, reference, opt, opt.samplers[i], prepared, end, on_row))
+  for (size_t i = 0; i < opt.methods.size(); ++i) {
+    const auto end = share_end(StudyClock::now(), opt.deadline, opt.methods.size() - i);
+    const ConvergenceMethod& m = opt.methods[i];
+    for (ConvergenceRow& r : m.adaptive ? adaptive_rows(pool, scene, base, reference, opt, prepared, end, on_row)
+                                        : sampler_rows(pool, scene, base, reference, opt, m.sampler, prepared, end, on_row))
       rows.push_back(r);
   }
   return rows;

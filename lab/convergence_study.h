@@ -16,6 +16,10 @@
 ///    is cancelled and dropped, so a wrong prediction costs at most one tile.
 ///    A seed that misses a pass stops; the sampler stops when its first seed
 ///    does. The first seed's first pass always runs: every sampler has a row.
+///  - Method `adaptive` (adaptive sampling with the config's sampler): each
+///    point is a separate render, at thresholds 0.1, 0.1/√2, 0.05 … (error
+///    about halved each), its seconds that render's render_seconds; the next
+///    render starts only if predicted to fit (predicted_next_render_seconds).
 #include "lab/equal_error.h"
 #include "scheduler/arena_pool.h"
 #include "core/image.h"
@@ -47,13 +51,31 @@ inline constexpr std::array<SamplerType, std::size(kAllSamplerTypes)> kDefaultCo
 /// "a,b,c": the names as --samplers takes them.
 [[nodiscard]] std::string sampler_list(std::span<const SamplerType> samplers);
 
+/// What one curve of rows is rendered with: one sampler at doubling spp, or
+/// adaptive sampling (config key adaptive, the config's sampler) at falling
+/// thresholds. Named as the CSV's sampler column names it: the sampler's
+/// name, or "adaptive".
+struct ConvergenceMethod {
+  bool adaptive = false;
+  SamplerType sampler = SamplerType::Independent;  ///< when not adaptive
+  bool operator==(const ConvergenceMethod&) const = default;
+};
+inline constexpr std::string_view kAdaptiveMethodName = "adaptive";
+[[nodiscard]] std::string method_name(const ConvergenceMethod& m);
+[[nodiscard]] std::optional<ConvergenceMethod> parse_method(std::string_view name);
+
+/// converge's methods when not told: kDefaultConvergeSamplers, then adaptive.
+[[nodiscard]] std::vector<ConvergenceMethod> default_convergence_methods();
+/// "a,b,adaptive", as --samplers takes them.
+[[nodiscard]] std::string method_list(std::span<const ConvergenceMethod> methods);
+
 /// The relMSE levels at which the time-to-equal-error table compares them.
 inline constexpr double kEqualErrorTargets[] = {1e-2, 1e-3};
 
 using StudyClock = std::chrono::steady_clock;
 
 struct ConvergenceOptions {
-  std::vector<SamplerType> samplers;
+  std::vector<ConvergenceMethod> methods;
   StudyClock::time_point deadline = StudyClock::time_point::max();  ///< the whole study ends by then
   int seeds = 4;
   uint64_t multi_seed_max_spp = 8;
@@ -61,10 +83,10 @@ struct ConvergenceOptions {
 };
 
 struct ConvergenceRow {
-  SamplerType sampler = SamplerType::Independent;
-  uint64_t spp = 0;
+  ConvergenceMethod method;
+  uint64_t spp = 0;  ///< adaptive: the mean over the pixels, rounded
   int seeds = 0;            ///< images averaged in this row
-  double seconds = 0.0;     ///< mean cumulative render seconds
+  double seconds = 0.0;     ///< mean cumulative render seconds; adaptive: the render's
   double mse = 0.0;         ///< mean over the seeds
   double relmse = 0.0;      ///< mean over the seeds, ε = kRelMseEpsilon
   std::optional<double> est_relmse;  ///< the render's own estimate, mean over the seeds
@@ -89,6 +111,12 @@ struct PassCost {
 /// is predicted to end inside it.
 [[nodiscard]] bool next_pass_fits(const PassCost& last, uint64_t samples, double seconds_left);
 
+/// The render seconds the next adaptive render is predicted to take, from
+/// the earlier ones: the last times the last ratio between two (at least 1),
+/// or twice the last when there is one (each threshold about halves the relMSE, and plain
+/// Monte Carlo's time grows as 1/relMSE).
+[[nodiscard]] double predicted_next_render_seconds(std::span<const double> render_seconds);
+
 /// An equal share of what is left before `deadline` for each of `samplers_left`.
 [[nodiscard]] StudyClock::time_point share_end(StudyClock::time_point now, StudyClock::time_point deadline,
                                                size_t samplers_left);
@@ -101,7 +129,7 @@ struct LogLogFit {
 [[nodiscard]] LogLogFit fit_log_log(const std::vector<double>& x, const std::vector<double>& y);
 
 struct SamplerSlopes {
-  SamplerType sampler;
+  ConvergenceMethod method;
   LogLogFit vs_seconds;  ///< log relMSE against log seconds (error against the time paid for it)
   LogLogFit vs_spp;      ///< log relMSE against log spp (free of timing noise)
 };
@@ -109,7 +137,7 @@ struct SamplerSlopes {
 
 /// One sampler's time to one relMSE level, read off its rows (time_to_error).
 struct EqualErrorRow {
-  SamplerType sampler;
+  ConvergenceMethod method;
   double target = 0.0;
   TimeToError time;
   /// The baseline's seconds / this sampler's (above 1: faster), when both reached it.

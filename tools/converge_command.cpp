@@ -29,6 +29,10 @@ the reference: MSE and relMSE (eps 0.01), efficiency = 1 / (relMSE * seconds),
 and the slope of log relMSE against log seconds (about -1 for plain Monte
 Carlo; steeper is better). Points up to --seed-spp average several seeds.
 Strata are off (spp [1,1]): the sampler alone places the samples.
+The method "adaptive" is adaptive sampling with the config's sampler: one
+render per threshold, 0.1, 0.1/sqrt(2), 0.05 ... (min_spp 4 and max_spp
+--max-spp, or the config's adaptive min_spp and max_spp when it sets them),
+its seconds that render's render seconds, its spp the mean over the pixels.
 Then the time to equal error: for each sampler and relMSE @TARGETS@, the render
 seconds at which its rows reach it, read off the log-log line between the two
 rows that bracket it (never extrapolated: "n/a" when no row gets that low,
@@ -37,7 +41,8 @@ over the baseline, the first sampler: its seconds / the sampler's.
 
 options:
   --reference FILE     the reference image (required; the render's size)
-  --samplers A,B,...   default @DEFAULTS@ (the first is the baseline)
+  --samplers A,B,...   samplers and "adaptive"; default @DEFAULTS@
+                       (the first is the baseline)
   --max-seconds S      wall-time budget of the whole command (default 120),
                        from the process's start (as the kernel records it) to
                        its exit: start-up, loading the scene and the reference,
@@ -76,7 +81,7 @@ std::string help_text() {
   std::string h = kConvergeHelp;
   auto put = [&h](const std::string& key, const std::string& value) { h.replace(h.find(key), key.size(), value); };
   put("@TARGETS@", joined_numbers(kEqualErrorTargets, " and "));
-  put("@DEFAULTS@", sampler_list(kDefaultConvergeSamplers));
+  put("@DEFAULTS@", method_list(default_convergence_methods()));
   return h;
 }
 
@@ -102,10 +107,8 @@ StudyClock::time_point process_start() {
   return now - std::chrono::duration_cast<StudyClock::duration>(std::chrono::duration<double>(since));
 }
 
-std::string name_of(SamplerType s) { return std::string(sampler_type_name(s)); }
-
 void print_row(const ConvergenceRow& r) {
-  std::printf("%-16s %8llu %5d %10.3f %12.5g %12.5g %12s %12.5g\n", name_of(r.sampler).c_str(),
+  std::printf("%-16s %8llu %5d %10.3f %12.5g %12.5g %12s %12.5g\n", method_name(r.method).c_str(),
               (unsigned long long)r.spp, r.seeds, r.seconds, r.mse, r.relmse,
               r.est_relmse ? format_g(*r.est_relmse).c_str() : "n/a", r.efficiency());
   std::fflush(stdout);
@@ -115,7 +118,7 @@ void print_slopes(const std::vector<ConvergenceRow>& rows) {
   std::printf("\nfitted log relMSE = slope * log x + c (all points of each sampler; eps %g)\n", kRelMseEpsilon);
   std::printf("%-16s %16s %12s %8s\n", "sampler", "slope vs seconds", "slope vs spp", "points");
   for (const SamplerSlopes& s : convergence_slopes(rows))
-    std::printf("%-16s %16.3f %12.3f %8zu\n", name_of(s.sampler).c_str(), s.vs_seconds.slope, s.vs_spp.slope,
+    std::printf("%-16s %16.3f %12.3f %8zu\n", method_name(s.method).c_str(), s.vs_seconds.slope, s.vs_spp.slope,
                 s.vs_seconds.points);
 }
 
@@ -133,13 +136,13 @@ void print_equal_error(const std::vector<EqualErrorRow>& table) {
   if (table.empty()) return;
   std::printf("\ntime to equal error: render seconds to reach relMSE %s (log-log between the bracketing rows; "
               "speed-up = %s's seconds / the sampler's)\n",
-              joined_numbers(kEqualErrorTargets, ", ").c_str(), name_of(table.front().sampler).c_str());
+              joined_numbers(kEqualErrorTargets, ", ").c_str(), method_name(table.front().method).c_str());
   std::printf("%-16s", "sampler");
   for (const double t : kEqualErrorTargets)
     std::printf(" %12s %9s", ("s to " + format_g(t)).c_str(), "speed-up");
   std::printf("\n");
   for (size_t i = 0; i < table.size(); i += std::size(kEqualErrorTargets)) {
-    std::printf("%-16s", name_of(table[i].sampler).c_str());
+    std::printf("%-16s", method_name(table[i].method).c_str());
     for (size_t k = 0; k < std::size(kEqualErrorTargets); ++k) {
       const EqualErrorRow& e = table[i + k];
       std::printf(" %12s %9s", time_cell(e.time).c_str(), e.speedup ? format_g(*e.speedup).c_str() : "n/a");
@@ -152,7 +155,7 @@ std::string rows_csv(const std::vector<ConvergenceRow>& rows) {
   std::ostringstream csv;
   csv << "sampler,spp,seeds,seconds,mse,relmse,est_relmse,efficiency\n";
   for (const ConvergenceRow& r : rows)
-    csv << name_of(r.sampler) << ',' << r.spp << ',' << r.seeds << ',' << format_g(r.seconds) << ','
+    csv << method_name(r.method) << ',' << r.spp << ',' << r.seeds << ',' << format_g(r.seconds) << ','
         << format_g(r.mse) << ',' << format_g(r.relmse) << ',' << (r.est_relmse ? format_g(*r.est_relmse) : "") << ','
         << format_g(r.efficiency()) << '\n';
   return csv.str();
@@ -162,7 +165,7 @@ std::string equal_error_csv(const std::vector<EqualErrorRow>& table) {
   std::ostringstream csv;
   csv << "sampler,target_relmse,seconds,status,speedup_vs_baseline\n";
   for (const EqualErrorRow& e : table)
-    csv << name_of(e.sampler) << ',' << format_g(e.target) << ','
+    csv << method_name(e.method) << ',' << format_g(e.target) << ','
         << (e.time.reached() ? format_g(e.time.seconds) : "") << ',' << crossing_name(e.time.crossing) << ','
         << (e.speedup ? format_g(*e.speedup) : "") << '\n';
   return csv.str();
@@ -176,7 +179,7 @@ int run_converge(int argc, char** argv) {
   std::vector<std::string> sets;
   ConvergenceOptions opt;
   double max_seconds = 120.0;
-  std::string samplers = sampler_list(kDefaultConvergeSamplers);
+  std::string samplers = method_list(default_convergence_methods());
   for (ArgCursor args(argc, argv, "converge"); args.next();) {
     const std::string& a = args.arg();
     if (args.help()) {
@@ -198,9 +201,9 @@ int run_converge(int argc, char** argv) {
   if (scene_path.empty()) throw UsageError("missing the scene file (see tessera converge --help)");
   if (reference_path.empty()) throw UsageError("missing --reference REF.exr (see tessera converge --help)");
   for (const std::string& name : split_list(samplers, "--samplers")) {
-    const auto t = parse_sampler_type(name);
-    if (!t) throw UsageError("--samplers: unknown sampler '" + name + "'");
-    opt.samplers.push_back(*t);
+    const auto m = parse_method(name);
+    if (!m) throw UsageError("--samplers: unknown sampler '" + name + "'");
+    opt.methods.push_back(*m);
   }
   // The passes end this much before the budget does, for what follows them:
   // the tables, the CSVs written and synced, the exit (0.02-0.05 s measured

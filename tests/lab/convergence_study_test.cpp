@@ -30,6 +30,17 @@ TEST(ConvergenceBudget, TheFixedPartCountsEvenWhenRenderingIsFree) {
   EXPECT_FALSE(next_pass_fits(last, 1024, 0.29));
 }
 
+TEST(ConvergenceBudget, PredictsTheNextAdaptiveRenderFromTheLastTwo) {
+  const double none[] = {0.0};
+  EXPECT_DOUBLE_EQ(predicted_next_render_seconds(std::span<const double>(none, 0)), 0.0);
+  const double one[] = {1.5};
+  EXPECT_DOUBLE_EQ(predicted_next_render_seconds(one), 3.0);  // twice: the relMSE about halves
+  const double three[] = {1.0, 2.0, 3.0};
+  EXPECT_DOUBLE_EQ(predicted_next_render_seconds(three), 4.5);  // 3 · 3/2
+  const double noisy[] = {2.0, 1.0};
+  EXPECT_DOUBLE_EQ(predicted_next_render_seconds(noisy), 1.0);  // never less than the last
+}
+
 TEST(ConvergenceBudget, EachSamplerGetsAnEqualShareOfWhatIsLeft) {
   const StudyClock::time_point now{100s};
   EXPECT_EQ(share_end(now, now + 12s, 4), now + 3s);
@@ -40,7 +51,7 @@ TEST(ConvergenceBudget, EachSamplerGetsAnEqualShareOfWhatIsLeft) {
 
 ConvergenceRow row(SamplerType s, double seconds, double relmse) {
   ConvergenceRow r;
-  r.sampler = s;
+  r.method = {false, s};
   r.seconds = seconds;
   r.relmse = relmse;
   return r;
@@ -57,12 +68,12 @@ TEST(EqualErrorTable, ComparesEachSamplerWithTheFirst) {
   const double targets[] = {0.01, 0.001};
   const std::vector<EqualErrorRow> t = equal_error_table(rows, targets);
   ASSERT_EQ(t.size(), 4u);
-  EXPECT_EQ(t[0].sampler, SamplerType::Independent);
+  EXPECT_EQ(method_name(t[0].method), "independent");
   EXPECT_NEAR(t[0].time.seconds, 10.0, 1e-4);
   EXPECT_NEAR(*t[0].speedup, 1.0, 1e-12);
   EXPECT_EQ(t[1].time.crossing, Crossing::NotReached);
   EXPECT_FALSE(t[1].speedup);
-  EXPECT_EQ(t[2].sampler, SamplerType::SobolOwen);
+  EXPECT_EQ(method_name(t[2].method), "sobol-owen");
   EXPECT_NEAR(t[2].time.seconds, 4.0, 1e-12);
   EXPECT_NEAR(*t[2].speedup, 10.0 / 4.0, 1e-4);
   EXPECT_EQ(t[3].time.crossing, Crossing::Reached);
@@ -77,6 +88,17 @@ TEST(ConvergenceDefaults, EverySamplerOncePlainMonteCarloFirst) {
   for (const SamplerType s : kAllSamplerTypes)
     EXPECT_EQ(std::count(kDefaultConvergeSamplers.begin(), kDefaultConvergeSamplers.end(), s), 1)
         << sampler_type_name(s);
+}
+
+TEST(ConvergenceDefaults, TheMethodsAreTheSamplersThenAdaptive) {
+  const std::vector<ConvergenceMethod> m = default_convergence_methods();
+  ASSERT_EQ(m.size(), kDefaultConvergeSamplers.size() + 1);
+  for (size_t i = 0; i < kDefaultConvergeSamplers.size(); ++i)
+    EXPECT_EQ(m[i], (ConvergenceMethod{false, kDefaultConvergeSamplers[i]}));
+  EXPECT_TRUE(m.back().adaptive);
+  EXPECT_EQ(method_list(m), sampler_list(kDefaultConvergeSamplers) + ",adaptive");
+  for (const ConvergenceMethod& x : m) EXPECT_EQ(method_name(*parse_method(method_name(x))), method_name(x));
+  EXPECT_FALSE(parse_method("adaptiv"));
 }
 
 TEST(ConvergenceDefaults, ListsSamplersAsSamplersTakesThem) {

@@ -109,9 +109,9 @@ TEST_F(ExperimentCli, ConvergeEndsWithinItsWallTimeBudgetWithARowPerSampler) {
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_LE(r.seconds, kBudget + kAllowance) << r.out;
   const auto rows = read_csv(csv);
-  for (const SamplerType s : kDefaultConvergeSamplers)
-    EXPECT_GE(std::count_if(rows.begin(), rows.end(), [&](const auto& row) { return row[0] == sampler_type_name(s); }), 1)
-        << sampler_type_name(s) << "\n" << r.out;
+  for (const ConvergenceMethod& m : default_convergence_methods())
+    EXPECT_GE(std::count_if(rows.begin(), rows.end(), [&](const auto& row) { return row[0] == method_name(m); }), 1)
+        << method_name(m) << "\n" << r.out;
 }
 
 TEST_F(ExperimentCli, ConvergeNeedsAMatchingReference) {
