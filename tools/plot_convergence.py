@@ -3,8 +3,9 @@
 
 usage: plot_convergence.py CSV|- OUT.png [--title TEXT] [--targets E1,E2,...]
 The CSV is what `tessera converge --csv` writes (sampler, spp, seeds, seconds,
-mse, relmse, est_relmse, efficiency). The legend gives each sampler's fitted
-slope of log relMSE against log seconds. --targets draws the relMSE levels of
+mse, relmse, est_relmse, efficiency; sampler "adaptive" for adaptive
+sampling). The legend gives each sampler's fitted slope of log relMSE against
+log seconds. --targets draws the relMSE levels of
 converge's time-to-equal-error table as dashed lines (converge passes them).
 Exit 3 when matplotlib is missing.
 """
@@ -47,7 +48,7 @@ def main(argv):
                     fontsize=8, color="0.4")
     ax.set_xscale("log")
     ax.set_yscale("log")
-    ax.set_xlabel("render seconds (cumulative, doubling spp)")
+    ax.set_xlabel("render seconds (cumulative at doubling spp; adaptive: each render's)")
     ax.set_ylabel("relMSE vs reference (eps 0.01)")
     ax.set_title(title)
     ax.grid(True, which="both", alpha=0.3)
