@@ -44,7 +44,9 @@ double samples_for(const std::vector<PassRecord>& passes, double goal) {
   if (passes.size() >= 2 && target_metric(passes[passes.size() - 2])) {
     const PassRecord& prev = passes[passes.size() - 2];
     const double n0 = double(prev.samples), e0 = *target_metric(prev);
-    if (n1 > n0 && e0 > 0.0 && e1 > 0.0) k = std::clamp(std::log(e0 / e1) / std::log(n1 / n0), kMinSlope, kMaxSlope);
+    // Passes less than 10% apart give no usable slope: the Monte Carlo rate, 1/N.
+    if (n1 < 1.1 * n0) k = 1.0;
+    else if (e0 > 0.0 && e1 > 0.0) k = std::clamp(std::log(e0 / e1) / std::log(n1 / n0), kMinSlope, kMaxSlope);
   }
   return n1 * std::pow(e1 / goal, 1.0 / k);
 }

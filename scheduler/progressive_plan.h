@@ -15,7 +15,8 @@
 /// Before each pass, in this order:
 ///   target_relmse  met (the true relMSE when a reference is given, else the
 ///                  estimate): stop. Otherwise the pass is cut to the samples
-///                  a power law relMSE = a·N^−k through the last two passes
+///                  a power law relMSE = a·N^−k through the last two passes (k = 1
+///                  when they are under 10% apart)
 ///                  predicts the target needs (aiming at kTargetAim of it;
 ///                  from one pass, k = kMaxSlope, which cannot overshoot), so
 ///                  it stops near the target rather than up to 2× below;
@@ -40,7 +41,7 @@
 namespace tessera {
 
 inline constexpr double kTargetAim = 0.97;
-inline constexpr double kMinSlope = 0.5, kMaxSlope = 2.0;
+inline constexpr double kMinSlope = 0.8, kMaxSlope = 2.0;
 inline constexpr double kTimeFill = 0.97;
 inline constexpr double kTimeLeftToStop = 0.02;
 

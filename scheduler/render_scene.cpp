@@ -98,6 +98,7 @@ RenderResult render_scene(ArenaPool& pool, const Scene& scene, const RenderConfi
   const auto elapsed = [&] { return now_seconds(cb) - t0; };
   const uint64_t pixels = uint64_t(cfg.width) * uint64_t(cfg.height);
   RenderSession::TileGate closed;
+  double tile_estimate = 0.0;  // seconds one tile of the running pass is predicted to take on its thread
   for (;;) {
     PassPlan plan;
     if (st.progressive) {
@@ -118,12 +119,15 @@ RenderResult render_scene(ArenaPool& pool, const Scene& scene, const RenderConfi
         cb.work_done(planned_work_fraction(cfg, st.passes, pass_spp, total ? double(done) / double(total) : 1.0, elapsed()));
       };
     }
+    tile_estimate = plan.predicted_seconds * double(threads) / double(n_tiles);
     ScheduleResult sr = plan.has_counts()
                             ? session.add_samples(plan.per_pixel.counts, progress, cb.cancel, cb.tile_done, closed)
                             : session.add_samples(plan.uniform, progress, cb.cancel, cb.tile_done, closed);
-    // From the second pass on no tile starts past the time limit: the first
-    // always completes, so the image has at least its samples everywhere.
-    if (cfg.time_limit_s > 0.0 && !closed) closed = [&] { return elapsed() >= cfg.time_limit_s; };
+    // From the second pass on no tile starts that is predicted to end past
+    // the time limit: the first always completes, so the image has at least
+    // its samples everywhere.
+    if (cfg.time_limit_s > 0.0 && !closed)
+      closed = [&] { return elapsed() + tile_estimate >= cfg.time_limit_s; };
     st.counters += sr.counters;
     for (size_t i = 0; i < n_tiles; ++i) {  // a tile's cost over all passes
       out.tile_records[i].seconds += sr.tiles[i].seconds;

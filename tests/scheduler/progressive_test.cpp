@@ -100,9 +100,15 @@ TEST(ProgressivePlan, TargetSizesThePassFromTheFittedCurve) {
   done[1].est_relmse = 0.12;
   const double k = std::log(2.5) / std::log(2.0);
   EXPECT_EQ(budget_samples(c, done, lots, kPixels), uint64_t(std::ceil(n32 * std::pow(0.12 / goal, 1.0 / k) - n32)));
-  // A slope below 0.5 is taken as 0.5 (the fit of two close noisy points): (16, 0.3), (32, 0.25).
+  // A slope below 0.8 is taken as 0.8 (relMSE falls no slower than that
+  // short of the reference's own noise): (16, 0.3), (32, 0.25).
   done[1].est_relmse = 0.25;
-  EXPECT_EQ(budget_samples(c, done, lots, kPixels), uint64_t(std::ceil(n32 * std::pow(0.25 / goal, 2.0) - n32)));
+  EXPECT_EQ(budget_samples(c, done, lots, kPixels), uint64_t(std::ceil(n32 * std::pow(0.25 / goal, 1.0 / 0.8) - n32)));
+  // Passes under 10% apart give no slope: 1/N. (30, 0.3), (32, 0.12) would say k = 14.
+  std::vector<PassRecord> close = passes_with({{30, 1.0}, {32, 2.0}});
+  close[0].est_relmse = 0.3;
+  close[1].est_relmse = 0.12;
+  EXPECT_EQ(budget_samples(c, close, lots, kPixels), uint64_t(std::ceil(n32 * (0.12 / goal) - n32)));
   // With a reference its relMSE is the metric: the same fit on it.
   done[0].relmse = 0.3;
   done[1].relmse = 0.12;
