@@ -96,7 +96,8 @@ class Film {
   [[nodiscard]] std::vector<ChannelPlane> extra_channels() const;
   /// Mean of each channel over the image.
   [[nodiscard]] dvec3 mean_rgb() const;
-  [[nodiscard]] static constexpr size_t bytes_per_pixel() { return sizeof(FilmPixel); }
+  /// The sums and the sample count of a pixel (AOVs apart).
+  [[nodiscard]] static constexpr size_t bytes_per_pixel() { return sizeof(FilmPixel) + sizeof(uint32_t); }
 
  private:
   int width_ = 0, height_ = 0;

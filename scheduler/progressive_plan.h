@@ -40,10 +40,10 @@
 
 namespace tessera {
 
-inline constexpr double kTargetAim = 0.97;
+inline constexpr double kTargetAim = 0.99;
 inline constexpr double kMinSlope = 0.8, kMaxSlope = 2.0;
-inline constexpr double kTimeFill = 0.97;
-inline constexpr double kTimeLeftToStop = 0.02;
+inline constexpr double kTimeFill = 0.95;
+inline constexpr double kTimeLeftToStop = 0.05;
 
 struct PassRecord {
   uint64_t spp = 0;      ///< samples per pixel after this pass (cumulative; adaptive: the most any pixel holds)

@@ -4,6 +4,7 @@
 #include "shading/bsdf_albedo.h"
 #include "shading/bsdf_sheen.h"
 
+#include <algorithm>
 #include <atomic>
 
 namespace tessera {
@@ -58,11 +59,20 @@ ScheduleResult RenderSession::run_pass(const std::function<void(const Tile&, Tra
 
 ScheduleResult RenderSession::add_samples(uint64_t count, const ProgressFn& progress, const CancelToken* cancel,
                                           const TileDoneFn& tile_done, const TileGate& closed) {
-  // From each pixel's own next sample: after a pass cut short or spread
-  // unevenly the pixels do not all hold done_.
-  const std::vector<uint32_t> counts(film_.samples_taken().size(), uint32_t(count));
-  ScheduleResult sr = run_pass([&](const Tile& t, TraceCounters& c) { integrator_.render_tile(t, film_, c, counts.data()); },
-                               progress, cancel, tile_done, closed);
+  const std::vector<uint32_t>& taken = film_.samples_taken();
+  const bool even = std::all_of(taken.begin(), taken.end(), [&](uint32_t n) { return n == done_; });
+  ScheduleResult sr;
+  if (even) {
+    const uint64_t first = done_;
+    sr = run_pass([&](const Tile& t, TraceCounters& c) { integrator_.render_tile(t, film_, c, first, count); },
+                  progress, cancel, tile_done, closed);
+  } else {
+    // After a pass cut short or spread unevenly the pixels do not all hold
+    // done_: each goes on from its own next sample.
+    const std::vector<uint32_t> counts(film_.samples_taken().size(), uint32_t(count));
+    sr = run_pass([&](const Tile& t, TraceCounters& c) { integrator_.render_tile(t, film_, c, counts.data()); },
+                  progress, cancel, tile_done, closed);
+  }
   done_ += count;
   return sr;
 }

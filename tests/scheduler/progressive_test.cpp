@@ -88,9 +88,9 @@ TEST(ProgressivePlan, TargetSizesThePassFromTheFittedCurve) {
   RenderConfig c = small_config();
   c.spp = {1, 1};
   c.target_relmse = 0.1;
-  const double goal = 0.97 * 0.1, n16 = 16.0 * kPixels, n32 = 32.0 * kPixels;
+  const double goal = 0.99 * 0.1, n16 = 16.0 * kPixels, n32 = 32.0 * kPixels;
   const uint64_t lots = 1000 * kPixels;  // what the passes would take without the rule
-  // One pass (16 spp, relMSE 0.3): the steepest fall, 1/N²: 16 · √(0.3 / 0.097) = 28.1 spp, 12.1 more.
+  // One pass (16 spp, relMSE 0.3): the steepest fall, 1/N²: 16 · √(0.3 / 0.099) = 27.9 spp, 11.9 more.
   std::vector<PassRecord> done = passes_with({{16, 1.0}});
   done[0].est_relmse = 0.3;
   EXPECT_EQ(budget_samples(c, done, lots, kPixels), uint64_t(std::ceil(n16 * std::sqrt(0.3 / goal) - n16)));
@@ -126,23 +126,23 @@ TEST(ProgressivePlan, TimeLimitSizesThePassToTheTimeLeft) {
   // Last pass: 2 spp (2048 samples) in 2 s, 1/1024 s a sample.
   const auto done = passes_with({{1, 1.0}, {2, 2.0}, {4, 4.0}});
   PassPlan d = plan(c, done);
-  EXPECT_EQ(d.uniform, 4u);  // 4096 samples fit in 0.97 · 6 s = 5959 samples
+  EXPECT_EQ(d.uniform, 4u);  // 4096 samples fit in 0.95 · 6 s = 5836 samples
   EXPECT_DOUBLE_EQ(d.predicted_seconds, 4.0);
-  c.time_limit_s = 7.9;  // 0.97 · 3.9 s = 3873 samples: 3 per pixel and 801 pixels one more
+  c.time_limit_s = 7.9;  // 0.95 · 3.9 s = 3793 samples: 3 per pixel and 721 pixels one more
   d = plan(c, done);
-  EXPECT_EQ(d.samples, 3873u);
+  EXPECT_EQ(d.samples, 3793u);
   ASSERT_TRUE(d.has_counts());
-  EXPECT_EQ(std::count(d.per_pixel.counts.begin(), d.per_pixel.counts.end(), 4u), 801);
-  EXPECT_EQ(std::count(d.per_pixel.counts.begin(), d.per_pixel.counts.end(), 3u), 1024 - 801);
-  EXPECT_DOUBLE_EQ(d.predicted_seconds, 3873.0 / 1024.0);
+  EXPECT_EQ(std::count(d.per_pixel.counts.begin(), d.per_pixel.counts.end(), 4u), 721);
+  EXPECT_EQ(std::count(d.per_pixel.counts.begin(), d.per_pixel.counts.end(), 3u), 1024 - 721);
+  EXPECT_DOUBLE_EQ(d.predicted_seconds, 3793.0 / 1024.0);
   std::vector<int> rows(32, 0);  // the extra samples spread over the image: every row has some
   for (size_t i = 0; i < 1024; ++i) rows[i / 32] += d.per_pixel.counts[i] == 4u;
-  EXPECT_GT(*std::min_element(rows.begin(), rows.end()), 15);
-  c.time_limit_s = 4.5;  // 496 samples: half the pixels take one
+  EXPECT_GT(*std::min_element(rows.begin(), rows.end()), 12);
+  c.time_limit_s = 4.5;  // 0.95 · 0.5 s = 486 samples: half the pixels take one
   d = plan(c, done);
-  EXPECT_EQ(d.samples, 496u);
-  EXPECT_EQ(d.per_pixel.active, 496u);
-  c.time_limit_s = 4.08;  // 0.08 s left, under 2% of the limit: not worth a pass
+  EXPECT_EQ(d.samples, 486u);
+  EXPECT_EQ(d.per_pixel.active, 486u);
+  c.time_limit_s = 4.2;  // 0.2 s left, under 5% of the limit: not worth a pass
   d = plan(c, done);
   EXPECT_TRUE(d.stop());
   EXPECT_EQ(d.reason, StopReason::TimeLimit);
