@@ -161,7 +161,9 @@ RenderResult render_scene(ArenaPool& pool, const Scene& scene, const RenderConfi
       break;
     }
   }
-  st.render_seconds = elapsed();
+  // A progressive render's time runs to its last decision (the estimates
+  // between passes count against its budget); a plain one's is the tile loop.
+  if (st.progressive) st.render_seconds = elapsed();
 
   st.threads = threads;
   for (size_t t = 0; t < size_t(threads); ++t) st.threads_used += st.thread_tiles[t] > 0;
