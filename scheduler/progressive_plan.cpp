@@ -120,6 +120,8 @@ PassPlan next_progressive_pass(const RenderConfig& cfg, const std::vector<PassRe
   uint64_t wanted = 0;
   if (cfg.adaptive.enabled()) {
     plan.per_pixel = plan_adaptive_pass(film, cfg.adaptive, round, cap);
+    // Under a time limit the first pass is one sample per pixel here too: min_spp may not fit.
+    if (passes.empty() && cfg.time_limit_s > 0.0) shrink_pass(plan.per_pixel, pixels);
     wanted = plan.per_pixel.samples;
     if (wanted == 0) {
       plan.reason = plan.per_pixel.converged > 0 ? StopReason::Converged : StopReason::MaxSpp;

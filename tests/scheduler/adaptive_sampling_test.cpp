@@ -208,6 +208,17 @@ TEST(AdaptiveRender, PixelsStopOnlyBelowTheThresholdOrAtTheCap) {
   EXPECT_DOUBLE_EQ(r.stats.spp_mean, sum / 1024.0);
 }
 
+TEST(AdaptiveRender, UnderATimeLimitTheFirstPassIsOneSamplePerPixel) {
+  RenderConfig c = adaptive_config();
+  c.time_limit_s = 1e-9;  // nothing but the first pass fits
+  ArenaPool pool;
+  const RenderResult r = render_scene(pool, cornell(), c);
+  ASSERT_EQ(r.stats.passes.size(), 1u);
+  EXPECT_EQ(r.stats.stop_reason, StopReason::TimeLimit);
+  EXPECT_EQ(r.stats.spp_min, 1u);
+  EXPECT_EQ(r.stats.spp_max, 1u);
+}
+
 TEST(AdaptiveRender, TheExrCarriesTheSampleCounts) {
   ArenaPool pool;
   const RenderResult r = render_scene(pool, cornell(), adaptive_config());
