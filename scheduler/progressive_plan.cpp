@@ -33,10 +33,11 @@ std::optional<double> target_metric(const PassRecord& p) { return p.relmse ? p.r
 
 /// Total samples a relMSE of `goal` needs, from a power law e = a·N^−k
 /// through the last two passes that have the metric (k clamped to
-/// [kMinSlope, kMaxSlope]: QMC samplers fall faster than 1/N, a reference's
-/// own noise makes the fall slower). From one pass k = kMaxSlope: the
-/// fastest fall, so that pass cannot go past the target and the next has two
-/// points to fit.
+/// [kMinSlope, kMaxSlope]: QMC samplers fall faster than 1/N, and a
+/// shallower fit of two noisy passes would send the pass past the target;
+/// a reference's own noise flattens the fall only near its own relMSE).
+/// From one pass k = kMaxSlope: the fastest fall, so that pass cannot go
+/// past the target and the next has two points to fit.
 double samples_for(const std::vector<PassRecord>& passes, double goal) {
   const PassRecord& last = passes.back();
   const double n1 = double(last.samples), e1 = *target_metric(last);
@@ -90,8 +91,11 @@ uint64_t budget_samples(const RenderConfig& cfg, const std::vector<PassRecord>& 
   const PassRecord& last = passes.back();
   if (cfg.target_relmse > 0.0 && target_metric(last)) {
     const double needed = samples_for(passes, kTargetAim * cfg.target_relmse) - double(last.samples);
-    // At least a sample per pixel: a pass smaller than that moves the error by less than its noise.
-    const double allowed = std::max(needed, double(pixels));
+    // At least an eighth of a sample per pixel (spread over the image): a
+    // smaller pass moves the error by less than the fit can tell, while a
+    // whole sample per pixel overshoots a target that lies within a few
+    // samples (one sample is 11% of a 9-spp render).
+    const double allowed = std::max(needed, double(pixels) / 8.0);
     if (allowed < double(wanted)) wanted = uint64_t(std::ceil(allowed));
   }
   if (cfg.time_limit_s > 0.0) {

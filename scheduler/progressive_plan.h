@@ -41,7 +41,7 @@
 namespace tessera {
 
 inline constexpr double kTargetAim = 0.99;
-inline constexpr double kMinSlope = 0.8, kMaxSlope = 2.0;
+inline constexpr double kMinSlope = 1.0, kMaxSlope = 2.0;
 inline constexpr double kTimeFill = 0.95;
 inline constexpr double kTimeLeftToStop = 0.05;
 

@@ -100,10 +100,10 @@ TEST(ProgressivePlan, TargetSizesThePassFromTheFittedCurve) {
   done[1].est_relmse = 0.12;
   const double k = std::log(2.5) / std::log(2.0);
   EXPECT_EQ(budget_samples(c, done, lots, kPixels), uint64_t(std::ceil(n32 * std::pow(0.12 / goal, 1.0 / k) - n32)));
-  // A slope below 0.8 is taken as 0.8 (relMSE falls no slower than that
-  // short of the reference's own noise): (16, 0.3), (32, 0.25).
+  // A slope below 1 is taken as 1 (relMSE falls no slower than Monte
+  // Carlo's 1/N short of the reference's own noise): (16, 0.3), (32, 0.25).
   done[1].est_relmse = 0.25;
-  EXPECT_EQ(budget_samples(c, done, lots, kPixels), uint64_t(std::ceil(n32 * std::pow(0.25 / goal, 1.0 / 0.8) - n32)));
+  EXPECT_EQ(budget_samples(c, done, lots, kPixels), uint64_t(std::ceil(n32 * (0.25 / goal) - n32)));
   // Passes under 10% apart give no slope: 1/N. (30, 0.3), (32, 0.12) would say k = 14.
   std::vector<PassRecord> close = passes_with({{30, 1.0}, {32, 2.0}});
   close[0].est_relmse = 0.3;
@@ -113,10 +113,10 @@ TEST(ProgressivePlan, TargetSizesThePassFromTheFittedCurve) {
   done[0].relmse = 0.3;
   done[1].relmse = 0.12;
   EXPECT_EQ(budget_samples(c, done, lots, kPixels), uint64_t(std::ceil(n32 * std::pow(0.12 / goal, 1.0 / k) - n32)));
-  // Never more than the pass wanted, never less than a sample per pixel.
-  EXPECT_EQ(budget_samples(c, done, 1000, kPixels), 1000u);
-  done[1].relmse = 0.098;
-  EXPECT_EQ(budget_samples(c, done, lots, kPixels), kPixels);
+  // Never more than the pass wanted, never less than an eighth of a sample per pixel.
+  EXPECT_EQ(budget_samples(c, done, 100, kPixels), 100u);
+  done[1].relmse = 0.0991;
+  EXPECT_EQ(budget_samples(c, done, lots, kPixels), kPixels / 8);
 }
 
 TEST(ProgressivePlan, TimeLimitSizesThePassToTheTimeLeft) {
