@@ -10,27 +10,28 @@ namespace {
 
 uint64_t round_up(uint64_t n, uint64_t round) { return (n + round - 1) / round * round; }
 
-/// Each pixel's error, then the largest over its 3×3 neighbourhood.
+/// Each value replaced by the largest of it and its two neighbours along
+/// (dx, dy) in a w × h image: one axis of a 3×3 maximum.
+std::vector<double> max_with_neighbours(const std::vector<double>& in, int w, int h, int dx, int dy) {
+  std::vector<double> out(in.size());
+  const auto at = [&](int x, int y) { return in[size_t(y) * size_t(w) + size_t(x)]; };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      double m = at(x, y);
+      if (x - dx >= 0 && y - dy >= 0) m = std::max(m, at(x - dx, y - dy));
+      if (x + dx < w && y + dy < h) m = std::max(m, at(x + dx, y + dy));
+      out[size_t(y) * size_t(w) + size_t(x)] = m;
+    }
+  return out;
+}
+
+/// Each pixel's error, then the largest over its 3×3 neighbourhood (a
+/// separable maximum: along rows, then along columns).
 std::vector<double> neighbourhood_errors(const Film& film) {
   const int w = film.width(), h = film.height();
   std::vector<double> own(size_t(w) * size_t(h));
   for (size_t i = 0; i < own.size(); ++i) own[i] = pixel_relative_error(film.pixels()[i]);
-  std::vector<double> rows(own.size()), out(own.size());
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      double m = own[size_t(y) * size_t(w) + size_t(x)];
-      if (x > 0) m = std::max(m, own[size_t(y) * size_t(w) + size_t(x - 1)]);
-      if (x + 1 < w) m = std::max(m, own[size_t(y) * size_t(w) + size_t(x + 1)]);
-      rows[size_t(y) * size_t(w) + size_t(x)] = m;
-    }
-  for (int y = 0; y < h; ++y)
-    for (int x = 0; x < w; ++x) {
-      double m = rows[size_t(y) * size_t(w) + size_t(x)];
-      if (y > 0) m = std::max(m, rows[size_t(y - 1) * size_t(w) + size_t(x)]);
-      if (y + 1 < h) m = std::max(m, rows[size_t(y + 1) * size_t(w) + size_t(x)]);
-      out[size_t(y) * size_t(w) + size_t(x)] = m;
-    }
-  return out;
+  return max_with_neighbours(max_with_neighbours(own, w, h, 1, 0), w, h, 0, 1);
 }
 
 }  // namespace
