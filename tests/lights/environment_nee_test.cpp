@@ -30,7 +30,7 @@ constexpr int kSamples = 20000;
 
 /// ρ/π · L · cos⁺ / pdf for directions from `draw`, at normal n.
 template <typename Draw>
-Moments lambert_estimates(const EnvironmentLight& env, const vec3& n, Draw&& draw) {
+Moments lambert_estimates(const vec3& n, Draw&& draw) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> u01(0.0f, 0.999999f);
   Moments m;
@@ -47,13 +47,13 @@ Moments lambert_estimates(const EnvironmentLight& env, const vec3& n, Draw&& dra
 TEST(EnvironmentNee, CosineSamplingOfAUniformSkyIsExactWhereUniformSamplingIsNoisy) {
   const EnvironmentLight env = EnvironmentLight::uniform(vec3(2.0f));
   const vec3 n = glm::normalize(vec3(0.3f, 0.8f, -0.2f));
-  const Moments cosine = lambert_estimates(env, n, [&](vec2 u, vec3& wi, vec3& li, float& pdf) {
+  const Moments cosine = lambert_estimates(n, [&](vec2 u, vec3& wi, vec3& li, float& pdf) {
     LightSample s;
     if (!sample_environment_light(env, 1.0f, u, n, s)) return;
     wi = s.wi, li = s.li, pdf = s.pdf;
     EXPECT_NEAR(pdf, environment_nee_pdf(env, wi, n), 1e-5f * pdf);
   });
-  const Moments uniform = lambert_estimates(env, n, [&](vec2 u, vec3& wi, vec3& li, float& pdf) {
+  const Moments uniform = lambert_estimates(n, [&](vec2 u, vec3& wi, vec3& li, float& pdf) {
     const EnvironmentSample s = env.sample(u);
     wi = s.direction, li = s.radiance, pdf = s.pdf;
   });
@@ -82,12 +82,12 @@ RgbImage sun_sky() {
 TEST(EnvironmentNee, ImportanceSamplingOfASunnySkyBeatsUniformSampling) {
   const EnvironmentLight env = EnvironmentLight::image(sun_sky(), 1.0f, 0.0f);
   const vec3 n(0.0f, 1.0f, 0.0f);
-  const Moments importance = lambert_estimates(env, n, [&](vec2 u, vec3& wi, vec3& li, float& pdf) {
+  const Moments importance = lambert_estimates(n, [&](vec2 u, vec3& wi, vec3& li, float& pdf) {
     LightSample s;
     if (!sample_environment_light(env, 1.0f, u, n, s)) return;
     wi = s.wi, li = s.li, pdf = s.pdf;
   });
-  const Moments uniform = lambert_estimates(env, n, [&](vec2 u, vec3& wi, vec3& li, float& pdf) {
+  const Moments uniform = lambert_estimates(n, [&](vec2 u, vec3& wi, vec3& li, float& pdf) {
     wi = EnvironmentLight::uniform(vec3(1.0f)).sample(u).direction;
     li = env.eval(wi);
     pdf = 0.25f * kInvPi;
