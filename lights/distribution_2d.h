@@ -77,6 +77,10 @@ class Distribution2D {
   [[nodiscard]] uint32_t width() const { return width_; }
   [[nodiscard]] uint32_t height() const { return height_; }
   [[nodiscard]] bool empty() const { return func_.empty(); }
+  /// Memory held by the tables.
+  [[nodiscard]] size_t bytes() const {
+    return (func_.size() + cond_cdf_.size() + marginal_cdf_.size()) * sizeof(float);
+  }
   /// ∫ f over [0,1)², i.e. the mean of the cell values.
   [[nodiscard]] float integral() const { return mean_; }
   [[nodiscard]] float value(uint32_t col, uint32_t row) const { return func_[size_t(row) * width_ + col]; }

@@ -122,6 +122,8 @@ class EnvironmentLight {
     return vec3(p[0], p[1], p[2]);
   }
   [[nodiscard]] const Distribution2D& distribution() const { return dist_; }
+  /// Memory held: the map and its sampling tables.
+  [[nodiscard]] size_t bytes() const { return sizeof(*this) + texels_.size() * sizeof(float) + dist_.bytes(); }
 
  private:
   vec3 radiance_{0.0f};  ///< the uniform radiance

@@ -82,26 +82,33 @@ json environment_spec_to_json(const EnvironmentSpec& s) {
   return "auto";
 }
 
-std::optional<EnvironmentLight> make_environment(const EnvironmentSpec& spec, const RgbImage* map, bool scene_has_lights,
-                                                 std::vector<std::string>& warnings) {
+EnvironmentLight image_environment(const EnvironmentSpec& spec, const RgbImage& map) {
+  return EnvironmentLight::image(map, spec.strength, spec.rotation_deg, "config.environment");
+}
+
+std::shared_ptr<const EnvironmentLight> make_environment(const EnvironmentSpec& spec,
+                                                         std::shared_ptr<const EnvironmentLight> image,
+                                                         bool scene_has_lights, std::vector<std::string>& warnings) {
   switch (spec.kind) {
-    case EnvironmentSpec::Kind::None: return std::nullopt;
+    case EnvironmentSpec::Kind::None: return nullptr;
     case EnvironmentSpec::Kind::Auto:
-      if (scene_has_lights) return std::nullopt;
+      if (scene_has_lights) return nullptr;
       warnings.push_back(
           "the scene has no light (no emissive material, no KHR_lights_punctual): a uniform white environment of "
           "radiance 1 lights it; the config key environment chooses another (\"none\", [r, g, b] or "
           "{\"image\": \"sky.exr\"})");
-      return EnvironmentLight::uniform(vec3(kAutoEnvironmentRadiance), "config.environment");
-    case EnvironmentSpec::Kind::Uniform: return EnvironmentLight::uniform(spec.radiance, "config.environment");
+      return std::make_shared<const EnvironmentLight>(
+          EnvironmentLight::uniform(vec3(kAutoEnvironmentRadiance), "config.environment"));
+    case EnvironmentSpec::Kind::Uniform:
+      return std::make_shared<const EnvironmentLight>(EnvironmentLight::uniform(spec.radiance, "config.environment"));
     case EnvironmentSpec::Kind::Image:
-      if (!map)  // the front end reads the map; the lab's studies read none
+      if (!image)  // the front end reads the map; the lab's studies read none
         throw InputError(InputError::Kind::Invalid, "config.environment.image",
                          "this command reads no environment map ('" + spec.image +
                              "'); tessera render and tessera serve do, or give a uniform environment [r, g, b]");
-      return EnvironmentLight::image(*map, spec.strength, spec.rotation_deg, "config.environment");
+      return image;
   }
-  return std::nullopt;
+  return nullptr;
 }
 
 }  // namespace tessera

@@ -15,6 +15,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -45,12 +46,19 @@ inline constexpr float kAutoEnvironmentRadiance = 1.0f;
 /// The JSON form parse_environment_spec() reads back to the same spec.
 [[nodiscard]] nlohmann::json environment_spec_to_json(const EnvironmentSpec& spec);
 
+/// The light of an Image spec from its decoded map: strength and rotation
+/// applied, the sampling distribution built (the costly part, which renders
+/// with the same map, strength and rotation can share).
+[[nodiscard]] EnvironmentLight image_environment(const EnvironmentSpec& spec, const RgbImage& map);
+
 /// The environment `spec` gives a scene that has (or has not) lights of its
-/// own; nullopt for none. `map` is the decoded image of an Image spec
-/// (required then: InputError naming config.environment.image otherwise).
+/// own; null for none. `image` is image_environment() of an Image spec
+/// (required then: InputError naming config.environment.image otherwise),
+/// returned as it is, so renders share it.
 /// Appends to `warnings` what the user should know ("auto" lighting a scene).
-[[nodiscard]] std::optional<EnvironmentLight> make_environment(const EnvironmentSpec& spec, const RgbImage* map,
-                                                               bool scene_has_lights,
-                                                               std::vector<std::string>& warnings);
+[[nodiscard]] std::shared_ptr<const EnvironmentLight> make_environment(const EnvironmentSpec& spec,
+                                                                       std::shared_ptr<const EnvironmentLight> image,
+                                                                       bool scene_has_lights,
+                                                                       std::vector<std::string>& warnings);
 
 }  // namespace tessera

@@ -24,7 +24,7 @@ std::optional<std::string> black_image_warning(const Film& film, const RenderSes
       if (p.sum[c] != 0.0) return std::nullopt;
   const LightSampler& lights = session.integrator().lights();
   const bool emitters = lights.has_area() || lights.has_punctual();
-  const std::optional<EnvironmentLight>& env = session.environment();
+  const EnvironmentLight* env = session.environment();
   if (!emitters && (!env || env->is_black()))
     return "the image is black: nothing in the scene emits light and there is no environment "
            "(config.environment \"none\" or black); give the scene a light or set environment to \"auto\" or [r, g, b]";
@@ -56,11 +56,17 @@ void record_sample_counts(const Film& film, RenderStats& st) {
 RenderResult render_scene(ArenaPool& pool, const Scene& scene, const RenderConfig& cfg, const RenderCallbacks& cb) {
   RenderResult out;
   RenderStats& st = out.stats;
-  RenderSession session(pool, scene, cfg, cb.environment_map, cb.prepared);
+  const std::shared_ptr<const EnvironmentLight> image_environment =
+      cb.environment ? std::shared_ptr<const EnvironmentLight>(cb.environment, &cb.environment->light) : nullptr;
+  RenderSession session(pool, scene, cfg, image_environment, cb.prepared);
   if (cb.reference) check_same_size(session.film(), *cb.reference, "reference");
   st.build_seconds = session.build_seconds();
   st.accel_cached = session.reused_prepared() && cb.prepared_reused;
   if (session.reused_prepared() && !cb.prepared_reused) st.build_seconds += cb.prepared->build_seconds;
+  if (cb.environment) {
+    st.environment_cached = cb.environment_reused;
+    if (!cb.environment_reused) st.build_seconds += cb.environment->build_seconds;
+  }
   st.accel = session.accel().info();
   st.lights = session.lights().size();
   st.instances = scene.instances.size();

@@ -44,9 +44,12 @@ struct RenderCallbacks {
   /// Also compute FLIP against the reference once the render is done
   /// (flip_metric.h: an outside tool, about a second; skipped when cancelled).
   bool flip = false;
-  /// The decoded map of an image environment (config.environment), read by
-  /// the front end from where its rules allow; required for one.
-  const RgbImage* environment_map = nullptr;
+  /// The light of an image environment (config.environment), built from
+  /// the map the front end read where its rules allow; required for one.
+  /// `environment_reused`: an earlier render built it (stats
+  /// environment_cached); otherwise its build time is this render's.
+  std::shared_ptr<const PreparedEnvironment> environment;
+  bool environment_reused = false;
   /// The scene's accel and light table for this config's accel and tlas
   /// (PreparedSceneCache); null: the render builds its own. `prepared_reused`:
   /// an earlier render built them (stats accel_cached); otherwise they were

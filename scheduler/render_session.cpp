@@ -22,16 +22,16 @@ double finish_build(const PathIntegrator& integrator, std::chrono::steady_clock:
 }  // namespace
 
 RenderSession::RenderSession(ArenaPool& pool, const Scene& scene, const RenderConfig& cfg,
-                             const RgbImage* environment_map, std::shared_ptr<const PreparedScene> prepared)
+                             std::shared_ptr<const EnvironmentLight> image_environment,
+                             std::shared_ptr<const PreparedScene> prepared)
     : pool_(pool),
       cfg_(cfg),
       build_start_(std::chrono::steady_clock::now()),
       reused_(prepared != nullptr),
       prepared_(prepared ? std::move(prepared) : std::make_shared<const PreparedScene>(scene, cfg.tlas, cfg.accel)),
-      environment_(make_environment(cfg.environment, environment_map,
+      environment_(make_environment(cfg.environment, std::move(image_environment),
                                     !prepared_->lights.empty() || !scene.punctual_lights.empty(), environment_warnings_)),
-      integrator_(scene, prepared_->accel, prepared_->lights, cfg, environment_ ? &*environment_ : nullptr,
-                  cfg.environment.visible),
+      integrator_(scene, prepared_->accel, prepared_->lights, cfg, environment_.get(), cfg.environment.visible),
       build_seconds_(finish_build(integrator_, build_start_)),
       tiles_(make_tiles(cfg.width, cfg.height, cfg.tile_size, cfg.tile_order)),
       film_(cfg.width, cfg.height, cfg.aovs),

@@ -23,12 +23,14 @@ namespace tessera {
 
 class RenderSession {
  public:
-  /// `environment_map`: the decoded image of an image environment (config.environment), else null.
+  /// `image_environment`: the light of an image environment
+  /// (config.environment; image_environment()), else null.
   /// `prepared`: the accel and light table built for this scene and cfg's
   /// accel and tlas before (PreparedSceneCache), else null: built here.
-  RenderSession(ArenaPool& pool, const Scene& scene, const RenderConfig& cfg, const RgbImage* environment_map = nullptr,
+  RenderSession(ArenaPool& pool, const Scene& scene, const RenderConfig& cfg,
+                std::shared_ptr<const EnvironmentLight> image_environment = nullptr,
                 std::shared_ptr<const PreparedScene> prepared = nullptr);
-  RenderSession(const RenderSession&) = delete;  // the integrator points at our environment
+  RenderSession(const RenderSession&) = delete;  // one render: its film is never copied
   RenderSession& operator=(const RenderSession&) = delete;
 
   /// Called on the worker thread that rendered a tile, right after: the
@@ -60,8 +62,8 @@ class RenderSession {
   /// Whether the accel and light table came prebuilt (not built by this session).
   [[nodiscard]] bool reused_prepared() const { return reused_; }
   [[nodiscard]] const PathIntegrator& integrator() const { return integrator_; }
-  /// The environment the config chose for this scene, if any.
-  [[nodiscard]] const std::optional<EnvironmentLight>& environment() const { return environment_; }
+  /// The environment the config chose for this scene, or null for none.
+  [[nodiscard]] const EnvironmentLight* environment() const { return environment_.get(); }
   /// What choosing the environment warned of ("auto" lighting a scene without lights).
   [[nodiscard]] const std::vector<std::string>& environment_warnings() const { return environment_warnings_; }
   [[nodiscard]] double build_seconds() const { return build_seconds_; }
@@ -74,7 +76,7 @@ class RenderSession {
   bool reused_;
   std::shared_ptr<const PreparedScene> prepared_;
   std::vector<std::string> environment_warnings_;
-  std::optional<EnvironmentLight> environment_;  // its map's sampling distribution: part of the build time
+  std::shared_ptr<const EnvironmentLight> environment_;
   PathIntegrator integrator_;  // builds the sampler's tables: part of the build time
   // The shading tables too (render_session.cpp), before build_seconds_ is taken.
   double build_seconds_;

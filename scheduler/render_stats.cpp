@@ -19,6 +19,7 @@ nlohmann::json RenderStats::to_json() const {
   return json{{"load_seconds", load_seconds},
               {"build_seconds", build_seconds},
               {"accel_cached", accel_cached},
+              {"environment_cached", environment_cached ? json(*environment_cached) : json(nullptr)},
               {"render_seconds", render_seconds},
               {"rays", {{"camera", counters.camera_rays},
                         {"bounce", counters.bounce_rays},

@@ -18,6 +18,7 @@ struct RenderStats {
   double load_seconds = 0.0;    ///< scene parse and conversion (set by the caller that loaded it)
   double build_seconds = 0.0;   ///< what this render built: BLAS/TLAS and light table (unless reused), environment, tables
   bool accel_cached = false;    ///< the BLAS/TLAS and light table were reused from an earlier render
+  std::optional<bool> environment_cached;  ///< with an image environment: its light was reused from an earlier render
   double render_seconds = 0.0;  ///< the tile loop; progressive: to the last pass's end, the estimates between passes included
   TraceCounters counters;
   AccelInfo accel;

@@ -16,15 +16,17 @@ std::string at(const std::string& field, size_t i) { return field + "[" + std::t
                  field);
 }
 
-std::vector<BatchEntry> parse_list(const Json& jobs, SceneLibrary& scenes, const ServerOptions& opt) {
+std::vector<BatchEntry> parse_list(const Json& jobs, SceneLibrary& scenes, PreparedSceneCache& prepared,
+                                   const ServerOptions& opt) {
   if (!jobs.is_array() || jobs.empty()) throw ApiError(422, "invalid", "jobs: expected a non-empty array of {scene, config}", "jobs");
   if (jobs.size() > size_t(opt.max_queue)) too_many("jobs", jobs.size(), opt);
   std::vector<BatchEntry> out;
-  for (size_t i = 0; i < jobs.size(); ++i) out.push_back({check_render_request(jobs[i], scenes, opt, at("jobs", i)), {{"entry", i}}});
+  for (size_t i = 0; i < jobs.size(); ++i) out.push_back({check_render_request(jobs[i], scenes, prepared, opt, at("jobs", i)), {{"entry", i}}});
   return out;
 }
 
-std::vector<BatchEntry> parse_sweep(const Json& body, SceneLibrary& scenes, const ServerOptions& opt) {
+std::vector<BatchEntry> parse_sweep(const Json& body, SceneLibrary& scenes, PreparedSceneCache& prepared,
+                                    const ServerOptions& opt) {
   const Json& sweep = body["sweep"];
   if (!sweep.is_object() || sweep.empty())
     throw ApiError(422, "invalid", "sweep: expected an object of config keys to lists of values", "sweep");
@@ -66,7 +68,7 @@ std::vector<BatchEntry> parse_sweep(const Json& body, SceneLibrary& scenes, cons
   }
   Json one = {{"scene", body["scene"]}};
   if (body.contains("config")) one["config"] = body["config"];
-  const CheckedRequest first = check_render_request(one, scenes, opt);
+  const CheckedRequest first = check_render_request(one, scenes, prepared, opt);
   std::vector<BatchEntry> out;
   for (auto& [cfg, label] : configs) {
     const std::string f = at("sweep", out.size());
@@ -82,7 +84,7 @@ std::vector<BatchEntry> parse_sweep(const Json& body, SceneLibrary& scenes, cons
       const SceneCheck sc = scenes.check(*first.scene_spec, cfg.scene_index);
       const LoadedScene where{nullptr, sc.label, 0.0, sc.folder};
       (void)load_request_reference(cfg, where, f);
-      (void)load_request_environment(cfg, where, f);
+      (void)load_request_environment(cfg, where, prepared, f);
     }
     r.config = cfg;
     out.push_back({std::move(r), std::move(label)});
@@ -92,7 +94,8 @@ std::vector<BatchEntry> parse_sweep(const Json& body, SceneLibrary& scenes, cons
 
 }  // namespace
 
-std::vector<BatchEntry> parse_batch(const Json& body, SceneLibrary& scenes, const ServerOptions& opt) {
+std::vector<BatchEntry> parse_batch(const Json& body, SceneLibrary& scenes, PreparedSceneCache& prepared,
+                                    const ServerOptions& opt) {
   if (!body.is_object()) throw ApiError(422, "invalid", "body: expected a JSON object, got " + type_name(body), {});
   const bool list = body.contains("jobs");
   for (const auto& [k, v] : body.items()) {
@@ -109,7 +112,7 @@ std::vector<BatchEntry> parse_batch(const Json& body, SceneLibrary& scenes, cons
   parse_job_options(body, all);
   if (!list && !body.contains("scene")) throw ApiError(422, "invalid", "scene: required (or give \"jobs\")", "scene");
   if (!list && !body.contains("sweep")) throw ApiError(422, "invalid", "sweep: required with \"scene\" (or give \"jobs\")", "sweep");
-  std::vector<BatchEntry> entries = list ? parse_list(body["jobs"], scenes, opt) : parse_sweep(body, scenes, opt);
+  std::vector<BatchEntry> entries = list ? parse_list(body["jobs"], scenes, prepared, opt) : parse_sweep(body, scenes, prepared, opt);
   for (size_t i = 0; i < entries.size(); ++i) {
     const Json* own = list ? &body["jobs"][i] : nullptr;
     if (!own || !own->contains("priority")) entries[i].request.options.priority = all.priority;

@@ -18,9 +18,11 @@ struct BatchEntry {
 };
 
 /// Checks the whole batch (every entry, the limits, the scenes' cost, at most
-/// `opt.max_queue` jobs) before anything is queued, loading nothing;
+/// `opt.max_queue` jobs) before anything is queued, loading nothing but
+/// image environments' lights into `prepared` (check_render_request);
 /// ApiError naming the field otherwise.
-[[nodiscard]] std::vector<BatchEntry> parse_batch(const Json& body, SceneLibrary& scenes, const ServerOptions& opt);
+[[nodiscard]] std::vector<BatchEntry> parse_batch(const Json& body, SceneLibrary& scenes, PreparedSceneCache& prepared,
+                                                 const ServerOptions& opt);
 
 /// GET /v1/batches/{id}: the batch's state, each job's status, the summary table.
 [[nodiscard]] nlohmann::json batch_report(const Batch& batch, const JobStore& store);

@@ -9,12 +9,12 @@
 
 namespace tessera::server {
 
-Dispatcher::Dispatcher(Metrics& metrics, JobStore& store, RequestLoader load, size_t max_queue, size_t scene_cache_bytes)
+Dispatcher::Dispatcher(Metrics& metrics, JobStore& store, RequestLoader load, size_t max_queue, PreparedSceneCache& cache)
     : metrics_(metrics),
       store_(store),
       load_(std::move(load)),
       max_queue_(max_queue),
-      cache_(scene_cache_bytes),
+      cache_(cache),
       thread_([this] { run(); }) {}
 
 Dispatcher::~Dispatcher() { shutdown(ShutdownMode::Cancel); }
@@ -146,7 +146,8 @@ void Dispatcher::run_job(const std::shared_ptr<Job>& job) {
     RenderCallbacks cb = job->callbacks();
     cb.reference = req.reference.get();
     cb.reference_name = job->config().reference;
-    cb.environment_map = req.environment_map.get();
+    cb.environment = req.environment;
+    cb.environment_reused = req.environment_reused;
     const PreparedSceneCache::Lookup prepared = cache_.get(req.scene.scene, job->config().tlas, job->config().accel);
     cb.prepared = prepared.prepared;
     cb.prepared_reused = prepared.hit;

@@ -30,9 +30,9 @@ class Dispatcher {
 
   /// `load` loads a queued job's request when it starts (accepted jobs hold
   /// their checked request, jobs read back from the database their stored
-  /// one), on the dispatcher's thread; `scene_cache_bytes`: the
-  /// prepared-scene cache's budget (0: no reuse).
-  Dispatcher(Metrics& metrics, JobStore& store, RequestLoader load, size_t max_queue, size_t scene_cache_bytes);
+  /// one), on the dispatcher's thread; `cache`: where jobs find their
+  /// scenes' accels and light tables built before, and leave them.
+  Dispatcher(Metrics& metrics, JobStore& store, RequestLoader load, size_t max_queue, PreparedSceneCache& cache);
   ~Dispatcher();  ///< shutdown(Cancel) if not done yet
   Dispatcher(const Dispatcher&) = delete;
   Dispatcher& operator=(const Dispatcher&) = delete;
@@ -50,7 +50,6 @@ class Dispatcher {
   /// no longer queued.
   bool reprioritize(const std::shared_ptr<Job>& job, int priority);
   [[nodiscard]] size_t queue_length() const;
-  [[nodiscard]] PreparedSceneCache::Stats scene_cache_stats() const { return cache_.stats(); }
   /// Refuses new jobs; then Cancel: cancels the queue and the running job;
   /// Finish: renders what is queued; Requeue: leaves durable jobs queued
   /// (the running one given back its attempt) for the next start and
@@ -68,7 +67,7 @@ class Dispatcher {
   const RequestLoader load_;
   const size_t max_queue_;
   ArenaPool pool_;  ///< used by the dispatcher thread only
-  PreparedSceneCache cache_;
+  PreparedSceneCache& cache_;
   mutable std::mutex mu_;
   std::condition_variable cv_;
   std::deque<std::shared_ptr<Job>> queue_;

@@ -78,10 +78,18 @@ std::string Metrics::prometheus_text(size_t queue_length, const PreparedSceneCac
        "# TYPE tessera_scene_cache_evictions_total counter\n"
        "tessera_scene_cache_evictions_total "
     << cache.evictions << "\n"
-    << "# HELP tessera_scene_cache_bytes Memory held by the cached accels and light tables.\n"
+    << "# HELP tessera_scene_cache_bytes Memory held by the cached accels, light tables and environments.\n"
        "# TYPE tessera_scene_cache_bytes gauge\n"
        "tessera_scene_cache_bytes "
-    << cache.bytes << "\n";
+    << cache.bytes << "\n"
+    << "# HELP tessera_environment_cache_hits_total Requests whose image environment's light was built before.\n"
+       "# TYPE tessera_environment_cache_hits_total counter\n"
+       "tessera_environment_cache_hits_total "
+    << cache.environment_hits << "\n"
+    << "# HELP tessera_environment_cache_misses_total Requests that decoded and built it.\n"
+       "# TYPE tessera_environment_cache_misses_total counter\n"
+       "tessera_environment_cache_misses_total "
+    << cache.environment_misses << "\n";
   o << "# HELP tessera_token_requests_total Requests that presented a valid token, by the token's name.\n"
        "# TYPE tessera_token_requests_total counter\n";
   for (const auto& [name, n] : authorized_) o << "tessera_token_requests_total{token=\"" << name << "\"} " << n << "\n";

@@ -5,8 +5,10 @@
 #include "io/reference_image.h"
 #include "render/config_reference.h"
 #include "server/base64.h"
+#include "server/content_hash.h"
 #include "server/memory_budget.h"
 
+#include <cstdio>
 #include <filesystem>
 #include <optional>
 #include <thread>
@@ -73,19 +75,25 @@ std::shared_ptr<const RgbImage> load_request_reference(const RenderConfig& cfg, 
   }
 }
 
-std::shared_ptr<const RgbImage> load_request_environment(const RenderConfig& cfg, const LoadedScene& scene,
-                                                         const std::string& field) {
-  if (cfg.environment.kind != EnvironmentSpec::Kind::Image) return nullptr;
+PreparedSceneCache::EnvironmentLookup load_request_environment(const RenderConfig& cfg, const LoadedScene& scene,
+                                                              PreparedSceneCache& prepared, const std::string& field) {
+  if (cfg.environment.kind != EnvironmentSpec::Kind::Image) return {};
   const std::string f = field + ".environment.image";
   const std::string& name = cfg.environment.image;
+  // The spec's strength and rotation are baked into the light: part of its key.
+  char spec_key[64];
+  std::snprintf(spec_key, sizeof spec_key, " strength %a rotation %a", double(cfg.environment.strength),
+                double(cfg.environment.rotation_deg));
   try {
     if (name.rfind("data:", 0) == 0) {
       const size_t comma = name.find(',');
       if (comma == std::string::npos || comma < 12 || name.compare(comma - 7, 7, ";base64") != 0)
         throw ApiError(422, "invalid", f + ": expected a data URI of the form data:<type>;base64,<bytes>", f);
-      const std::optional<std::vector<uint8_t>> bytes = base64_decode(std::string_view(name).substr(comma + 1));
-      if (!bytes) throw ApiError(422, "invalid", f + ": the data URI's payload is not valid base64", f);
-      return std::make_shared<const RgbImage>(decode_environment_image(*bytes, f));
+      return prepared.get_environment("data " + sha256_hex(name) + spec_key, [&] {
+        const std::optional<std::vector<uint8_t>> bytes = base64_decode(std::string_view(name).substr(comma + 1));
+        if (!bytes) throw ApiError(422, "invalid", f + ": the data URI's payload is not valid base64", f);
+        return std::make_shared<const PreparedEnvironment>(cfg.environment, decode_environment_image(*bytes, f));
+      });
     }
     if (scene.folder.empty())
       throw ApiError(403, "forbidden",
@@ -93,7 +101,16 @@ std::shared_ptr<const RgbImage> load_request_environment(const RenderConfig& cfg
                          "' from (give the map as a data: URI, or name a scene of the server's --scenes folder)",
                      f);
     const std::filesystem::path p = resolve_inside_folder(scene.folder, name, f);
-    return std::make_shared<const RgbImage>(read_environment_image(p.string(), f, {}, name));
+    std::error_code ec;
+    const auto size = std::filesystem::file_size(p, ec);
+    const auto mtime = std::filesystem::last_write_time(p, ec);
+    if (ec)  // missing or unreadable: the reader names what is wrong
+      return {std::make_shared<const PreparedEnvironment>(cfg.environment, read_environment_image(p.string(), f, {}, name)), false};
+    const std::string key = "file " + p.string() + " size " + std::to_string(size) + " mtime " +
+                            std::to_string(mtime.time_since_epoch().count()) + spec_key;
+    return prepared.get_environment(key, [&] {
+      return std::make_shared<const PreparedEnvironment>(cfg.environment, read_environment_image(p.string(), f, {}, name));
+    });
   } catch (const InputError& e) {
     throw to_api_error(e);
   }
@@ -165,7 +182,8 @@ auto scene_call(const std::string& field, F&& f) {
 
 }  // namespace
 
-RenderRequest parse_render_request(const Json& body, SceneLibrary& scenes, const ServerOptions& opt, const std::string& field) {
+RenderRequest parse_render_request(const Json& body, SceneLibrary& scenes, PreparedSceneCache& prepared,
+                                   const ServerOptions& opt, const std::string& field) {
   RenderRequest r;
   r.config = parse_head(body, opt, field, r.options);
   const std::string cfield = join(field, "config");
@@ -173,11 +191,14 @@ RenderRequest parse_render_request(const Json& body, SceneLibrary& scenes, const
   r.scene = scene_call(field, [&] { return scenes.load(body["scene"], r.config.scene_index, allowance); });
   r.scene_spec = body["scene"];
   r.reference = load_request_reference(r.config, r.scene, cfield);
-  r.environment_map = load_request_environment(r.config, r.scene, cfield);
+  const PreparedSceneCache::EnvironmentLookup env = load_request_environment(r.config, r.scene, prepared, cfield);
+  r.environment = env.prepared;
+  r.environment_reused = env.hit;
   return r;
 }
 
-CheckedRequest check_render_request(const Json& body, SceneLibrary& scenes, const ServerOptions& opt, const std::string& field) {
+CheckedRequest check_render_request(const Json& body, SceneLibrary& scenes, PreparedSceneCache& prepared,
+                                    const ServerOptions& opt, const std::string& field) {
   CheckedRequest r;
   r.config = parse_head(body, opt, field, r.options);
   const std::string cfield = join(field, "config");
@@ -185,11 +206,11 @@ CheckedRequest check_render_request(const Json& body, SceneLibrary& scenes, cons
   const SceneCheck sc = scene_call(field, [&] { return scenes.check(body["scene"], r.config.scene_index, allowance); });
   r.scene_label = sc.label;
   r.estimated_bytes = sc.bytes + (memory_shares(opt).per_request - allowance);
-  // The reference and the environment map are read to check them, and
-  // dropped: the job reads them again when it runs.
+  // The reference is read to check it, and dropped: the job reads it again
+  // when it runs. The environment's light stays in the cache for the job.
   const LoadedScene where{nullptr, sc.label, 0.0, sc.folder};
   (void)load_request_reference(r.config, where, cfield);
-  (void)load_request_environment(r.config, where, cfield);
+  (void)load_request_environment(r.config, where, prepared, cfield);
   r.scene_spec = std::make_shared<const Json>(body["scene"]);
   return r;
 }

@@ -7,6 +7,7 @@
 #include "core/image.h"
 #include "server/json_body.h"
 #include "render/render_config.h"
+#include "scheduler/prepared_scene.h"
 #include "server/scene_source.h"
 #include "server/server_options.h"
 
@@ -31,9 +32,11 @@ struct RenderRequest {
   /// Config `reference`, read from the scene's folder at request time (so a
   /// missing or mis-sized file is a 4xx, not a failed job); null = none.
   std::shared_ptr<const RgbImage> reference;
-  /// The map of an image environment (config.environment.image), decoded at
-  /// request time too; null = none.
-  std::shared_ptr<const RgbImage> environment_map;
+  /// The light of an image environment (config.environment.image), from
+  /// the prepared-scene cache or decoded and built at request time; null =
+  /// none. `environment_reused`: found in the cache.
+  std::shared_ptr<const PreparedEnvironment> environment;
+  bool environment_reused = false;
 };
 
 /// A request checked and not loaded: what a queued job holds until it runs.
@@ -60,12 +63,17 @@ void check_limits(const RenderConfig& cfg, const ServerOptions& opt, const std::
 [[nodiscard]] std::shared_ptr<const RgbImage> load_request_reference(const RenderConfig& cfg, const LoadedScene& scene,
                                                                      const std::string& field = "config");
 
-/// The map of an image environment: a data: URI (base64 EXR or Radiance
-/// HDR), or a file inside the scene's folder (403 for an inline scene or a
-/// path out of the folder; 404/422 naming `<field>.environment.image` for a
-/// missing or bad file). Null when the environment is no image.
-[[nodiscard]] std::shared_ptr<const RgbImage> load_request_environment(const RenderConfig& cfg, const LoadedScene& scene,
-                                                                       const std::string& field = "config");
+/// The light of an image environment, its map a data: URI (base64 EXR or
+/// Radiance HDR) or a file inside the scene's folder (403 for an inline
+/// scene or a path out of the folder; 404/422 naming
+/// `<field>.environment.image` for a missing or bad file). Found in
+/// `prepared` by the map's identity (a file's path, size and modification
+/// time; a data URI's SHA-256) with the spec's strength and rotation, or
+/// decoded, built and kept there. Null when the environment is no image.
+[[nodiscard]] PreparedSceneCache::EnvironmentLookup load_request_environment(const RenderConfig& cfg,
+                                                                            const LoadedScene& scene,
+                                                                            PreparedSceneCache& prepared,
+                                                                            const std::string& field = "config");
 
 /// Reads "priority" and "max_attempts" of `body` (those present) into
 /// `options`; 422 naming `<field>.priority` out of range or not an integer.
@@ -82,13 +90,14 @@ void parse_job_options(const Json& body, JobOptions& options, const std::string&
 
 /// A whole {"scene", "config", "priority"?, "max_attempts"?} object (a POST /v1/render body,
 /// or a queued job's when it runs), loaded; `field` prefixes error fields ("jobs[2]").
-[[nodiscard]] RenderRequest parse_render_request(const Json& body, SceneLibrary& scenes, const ServerOptions& opt,
-                                                 const std::string& field = {});
+[[nodiscard]] RenderRequest parse_render_request(const Json& body, SceneLibrary& scenes, PreparedSceneCache& prepared,
+                                                 const ServerOptions& opt, const std::string& field = {});
 
-/// The same object checked, nothing loaded and nothing kept (a POST /v1/jobs
+/// The same object checked, nothing loaded and nothing kept but an image
+/// environment's light in `prepared`, for the job to find (a POST /v1/jobs
 /// body or a batch entry): every error parse_render_request would throw for
 /// the request and its scene, images counted by their headers.
-[[nodiscard]] CheckedRequest check_render_request(const Json& body, SceneLibrary& scenes, const ServerOptions& opt,
-                                                  const std::string& field = {});
+[[nodiscard]] CheckedRequest check_render_request(const Json& body, SceneLibrary& scenes, PreparedSceneCache& prepared,
+                                                  const ServerOptions& opt, const std::string& field = {});
 
 }  // namespace tessera::server

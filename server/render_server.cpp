@@ -316,11 +316,12 @@ RenderServer::RenderServer(ServerOptions opt)
     : opt_(std::move(opt)),
       tokens_(opt_.token_file.empty() ? AccessTokens() : AccessTokens::load(opt_.token_file)),
       scenes_(opt_.scenes_dir, memory_shares(opt_).loaded_scenes),
+      prepared_(size_t(memory_shares(opt_).scene_cache)),
       store_(RetentionLimits{size_t(std::max(1, opt_.keep_jobs)), memory_shares(opt_).kept_images},
              opt_.data_dir.empty() ? nullptr : std::make_unique<DataDir>(opt_.data_dir)),
       dispatcher_(
-          metrics_, store_, [this](const Json& body) { return parse_render_request(body, scenes_, opt_); },
-          size_t(std::max(0, opt_.max_queue)), size_t(memory_shares(opt_).scene_cache)),
+          metrics_, store_, [this](const Json& body) { return parse_render_request(body, scenes_, prepared_, opt_); },
+          size_t(std::max(0, opt_.max_queue)), prepared_),
       http_(std::make_unique<HttpServer>(
           http_limits(opt_),
           opt_.tls_cert.empty() ? nullptr : std::make_shared<const TlsContext>(opt_.tls_cert, opt_.tls_key))) {
@@ -505,7 +506,7 @@ void RenderServer::get_web_asset(const Request& req, Response& res) {
 }
 
 void RenderServer::get_metrics(const Request&, Response& res) {
-  res.set_content(metrics_.prometheus_text(dispatcher_.queue_length(), dispatcher_.scene_cache_stats(),
+  res.set_content(metrics_.prometheus_text(dispatcher_.queue_length(), prepared_.stats(),
                                            {http_->open_connections(), http_->refused_connections()}),
                   "text/plain; version=0.0.4");
 }
@@ -603,7 +604,7 @@ void RenderServer::post_render(const Request& req, const std::string& text, Resp
   const Json body = parse_json_body(text);
   // A synchronous render is not stored durably: its answer is the image,
   // and no client would wait for it after a restart.
-  auto job = make_job(parse_render_request(body, scenes_, opt_), /*durable=*/false);
+  auto job = make_job(parse_render_request(body, scenes_, prepared_, opt_), /*durable=*/false);
   accept({job}, {Json()});
   // Wait for the job; if the client goes away meanwhile, cancel it so the
   // dispatcher moves on.
@@ -646,7 +647,7 @@ void RenderServer::post_render(const Request& req, const std::string& text, Resp
 
 void RenderServer::post_job(const Request&, const std::string& text, Response& res) {
   const Json body = parse_json_body(text);
-  const CheckedRequest request = check_render_request(body, scenes_, opt_);
+  const CheckedRequest request = check_render_request(body, scenes_, prepared_, opt_);
   auto job = make_job(request, /*durable=*/true);
   const Json stored = stored_request(request);
   accept({job}, {stored});
@@ -770,7 +771,7 @@ void RenderServer::get_job_image(const Request& req, Response& res, bool png) {
 
 void RenderServer::post_batch(const Request&, const std::string& text, Response& res) {
   const Json body = parse_json_body(text);
-  std::vector<BatchEntry> entries = parse_batch(body, scenes_, opt_);
+  std::vector<BatchEntry> entries = parse_batch(body, scenes_, prepared_, opt_);
   auto batch = std::make_shared<Batch>();
   batch->id = store_.new_id('b');
   batch->seq = store_.next_seq();

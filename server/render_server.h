@@ -117,6 +117,7 @@ class RenderServer {
   AccessTokens tokens_;  ///< empty: no token needed
   Metrics metrics_;
   SceneLibrary scenes_;
+  PreparedSceneCache prepared_;  ///< built accels, light tables and environments, for later jobs
   JobStore store_;
   Dispatcher dispatcher_;
   std::unique_ptr<HttpServer> http_;

@@ -161,7 +161,7 @@ int run_render(int argc, char** argv) {
   ProgressBar bar(!quiet);
   RenderCallbacks cb;
   cb.progress = [&](size_t d, size_t t) { bar.update(d, t); };
-  if (environment_map) cb.environment_map = &*environment_map;
+  if (environment_map) cb.environment = std::make_shared<const PreparedEnvironment>(cfg.environment, *environment_map);
   if (reference) {
     cb.reference = &*reference;
     cb.reference_name = reference_name;

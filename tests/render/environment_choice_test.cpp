@@ -68,7 +68,7 @@ TEST(EnvironmentSpec, ErrorsNameTheMemberAtFault) {
 
 TEST(EnvironmentSpec, AutoLightsOnlyAScenaWithoutLightsAndSaysSo) {
   std::vector<std::string> warnings;
-  const std::optional<EnvironmentLight> lit = make_environment(EnvironmentSpec{}, nullptr, false, warnings);
+  const std::shared_ptr<const EnvironmentLight> lit = make_environment(EnvironmentSpec{}, nullptr, false, warnings);
   ASSERT_TRUE(lit);
   EXPECT_TRUE(lit->is_uniform());
   EXPECT_EQ(lit->eval(vec3(0.3f, -0.2f, 0.9f)), vec3(kAutoEnvironmentRadiance));
@@ -80,13 +80,13 @@ TEST(EnvironmentSpec, AutoLightsOnlyAScenaWithoutLightsAndSaysSo) {
   EXPECT_TRUE(warnings.empty());
   EXPECT_FALSE(make_environment(parse(R"("none")"), nullptr, false, warnings));
   // An explicit environment lights a scene with lights too, silently.
-  const std::optional<EnvironmentLight> u = make_environment(parse("[2, 2, 2]"), nullptr, true, warnings);
+  const std::shared_ptr<const EnvironmentLight> u = make_environment(parse("[2, 2, 2]"), nullptr, true, warnings);
   ASSERT_TRUE(u);
   EXPECT_EQ(u->eval(vec3(0, 1, 0)), vec3(2.0f));
   EXPECT_TRUE(warnings.empty());
 }
 
-TEST(EnvironmentSpec, AnImageNeedsItsDecodedMap) {
+TEST(EnvironmentSpec, AnImageNeedsItsPreparedLightAndIsSharedAsGiven) {
   std::vector<std::string> warnings;
   try {
     (void)make_environment(parse(R"({"image": "sky.exr"})"), nullptr, false, warnings);
@@ -95,10 +95,11 @@ TEST(EnvironmentSpec, AnImageNeedsItsDecodedMap) {
     EXPECT_EQ(e.field(), "config.environment.image");
   }
   const RgbImage map{4, 2, std::vector<float>(4 * 2 * 3, 0.5f)};
-  const std::optional<EnvironmentLight> l = make_environment(parse(R"({"image": "sky.exr", "strength": 2})"), &map, false, warnings);
-  ASSERT_TRUE(l);
-  EXPECT_FALSE(l->is_uniform());
-  EXPECT_NEAR(l->eval(vec3(1, 0.2f, 0)).x, 1.0f, 1e-6f);
+  const EnvironmentSpec spec = parse(R"({"image": "sky.exr", "strength": 2})");
+  const auto image = std::make_shared<const EnvironmentLight>(image_environment(spec, map));
+  EXPECT_FALSE(image->is_uniform());
+  EXPECT_NEAR(image->eval(vec3(1, 0.2f, 0)).x, 1.0f, 1e-6f);  // strength 2 applied
+  EXPECT_EQ(make_environment(spec, image, false, warnings), image);  // not copied: renders share one
 }
 
 TEST(RenderConfigKeys, EnvironmentAndAovsAreConfigKeys) {

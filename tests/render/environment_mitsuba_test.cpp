@@ -49,7 +49,7 @@ TEST_P(EnvironmentVsMitsuba, MeanWithinOnePercentAndPixelsWithinTheirNoise) {
   cfg.set("environment", json::parse(c.environment));
   const std::optional<RgbImage> map = load_environment_map(cfg, dir);
   RenderCallbacks cb;
-  if (map) cb.environment_map = &*map;
+  if (map) cb.environment = std::make_shared<const PreparedEnvironment>(cfg.environment, *map);
   ArenaPool pool;
   Film merged(cfg.width, cfg.height);
   for (int s = 1; s <= kSeeds; ++s) {

@@ -3,7 +3,7 @@
 // bit-identical image of a cold render (for several thread counts, and after
 // an eviction and rebuild); other accels, other scenes and dead scene objects
 // are not confused with it; the byte budget holds; concurrent askers of one
-// key share one build.
+// key share one build; image environments are kept by key beside them.
 #include "scheduler/prepared_scene.h"
 #include "scheduler/render_scene.h"
 #include "support/test_scenes.h"
@@ -147,6 +147,52 @@ TEST(PreparedSceneCache, ConcurrentAskersShareOneBuild) {
   for (const auto& p : got) EXPECT_EQ(p, got[0]);
   EXPECT_EQ(cache.stats().misses, 1u);
   EXPECT_EQ(cache.stats().hits, got.size() - 1);
+}
+
+std::shared_ptr<const PreparedEnvironment> environment(float radiance) {
+  EnvironmentSpec spec;
+  spec.kind = EnvironmentSpec::Kind::Image;
+  return std::make_shared<const PreparedEnvironment>(spec, RgbImage{64, 32, std::vector<float>(64 * 32 * 3, radiance)});
+}
+
+TEST(PreparedSceneCache, EnvironmentsAreFoundByKeyAndHeldToTheSameBudget) {
+  const size_t e = environment(1.0f)->bytes();
+  EXPECT_GT(e, 64u * 32u * 3u * sizeof(float));  // the map and its distribution
+  PreparedSceneCache cache(e * 5 / 2);           // room for two
+  int builds = 0;
+  auto get = [&](const std::string& key) {
+    return cache.get_environment(key, [&] {
+      ++builds;
+      return environment(1.0f);
+    });
+  };
+  const auto a = get("a");
+  const auto a2 = get("a");
+  EXPECT_FALSE(a.hit);
+  EXPECT_TRUE(a2.hit);
+  EXPECT_EQ(a2.prepared, a.prepared);
+  (void)get("b");
+  (void)get("c");  // evicts a, the least recently used
+  PreparedSceneCache::Stats st = cache.stats();
+  EXPECT_LE(st.bytes, cache.budget_bytes());
+  EXPECT_EQ(st.entries, 2u);
+  EXPECT_EQ(st.evictions, 1u);
+  EXPECT_FALSE(get("a").hit);
+  EXPECT_TRUE(get("c").hit);
+  EXPECT_EQ(builds, 4);
+  st = cache.stats();
+  EXPECT_EQ(st.environment_hits, 2u);
+  EXPECT_EQ(st.environment_misses, 4u);
+  EXPECT_EQ(st.hits + st.misses, 0u);  // the scenes' counters are apart
+
+  // A build that throws leaves nothing behind: the next ask builds again.
+  for (int i = 0; i < 2; ++i)
+    EXPECT_THROW((void)cache.get_environment("bad", [&]() -> std::shared_ptr<const PreparedEnvironment> {
+      ++builds;
+      throw std::runtime_error("unreadable map");
+    }),
+                 std::runtime_error);
+  EXPECT_EQ(builds, 6);
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include "support/temp_dir.h"
 #include "io/exr_io.h"
 
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -254,6 +255,62 @@ TEST(ServerRender, ANamedSceneFileChangedOnDiskIsReloaded) {
   write_box(0.25f);
   render(0.25, false);  // changed: loaded and built again
   render(0.25, true);
+}
+
+// An image environment's light (its decoded map and sampling distribution)
+// is built once per map and spec and found again by later jobs, with the
+// same image; another strength, a rewritten file or another map builds anew.
+TEST(ServerRender, AnEnvironmentMapIsDecodedAndBuiltOncePerMapAndStrength) {
+  TempDir dir;
+  server::ServerOptions o = test_options();
+  o.scenes_dir = dir.path().string();
+  TestServer s(o);
+  auto c = s.client();
+  test::GltfBuilder b;
+  b.node(box_mesh(b, vec3(-1.0f), vec3(1.0f), b.material(vec3(0.8f))));
+  b.write((dir / "box.gltf").string());
+  const std::filesystem::path sky = dir / "sky.exr";
+  auto write_sky = [&](float radiance) {
+    const std::vector<uint8_t> exr = encode_exr(RgbImage{8, 4, std::vector<float>(8 * 4 * 3, radiance)});
+    const auto before = std::filesystem::exists(sky) ? std::filesystem::last_write_time(sky)
+                                                     : std::filesystem::file_time_type::clock::now();
+    std::ofstream(sky, std::ios::binary).write(reinterpret_cast<const char*>(exr.data()), std::streamsize(exr.size()));
+    // A rewrite is told by size and modification time: move the time on
+    // for certain, as any later write would.
+    std::filesystem::last_write_time(sky, before + std::chrono::seconds(2));
+  };
+  struct Rendered {
+    RgbImage image;
+    nlohmann::json stats;
+  };
+  auto render = [&](const nlohmann::json& environment) {
+    nlohmann::json cfg = tiny_config(16, 2);
+    cfg["environment"] = environment;
+    auto r = post_json(c, "/v1/render", render_body(named("box"), cfg));
+    EXPECT_TRUE(r && r->status == 200) << (r ? r->body : "no answer");
+    if (!r || r->status != 200) return Rendered{};
+    return Rendered{decode(r->body), nlohmann::json::parse(r->get_header_value("X-Tessera-Stats"))};
+  };
+  write_sky(0.5f);
+  const nlohmann::json file = {{"image", "sky.exr"}};
+  const Rendered first = render(file), second = render(file);
+  EXPECT_EQ(first.stats["environment_cached"], false) << first.stats.dump();
+  EXPECT_EQ(second.stats["environment_cached"], true) << second.stats.dump();
+  EXPECT_TRUE(same_bits(first.image, second.image));
+  EXPECT_EQ(render({{"image", "sky.exr"}, {"strength", 2.0}}).stats["environment_cached"], false);
+  write_sky(0.25f);
+  const Rendered rewritten = render(file);
+  EXPECT_EQ(rewritten.stats["environment_cached"], false);
+  EXPECT_NEAR(mean_of(rewritten.image), 0.5 * mean_of(first.image), 1e-3 * mean_of(first.image));  // a constant map: linear
+  const std::vector<uint8_t> exr = encode_exr(RgbImage{4, 2, std::vector<float>(4 * 2 * 3, 0.5f)});
+  const nlohmann::json uri = {{"image", "data:image/x-exr;base64," + server::base64_encode(exr.data(), exr.size())}};
+  EXPECT_EQ(render(uri).stats["environment_cached"], false);
+  EXPECT_EQ(render(uri).stats["environment_cached"], true);
+  EXPECT_EQ(render(nlohmann::json::array({1.0, 1.0, 1.0})).stats["environment_cached"], nullptr);  // no image
+  auto m = c.Get("/metrics");
+  ASSERT_TRUE(m);
+  EXPECT_EQ(metric(m->body, "tessera_environment_cache_hits_total"), 2.0) << m->body;
+  EXPECT_EQ(metric(m->body, "tessera_environment_cache_misses_total"), 4.0) << m->body;
 }
 
 std::string warnings_attribute(const std::string& exr_bytes, const TempDir& dir) {
