@@ -38,6 +38,7 @@ std::string range_text(size_t lo, size_t hi) {
 
 std::string scaling_report_text(const ScalingReport& rep, const RenderConfig& cfg) {
   std::string out;
+  appendf(out, "build %.4f s, once for every run (not in their seconds)\n", rep.build_seconds);
   appendf(out, "%8s %9s %9s %10s %9s %14s %10s %10s  %s\n", "threads", "seconds", "speed-up", "efficiency", "Mrays/s",
           "tiles/thread", "imbalance", "cores got", "image");
   for (size_t i = 0; i < rep.runs.size(); ++i) {

@@ -129,6 +129,7 @@ ScalingReport run_scaling(ArenaPool& pool, const Scene& scene, const RenderConfi
   Film first;
   std::vector<double> base_costs;
   const auto prepared = std::make_shared<const PreparedScene>(scene, cfg.tlas, cfg.accel);
+  rep.build_seconds = prepared->build_seconds;
   for (const int t : threads) {
     RenderConfig c = cfg;
     c.threads = t;

@@ -70,6 +70,9 @@ struct QueueOverhead {
 };
 
 struct ScalingReport {
+  /// The one build of the accel and light table that every run reuses:
+  /// apart from the runs' seconds, so it never enters a speed-up.
+  double build_seconds = 0.0;
   std::vector<ScalingRun> runs;
   bool all_identical = true;
   QueueOverhead overhead;

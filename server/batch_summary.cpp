@@ -156,6 +156,8 @@ nlohmann::json batch_summary(const std::vector<SummaryJob>& jobs) {
                 {"threads", known ? json(r.threads) : json(nullptr)},
                 {"state", r.state},
                 {"render_seconds", r.timed ? json(r.seconds) : json(nullptr)},
+                {"build_seconds", number_or_null(stats, "build_seconds")},
+                {"accel_cached", stats.is_object() && stats.contains("accel_cached") ? stats["accel_cached"] : json(nullptr)},
                 {"group", opt(r.group)},
                 {"baseline", opt(r.baseline)},
                 {"speedup", r.speedup},
