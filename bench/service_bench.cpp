@@ -9,7 +9,9 @@
 //     whose per-tile setup dominates, and with the independent sampler, where
 //     the service's own cost shows) and for the named cornell-bunny, with its
 //     built BVH reused across jobs (the prepared-scene cache) and, beside it
-//     on a second server, built for every job (--scene-cache-bytes 0).
+//     on a second server, built for every job (--scene-cache-bytes 0);
+//  3. a 64-job sweep of 128x128 renders: its wall time against the sum of
+//     its render times plus one build (goal <= 1.10).
 #include "server/base64.h"
 #include "io/exr_io.h"
 #include "io/gltf_loader.h"
@@ -82,6 +84,7 @@ struct Args {
   double target_seconds = 1.0;
   int pairs = 5;
   double duration = 3.0;
+  int sweep_size = 64;
 };
 
 /// Requests/s with `clients` threads each posting `body` for `duration` seconds.
@@ -114,6 +117,80 @@ double throughput(int port, const std::string& body, int clients, double duratio
   return done / wall;
 }
 
+bool sweep_wall(httplib::Client& c, int jobs);
+
+/// A threads × sampler × seed sweep of 128x128 renders of cornell-bunny
+/// (POST /v1/batches): the wall time from the POST to the last job's end
+/// against the sum of the jobs' render seconds plus one build (the first
+/// job's; the others reuse it). What is left is the service's own cost
+/// between jobs: queue, EXR and preview encodes, status updates.
+bool sweep_wall(const server::ServerOptions& opt, int jobs) {
+  server::RenderServer srv(opt);  // its own, so the sweep's first job builds
+  const int port = srv.bind();
+  std::thread serving([&] { srv.run(); });
+  httplib::Client c("127.0.0.1", port);
+  c.set_read_timeout(300, 0);
+  const bool ok = sweep_wall(c, jobs);
+  srv.shutdown();
+  serving.join();
+  return ok;
+}
+
+bool sweep_wall(httplib::Client& c, int jobs) {
+  const int seeds = std::max(1, jobs / 8);
+  nlohmann::json seed_list = nlohmann::json::array();
+  for (int i = 1; i <= seeds; ++i) seed_list.push_back(i);
+  const nlohmann::json body = {
+      {"scene", {{"name", "cornell-bunny"}}},
+      {"config", {{"width", 128}, {"height", 128}}},
+      {"sweep",
+       {{"threads", {1, 2}}, {"sampler", {"halton-owen", "sobol-owen", "independent", "halton-permute"}}, {"seed", seed_list}}}};
+  // The scene loaded (by a render with another accel): the sweep's own build is left to its first job.
+  const nlohmann::json warm = {{"scene", {{"name", "cornell-bunny"}}},
+                               {"config", {{"width", 8}, {"height", 8}, {"spp", 1}, {"accel", "bvh4"}}}};
+  (void)c.Post("/v1/render", warm.dump(), "application/json");
+  const auto t0 = Clock::now();
+  auto r = c.Post("/v1/batches", body.dump(), "application/json");
+  if (!r || r->status != 202) {
+    std::fprintf(stderr, "sweep refused: %s\n", r ? r->body.c_str() : "no answer");
+    return false;
+  }
+  const std::string url = nlohmann::json::parse(r->body)["status_url"];
+  nlohmann::json report;
+  for (;;) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    auto s = c.Get(url.c_str());
+    if (!s || s->status != 200) {
+      std::fprintf(stderr, "sweep status failed\n");
+      return false;
+    }
+    report = nlohmann::json::parse(s->body);
+    if (report["state"] != "queued" && report["state"] != "running") break;
+  }
+  const double wall = since(t0);
+  double render = 0.0, build_first = 0.0, build_all = 0.0;
+  int cached = 0;
+  for (const nlohmann::json& j : report["jobs"]) {
+    if (j["state"] != "done") {
+      std::fprintf(stderr, "a sweep job ended %s\n", j["state"].get<std::string>().c_str());
+      return false;
+    }
+    const nlohmann::json& st = j["stats"];
+    render += st["render_seconds"].get<double>();
+    build_all += st["build_seconds"].get<double>();
+    if (st["accel_cached"] == true) ++cached;
+    else build_first = std::max(build_first, st["build_seconds"].get<double>());
+  }
+  const size_t n = report["jobs"].size();
+  std::printf("\nsweep of %zu jobs (threads 1, 2 x 4 samplers x %d seeds), cornell-bunny 128x128, default spp:\n", n, seeds);
+  std::printf("  wall, POST to the last job's end      %8.3f s\n", wall);
+  std::printf("  sum of render_seconds                 %8.3f s\n", render);
+  std::printf("  build of the first job                %8.3f s  (%d of %zu jobs reused it; all builds %.3f s)\n",
+              build_first, cached, n, build_all);
+  std::printf("  wall / (renders + one build)          %8.4f\n", wall / (render + build_first));
+  return true;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -125,8 +202,9 @@ int main(int argc, char** argv) {
     else if (s == "--target-seconds") a.target_seconds = std::atof(next());
     else if (s == "--pairs") a.pairs = std::max(1, std::atoi(next()));
     else if (s == "--duration") a.duration = std::atof(next());
+    else if (s == "--sweep-jobs") a.sweep_size = std::max(8, std::atoi(next()));
     else {
-      std::fprintf(stderr, "usage: tessera_service_bench [--scenes DIR] [--target-seconds S] [--pairs N] [--duration S]\n");
+      std::fprintf(stderr, "usage: tessera_service_bench [--scenes DIR] [--target-seconds S] [--pairs N] [--duration S] [--sweep-jobs N]\n");
       return 2;
     }
   }
@@ -237,6 +315,10 @@ int main(int argc, char** argv) {
                 failures ? "   (some requests failed)" : "");
     std::fflush(stdout);
   }
+
+  // --- 3. a sweep's wall time against its renders ---------------------------
+  if (!sweep_wall(opt, a.sweep_size)) return 1;
+
   srv.shutdown();
   serving.join();
   no_cache.shutdown();
