@@ -4,6 +4,7 @@
 add_library(tessera_bench STATIC
   bench_util.cpp
   build_bench.cpp
+  limit_bench.cpp
   ray_set.cpp
   render_bench.cpp
   sampler_bench.cpp

@@ -3,6 +3,7 @@
 #include "tools/cli_args.h"
 #include "tools/cli_common.h"
 #include "bench/build_bench.h"
+#include "bench/limit_bench.h"
 #include "io/gltf_loader.h"
 #include "io/output_files.h"
 #include "bench/render_bench.h"
@@ -26,6 +27,10 @@ kinds:
                    accel and sampler, with time ratios (default scene:
                    scenes/cornell-bunny.gltf)
   build SCENE      accel build time per layout, 1 thread and all cores
+  limit [SCENE]    the render (config defaults, 1 thread) against Embree
+                   tracing exactly its rays alone, and the render's split
+                   into traversal and the rest (default scene:
+                   scenes/cornell-bunny.gltf; needs Embree at build time)
   tlas-model       measure the TLAS cost model's constants
 
 options:
@@ -61,14 +66,15 @@ void emit(const nlohmann::json& j, const std::string& table, bool json, const st
 }  // namespace
 
 int run_bench(int argc, char** argv) {
-  if (argc < 1) throw UsageError("bench needs a kind: traverse, build, render, tlas-model or sampler (see tessera bench --help)");
+  if (argc < 1)
+    throw UsageError("bench needs a kind: traverse, build, render, limit, tlas-model or sampler (see tessera bench --help)");
   if (!std::strcmp(argv[0], "-h") || !std::strcmp(argv[0], "--help")) {
     std::fputs(kBenchHelp, stdout);
     return 0;
   }
   const std::string kind = argv[0];
   if (kind == "sampler") return run_bench_sampler(argc - 1, argv + 1);
-  if (kind != "traverse" && kind != "render" && kind != "build" && kind != "tlas-model")
+  if (kind != "traverse" && kind != "render" && kind != "build" && kind != "limit" && kind != "tlas-model")
     throw UsageError("unknown benchmark '" + kind + "' (see tessera bench --help)");
   std::string scene_path, config_path, out_path, save_rays, rays = "primary", tlas = "auto", embree = "auto";
   std::vector<std::string> sets, accels, samplers;
@@ -106,7 +112,7 @@ int run_bench(int argc, char** argv) {
     return 0;
   }
   if (scene_path.empty()) {
-    if (kind != "render") throw UsageError("missing the scene file (see tessera bench --help)");
+    if (kind != "render" && kind != "limit") throw UsageError("missing the scene file (see tessera bench --help)");
     scene_path = "scenes/cornell-bunny.gltf";
   }
   std::vector<AccelType> accel_types;
@@ -120,6 +126,13 @@ int run_bench(int argc, char** argv) {
   lo.scene_index = cfg.scene_index;
   const Scene scene = load_gltf_file(scene_path, lo);
 
+  if (kind == "limit") {
+    if (!bench::embree_compiled_in())
+      throw UsageError("limit: this build has no Embree to compare with (install libembree-dev and reconfigure)");
+    const nlohmann::json j = bench::run_limit_bench(scene_path, scene, cfg);
+    emit(j, bench::limit_table(j), json, out_path);
+    return 0;
+  }
   if (kind == "build") {
     TlasMode mode = TlasMode::Auto;
     if (tlas == "off") mode = TlasMode::Off;
