@@ -3,7 +3,10 @@
 
 SCENE_DIR holds one PLY per object and scene.json (colours, radiance, camera),
 as for tools/mitsuba_render.py in shared/, e.g. scenes/env-check/mitsuba (made
-by tools/make_env_check_scene.py). The camera entry `_camera` has `position`,
+by tools/make_env_check_scene.py); --scene-json names another such file there
+(scenes/open-bunny/mitsuba/scene-metal.json, tools/make_open_scenes.py). An
+object's optional `bsdf` is a Mitsuba BSDF dict used in place of the diffuse
+`color`. The camera entry `_camera` has `position`,
 `yfov_deg` and optionally `look_at` (default the origin), with +Y up.
 
 The environment:
@@ -15,7 +18,7 @@ The environment:
 FILE must be on Mitsuba's texel grid (rows at v = j/(H-1)), not Tessera's
 (rows at texel centres): see tools/make_env_check_scene.py for the resampling.
 
-Usage: mitsuba_env_render.py SCENE_DIR OUT.exr --env SPEC [--rotation-deg 0]
+Usage: mitsuba_env_render.py SCENE_DIR OUT.exr --env SPEC [--scene-json scene.json] [--rotation-deg 0]
        [--strength 1] [--width 96] [--height 96] [--spp 1024] [--depth 10]
        [--variant scalar_rgb] [--threads 0] [--seed 0] [--passes 1] [--stderr-out SE.exr]
 --depth is the project's convention (number of scattering events, next-event
@@ -53,6 +56,7 @@ def environment(spec, rotation_deg, strength):
 ap = argparse.ArgumentParser()
 ap.add_argument('scene_dir'); ap.add_argument('out')
 ap.add_argument('--env', required=True)
+ap.add_argument('--scene-json', default='scene.json')
 ap.add_argument('--rotation-deg', type=float, default=0.0)
 ap.add_argument('--strength', type=float, default=1.0)
 ap.add_argument('--width', type=int, default=96)
@@ -76,7 +80,7 @@ if a.threads:
     except Exception:
         pass
 
-meta = json.load(open(os.path.join(a.scene_dir, 'scene.json')))
+meta = json.load(open(os.path.join(a.scene_dir, a.scene_json)))
 cam = meta.pop('_camera')
 scene = {'type': 'scene',
          'integrator': {'type': 'path', 'max_depth': a.depth + 1, 'rr_depth': 1000},
@@ -90,7 +94,7 @@ scene = {'type': 'scene',
 for name, m in meta.items():
     shape = {'type': 'ply', 'filename': os.path.join(a.scene_dir, name + '.ply'),
              'face_normals': True,
-             'bsdf': {'type': 'diffuse', 'reflectance': {'type': 'rgb', 'value': m['color']}}}
+             'bsdf': m.get('bsdf', {'type': 'diffuse', 'reflectance': {'type': 'rgb', 'value': m['color']}})}
     if 'radiance' in m:
         shape['emitter'] = {'type': 'area', 'radiance': {'type': 'rgb', 'value': m['radiance']}}
     scene[name] = shape
