@@ -8,6 +8,7 @@ add_library(tessera_bench STATIC
   ray_set.cpp
   render_bench.cpp
   sampler_bench.cpp
+  scene_set.cpp
   tlas_model_bench.cpp
   traverse_bench.cpp
 )
@@ -36,7 +37,7 @@ target_compile_definitions(variant_bench PRIVATE TESSERA_SOURCE_DIR="${PROJECT_S
 # Tessera beside Mitsuba 3 on the reference setup: time ratio and time to equal error.
 add_executable(tessera_peer_bench peer_bench.cpp)
 # The lab for time_to_error and converge's sampler list, so both compare alike.
-target_link_libraries(tessera_peer_bench PRIVATE tessera_scheduler tessera_lab)
+target_link_libraries(tessera_peer_bench PRIVATE tessera_bench tessera_lab)
 target_compile_definitions(tessera_peer_bench PRIVATE TESSERA_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The job store: accept latency with the durable commit, listing, restart time,
