@@ -61,10 +61,12 @@ json run_limit_bench(const std::string& scene_path, const Scene& scene, RenderCo
   throw std::runtime_error("tessera bench limit compares against Embree 3, which this build lacks (install "
                            "libembree-dev and build again)");
 #else
-  // 1. The render on its one thread, in process CPU time, its accel built
-  // before (a build may use every core).
+  // 1. The render on its one thread, in process CPU time, what it builds
+  // made before: the accel (a build may use every core) and the shading
+  // tables its materials need (process-wide, built by the first session).
   const auto prepared = std::make_shared<const PreparedScene>(scene, cfg.tlas, cfg.accel);
   ArenaPool pool;
+  { const RenderSession tables(pool, scene, cfg, nullptr, prepared); }
   RenderCallbacks cb;
   cb.prepared = prepared;
   const double cpu0 = process_cpu_seconds();

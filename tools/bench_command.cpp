@@ -4,6 +4,7 @@
 #include "tools/cli_common.h"
 #include "bench/build_bench.h"
 #include "bench/limit_bench.h"
+#include "bench/scene_set.h"
 #include "io/gltf_loader.h"
 #include "io/output_files.h"
 #include "bench/render_bench.h"
@@ -43,6 +44,9 @@ options:
   --embree LAYOUT    traverse: auto | flat | instanced | off (default auto:
                      flat below 20 M instanced triangles)
   --sampler LIST     render: comma-separated sampler names (default: the config's)
+  --scenes LIST      render, limit: these benchmark scenes instead of SCENE,
+                     each with its own setup (size, strata, depth; 1 thread)
+                     under --config / --set: @SCENES@
   --config FILE      the render config (JSON) used to record rays / to render
   --set KEY=JSON     override one config key (repeatable)
   --save-rays FILE   traverse: also write the ray set (7 floats per ray)
@@ -52,6 +56,12 @@ options:
   --out FILE         also write the JSON document to FILE
   -h, --help         this text
 )";
+
+std::string bench_help() {
+  std::string h = kBenchHelp;
+  const std::string key = "@SCENES@";
+  return h.replace(h.find(key), key.size(), bench::bench_scene_names());
+}
 
 void emit(const nlohmann::json& j, const std::string& table, bool json, const std::string& out) {
   if (!out.empty()) {
@@ -69,14 +79,15 @@ int run_bench(int argc, char** argv) {
   if (argc < 1)
     throw UsageError("bench needs a kind: traverse, build, render, limit, tlas-model or sampler (see tessera bench --help)");
   if (!std::strcmp(argv[0], "-h") || !std::strcmp(argv[0], "--help")) {
-    std::fputs(kBenchHelp, stdout);
+    std::fputs(bench_help().c_str(), stdout);
     return 0;
   }
   const std::string kind = argv[0];
   if (kind == "sampler") return run_bench_sampler(argc - 1, argv + 1);
   if (kind != "traverse" && kind != "render" && kind != "build" && kind != "limit" && kind != "tlas-model")
     throw UsageError("unknown benchmark '" + kind + "' (see tessera bench --help)");
-  std::string scene_path, config_path, out_path, save_rays, rays = "primary", tlas = "auto", embree = "auto";
+  std::string scene_path, config_path, out_path, save_rays, rays = "primary", tlas = "auto", embree = "auto",
+      scene_names;
   std::vector<std::string> sets, accels, samplers;
   size_t count = 0;
   int runs = 0;
@@ -84,7 +95,7 @@ int run_bench(int argc, char** argv) {
   for (ArgCursor args(argc, argv, "bench", 1); args.next();) {
     const std::string& a = args.arg();
     if (args.help()) {
-      std::fputs(kBenchHelp, stdout);
+      std::fputs(bench_help().c_str(), stdout);
       return 0;
     } else if (a == "--rays") rays = args.value();
     else if (a == "--count") count = size_t(parse_int(args.value(), a, 1, 1 << 28));
@@ -93,6 +104,7 @@ int run_bench(int argc, char** argv) {
     else if (a == "--tlas") tlas = args.value();
     else if (a == "--embree") embree = args.value();
     else if (a == "--sampler") samplers = split_list(args.value(), a);
+    else if (a == "--scenes") scene_names = args.value();
     else if (a == "--config") config_path = args.value();
     else if (a == "--set") sets.push_back(args.value());
     else if (a == "--save-rays") save_rays = args.value();
@@ -111,28 +123,69 @@ int run_bench(int argc, char** argv) {
     emit(j, bench::tlas_model_table(j), json, out_path);
     return 0;
   }
-  if (scene_path.empty()) {
-    if (kind != "render" && kind != "limit") throw UsageError("missing the scene file (see tessera bench --help)");
-    scene_path = "scenes/cornell-bunny.gltf";
-  }
   std::vector<AccelType> accel_types;
   for (const std::string& s : accels) {
     const auto t = parse_accel_type(s);
     if (!t) throw UsageError("--accel: unknown accel '" + s + "' (bvh2, bvh4, bvh8)");
     accel_types.push_back(*t);
   }
-  RenderConfig cfg = load_config(config_path, sets);
+  bench::RenderBenchOptions render_opt;
+  if (!accel_types.empty()) render_opt.accels = accel_types;
+  for (const std::string& s : samplers) {
+    const auto t = parse_sampler_type(s);
+    if (!t) throw UsageError("--sampler: unknown sampler '" + s + "'");
+    render_opt.samplers.push_back(*t);
+  }
+  if (runs) render_opt.runs = runs;
+  if (kind == "limit" && !bench::embree_compiled_in())
+    throw UsageError("limit: this build has no Embree to compare with (install libembree-dev and reconfigure)");
+  // bench render and bench limit, on one scene: the JSON and its table.
+  const auto render_or_limit = [&](const std::string& path, const RenderConfig& cfg) -> std::pair<nlohmann::json, std::string> {
+    LoadOptions lo;
+    lo.scene_index = cfg.scene_index;
+    const Scene scene = load_gltf_file(path, lo);
+    if (kind == "limit") {
+      nlohmann::json j = bench::run_limit_bench(path, scene, cfg);
+      return {j, bench::limit_table(j)};
+    }
+    bench::RenderBenchOptions opt = render_opt;
+    opt.cfg = cfg;
+    nlohmann::json j = bench::run_render_bench(path, scene, opt);
+    return {j, bench::render_table(j)};
+  };
+  if (!scene_names.empty()) {
+    if (kind != "render" && kind != "limit") throw UsageError("--scenes is for bench render and bench limit");
+    if (!scene_path.empty()) throw UsageError("give a SCENE or --scenes, not both");
+    std::vector<const bench::BenchScene*> list;
+    try {
+      list = bench::bench_scene_list(scene_names);
+    } catch (const std::invalid_argument& e) {
+      throw UsageError(std::string("--scenes: ") + e.what());
+    }
+    nlohmann::json all = nlohmann::json::array();
+    std::string tables;
+    for (const bench::BenchScene* b : list) {
+      const auto [j, table] = render_or_limit(b->gltf, load_config(bench::bench_setup(*b), config_path, sets));
+      tables += (tables.empty() ? "" : "\n") + b->name + ": " + b->what + "\n" + table;
+      all.push_back(nlohmann::json{{"bench_scene", b->name}, {"result", j}});
+    }
+    emit(nlohmann::json{{"scenes", all}}, tables, json, out_path);
+    return 0;
+  }
+  if (scene_path.empty()) {
+    if (kind != "render" && kind != "limit") throw UsageError("missing the scene file (see tessera bench --help)");
+    scene_path = "scenes/cornell-bunny.gltf";
+  }
+  const RenderConfig cfg = load_config(config_path, sets);
+  if (kind == "render" || kind == "limit") {
+    const auto [j, table] = render_or_limit(scene_path, cfg);
+    emit(j, table, json, out_path);
+    return 0;
+  }
   LoadOptions lo;
   lo.scene_index = cfg.scene_index;
   const Scene scene = load_gltf_file(scene_path, lo);
 
-  if (kind == "limit") {
-    if (!bench::embree_compiled_in())
-      throw UsageError("limit: this build has no Embree to compare with (install libembree-dev and reconfigure)");
-    const nlohmann::json j = bench::run_limit_bench(scene_path, scene, cfg);
-    emit(j, bench::limit_table(j), json, out_path);
-    return 0;
-  }
   if (kind == "build") {
     TlasMode mode = TlasMode::Auto;
     if (tlas == "off") mode = TlasMode::Off;
@@ -144,43 +197,28 @@ int run_bench(int argc, char** argv) {
     emit(j, bench::build_table(j), json, out_path);
     return 0;
   }
-  if (kind == "traverse") {
-    bench::TraverseOptions opt;
-    const auto k = bench::parse_ray_kind(rays);
-    if (!k) throw UsageError("--rays expects primary, bounce or shadow, got '" + rays + "'");
-    opt.kind = *k;
-    if (count) opt.count = count;
-    if (runs) opt.runs = runs;
-    if (!accel_types.empty()) opt.accels = accel_types;
-    if (tlas == "off") opt.tlas = {TlasMode::Off};
-    else if (tlas == "on") opt.tlas = {TlasMode::On};
-    else if (tlas == "auto") opt.tlas = {TlasMode::Auto};
-    else if (tlas == "both") opt.tlas = {TlasMode::Off, TlasMode::On};
-    else throw UsageError("--tlas expects off, on, auto or both, got '" + tlas + "'");
-    if (embree != "auto" && embree != "flat" && embree != "instanced" && embree != "off")
-      throw UsageError("--embree expects auto, flat, instanced or off, got '" + embree + "'");
-    if (embree != "off" && embree != "auto" && !bench::embree_compiled_in())
-      throw UsageError("--embree " + embree + ": this build has no Embree (install libembree-dev and reconfigure)");
-    opt.embree = embree;
-    opt.cfg = cfg;
-    opt.save_rays = save_rays;
-    opt.moller = moller;
-    const nlohmann::json j = bench::run_traverse_bench(scene_path, scene, opt);
-    emit(j, bench::traverse_table(j), json, out_path);
-    return 0;
-  }
-
-  bench::RenderBenchOptions opt;
-  if (!accel_types.empty()) opt.accels = accel_types;
-  for (const std::string& s : samplers) {
-    const auto t = parse_sampler_type(s);
-    if (!t) throw UsageError("--sampler: unknown sampler '" + s + "'");
-    opt.samplers.push_back(*t);
-  }
+  bench::TraverseOptions opt;
+  const auto k = bench::parse_ray_kind(rays);
+  if (!k) throw UsageError("--rays expects primary, bounce or shadow, got '" + rays + "'");
+  opt.kind = *k;
+  if (count) opt.count = count;
   if (runs) opt.runs = runs;
+  if (!accel_types.empty()) opt.accels = accel_types;
+  if (tlas == "off") opt.tlas = {TlasMode::Off};
+  else if (tlas == "on") opt.tlas = {TlasMode::On};
+  else if (tlas == "auto") opt.tlas = {TlasMode::Auto};
+  else if (tlas == "both") opt.tlas = {TlasMode::Off, TlasMode::On};
+  else throw UsageError("--tlas expects off, on, auto or both, got '" + tlas + "'");
+  if (embree != "auto" && embree != "flat" && embree != "instanced" && embree != "off")
+    throw UsageError("--embree expects auto, flat, instanced or off, got '" + embree + "'");
+  if (embree != "off" && embree != "auto" && !bench::embree_compiled_in())
+    throw UsageError("--embree " + embree + ": this build has no Embree (install libembree-dev and reconfigure)");
+  opt.embree = embree;
   opt.cfg = cfg;
-  const nlohmann::json j = bench::run_render_bench(scene_path, scene, opt);
-  emit(j, bench::render_table(j), json, out_path);
+  opt.save_rays = save_rays;
+  opt.moller = moller;
+  const nlohmann::json j = bench::run_traverse_bench(scene_path, scene, opt);
+  emit(j, bench::traverse_table(j), json, out_path);
   return 0;
 }
 

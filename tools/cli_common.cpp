@@ -36,7 +36,10 @@ std::pair<std::string, nlohmann::json> parse_set(const std::string& s) {
 }
 
 RenderConfig load_config(const std::string& config_path, const std::vector<std::string>& sets) {
-  RenderConfig cfg;
+  return load_config(RenderConfig(), config_path, sets);
+}
+
+RenderConfig load_config(RenderConfig cfg, const std::string& config_path, const std::vector<std::string>& sets) {
   if (!config_path.empty()) cfg = RenderConfig::from_json(read_config_file(config_path));
   for (const std::string& s : sets) {
     const auto [key, value] = parse_set(s);

@@ -21,6 +21,9 @@ struct UsageError : std::runtime_error {
 
 /// Reads --config FILE (a JSON object) and applies each --set key=JSON in order.
 [[nodiscard]] RenderConfig load_config(const std::string& config_path, const std::vector<std::string>& sets);
+/// The same over `base` instead of the defaults (a --config file replaces it).
+[[nodiscard]] RenderConfig load_config(RenderConfig base, const std::string& config_path,
+                                       const std::vector<std::string>& sets);
 /// The JSON of a --config file, unchecked; InputError naming the file.
 [[nodiscard]] nlohmann::json read_config_file(const std::string& path);
 /// One --set key=JSON; a value that is not JSON is taken as a string.

@@ -1,7 +1,8 @@
 // `tessera bench limit` end to end on a tiny render: it replays exactly the
 // rays the render traced (their counts equal the render's own counters, kind
 // by kind), times them through Embree and the render's accel, and splits the
-// render's time; a config it cannot replay is named (exit 2).
+// render's time; a config it cannot replay is named (exit 2); --scenes runs
+// the benchmark scene list.
 #include "support/cli_run.h"
 #include "support/test_scenes.h"
 
@@ -45,6 +46,30 @@ TEST(BenchLimitCli, AProgressiveConfigIsNamed) {
   const CliRun r = run_tessera("bench limit " + scene + " --set time_limit_s=1");
   EXPECT_EQ(r.code, 2) << r.out;
   EXPECT_NE(r.out.find("config.time_limit_s"), std::string::npos) << r.out;
+}
+
+// --scenes runs each benchmark scene at its own setup (here shrunk by
+// --set): the open scene's 4x4 strata and depth 5 come from the scene list.
+TEST(BenchLimitCli, ScenesRunEachBenchmarkSceneAtItsSetup) {
+  const CliRun r = run_tessera("bench limit --scenes open-bunny,open-bunny-glass --set width=24 --set height=16 --json");
+  ASSERT_EQ(r.code, 0) << r.out;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["scenes"].size(), 2u);
+  EXPECT_EQ(j["scenes"][0]["bench_scene"], "open-bunny");
+  EXPECT_EQ(j["scenes"][1]["bench_scene"], "open-bunny-glass");
+  for (const auto& s : j["scenes"]) {
+    EXPECT_EQ(s["result"]["rays"]["camera"], 24 * 16 * 16) << s.dump();
+    EXPECT_EQ(s["result"]["config"]["max_depth"], 5);
+    EXPECT_EQ(s["result"]["recorded_rays_equal_the_render"], true);
+  }
+  const CliRun render = run_tessera("bench render --scenes open-bunny --accel bvh8 --set width=16 --set height=12 --json");
+  ASSERT_EQ(render.code, 0) << render.out;
+  EXPECT_EQ(nlohmann::json::parse(render.out)["scenes"][0]["bench_scene"], "open-bunny");
+
+  const CliRun bad = run_tessera("bench limit --scenes open-bunny,nowhere");
+  EXPECT_EQ(bad.code, 2) << bad.out;
+  EXPECT_NE(bad.out.find("nowhere"), std::string::npos) << bad.out;
+  EXPECT_NE(bad.out.find("open-bunny-metal"), std::string::npos) << bad.out;  // the names it knows
 }
 
 }  // namespace
