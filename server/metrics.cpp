@@ -36,6 +36,16 @@ void Metrics::render(uint64_t rays, double seconds) {
 
 uint64_t Metrics::jobs_in(JobState s) const { return uint64_t(std::max<int64_t>(0, jobs_[size_t(s)].load(std::memory_order_relaxed))); }
 
+namespace {
+
+/// One metric without labels: its HELP and TYPE lines and its value.
+template <class T>
+void metric(std::ostream& o, const char* name, const char* type, const char* help, const T& value) {
+  o << "# HELP " << name << ' ' << help << "\n# TYPE " << name << ' ' << type << '\n' << name << ' ' << value << '\n';
+}
+
+}  // namespace
+
 std::string Metrics::prometheus_text(size_t queue_length, const PreparedSceneCache::Stats& cache,
                                      const ConnectionCounts& connections) const {
   std::ostringstream o;
@@ -48,63 +58,32 @@ std::string Metrics::prometheus_text(size_t queue_length, const PreparedSceneCac
        "# TYPE tessera_jobs gauge\n";
   for (int s = 0; s < kJobStates; ++s)
     o << "tessera_jobs{state=\"" << state_name(JobState(s)) << "\"} " << jobs_in(JobState(s)) << "\n";
-  o << "# HELP tessera_queue_length Jobs waiting for the dispatcher.\n"
-       "# TYPE tessera_queue_length gauge\n"
-       "tessera_queue_length "
-    << queue_length << "\n";
-  o << "# HELP tessera_rays_traced_total Rays traced by finished renders (camera, bounce and shadow).\n"
-       "# TYPE tessera_rays_traced_total counter\n"
-       "tessera_rays_traced_total "
-    << rays_ << "\n";
+  metric(o, "tessera_queue_length", "gauge", "Jobs waiting for the dispatcher.", queue_length);
+  metric(o, "tessera_rays_traced_total", "counter", "Rays traced by finished renders (camera, bounce and shadow).",
+         rays_);
   char secs[64];
   std::snprintf(secs, sizeof secs, "%.6f", render_seconds_);
-  o << "# HELP tessera_render_seconds_total Wall seconds spent in render tile loops.\n"
-       "# TYPE tessera_render_seconds_total counter\n"
-       "tessera_render_seconds_total "
-    << secs << "\n";
-  o << "# HELP tessera_renders_total Renders run to the end or cancelled.\n"
-       "# TYPE tessera_renders_total counter\n"
-       "tessera_renders_total "
-    << renders_ << "\n";
-  o << "# HELP tessera_scene_cache_hits_total Jobs that reused a scene's built accel and light table.\n"
-       "# TYPE tessera_scene_cache_hits_total counter\n"
-       "tessera_scene_cache_hits_total "
-    << cache.hits << "\n"
-    << "# HELP tessera_scene_cache_misses_total Jobs that built them.\n"
-       "# TYPE tessera_scene_cache_misses_total counter\n"
-       "tessera_scene_cache_misses_total "
-    << cache.misses << "\n"
-    << "# HELP tessera_scene_cache_evictions_total Entries dropped to keep the cache in its budget.\n"
-       "# TYPE tessera_scene_cache_evictions_total counter\n"
-       "tessera_scene_cache_evictions_total "
-    << cache.evictions << "\n"
-    << "# HELP tessera_scene_cache_bytes Memory held by the cached accels, light tables and environments.\n"
-       "# TYPE tessera_scene_cache_bytes gauge\n"
-       "tessera_scene_cache_bytes "
-    << cache.bytes << "\n"
-    << "# HELP tessera_environment_cache_hits_total Requests whose image environment's light was built before.\n"
-       "# TYPE tessera_environment_cache_hits_total counter\n"
-       "tessera_environment_cache_hits_total "
-    << cache.environment_hits << "\n"
-    << "# HELP tessera_environment_cache_misses_total Requests that decoded and built it.\n"
-       "# TYPE tessera_environment_cache_misses_total counter\n"
-       "tessera_environment_cache_misses_total "
-    << cache.environment_misses << "\n";
+  metric(o, "tessera_render_seconds_total", "counter", "Wall seconds spent in render tile loops.", secs);
+  metric(o, "tessera_renders_total", "counter", "Renders run to the end or cancelled.", renders_);
+  metric(o, "tessera_scene_cache_hits_total", "counter", "Jobs that reused a scene's built accel and light table.",
+         cache.hits);
+  metric(o, "tessera_scene_cache_misses_total", "counter", "Jobs that built them.", cache.misses);
+  metric(o, "tessera_scene_cache_evictions_total", "counter", "Entries dropped to keep the cache in its budget.",
+         cache.evictions);
+  metric(o, "tessera_scene_cache_bytes", "gauge", "Memory held by the cached accels, light tables and environments.",
+         cache.bytes);
+  metric(o, "tessera_environment_cache_hits_total", "counter",
+         "Requests whose image environment's light was built before.", cache.environment_hits);
+  metric(o, "tessera_environment_cache_misses_total", "counter", "Requests that decoded and built it.",
+         cache.environment_misses);
   o << "# HELP tessera_token_requests_total Requests that presented a valid token, by the token's name.\n"
        "# TYPE tessera_token_requests_total counter\n";
   for (const auto& [name, n] : authorized_) o << "tessera_token_requests_total{token=\"" << name << "\"} " << n << "\n";
-  o << "# HELP tessera_unauthorized_requests_total Requests refused 401: no token or a wrong one.\n"
-       "# TYPE tessera_unauthorized_requests_total counter\n"
-       "tessera_unauthorized_requests_total "
-    << unauthorized_ << "\n";
-  o << "# HELP tessera_http_connections_open Client connections open now.\n"
-       "# TYPE tessera_http_connections_open gauge\n"
-       "tessera_http_connections_open "
-    << connections.open << "\n"
-    << "# HELP tessera_http_connections_refused_total Connections answered 503 at once: past --max-connections or --max-client-connections.\n"
-       "# TYPE tessera_http_connections_refused_total counter\n"
-       "tessera_http_connections_refused_total "
-    << connections.refused << "\n";
+  metric(o, "tessera_unauthorized_requests_total", "counter", "Requests refused 401: no token or a wrong one.",
+         unauthorized_);
+  metric(o, "tessera_http_connections_open", "gauge", "Client connections open now.", connections.open);
+  metric(o, "tessera_http_connections_refused_total", "counter",
+         "Connections answered 503 at once: past --max-connections or --max-client-connections.", connections.refused);
   return o.str();
 }
 

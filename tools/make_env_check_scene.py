@@ -33,9 +33,11 @@ at the nodes. --verify checks this against Mitsuba's own envmap plugin.
 Usage: make_env_check_scene.py [OUT_DIR (default scenes/env-check)] [--verify]
 Needs numpy and mitsuba (its Bitmap writes the EXR files).
 """
-import argparse, json, math, os, struct, sys
+import argparse, json, math, os, sys
 
 import numpy as np
+
+from scene_files import GltfBuffer, look_at_matrix, write_ply
 
 # --- scene -----------------------------------------------------------------
 SPHERE_CENTRE = (0.0, 0.5, 0.0)
@@ -192,38 +194,18 @@ def check_outward(pos, tri, centre=None, up=None):
 
 def camera_matrix():
     """Column-major glTF node matrix: the camera looks down its local -Z, +Y up."""
-    eye, target = np.array(CAMERA_POS), np.array(CAMERA_TARGET)
-    z = eye - target
-    z /= np.linalg.norm(z)
-    x = np.cross([0.0, 1.0, 0.0], z)
-    x /= np.linalg.norm(x)
-    y = np.cross(z, x)
-    m = np.identity(4)
-    m[:3, 0], m[:3, 1], m[:3, 2], m[:3, 3] = x, y, z, eye
-    return [float(f) for f in m.T.reshape(-1)]   # column-major
+    return look_at_matrix(CAMERA_POS, CAMERA_TARGET)
 
 
 def write_gltf(out_dir, meshes):
-    blob = bytearray()
-    views, accessors, gl_meshes, materials, nodes = [], [], [], [], []
-
-    def add_view(data, target):
-        while len(blob) % 4:
-            blob.append(0)
-        views.append({'buffer': 0, 'byteOffset': len(blob), 'byteLength': len(data), 'target': target})
-        blob.extend(data)
-        return len(views) - 1
-
+    buf = GltfBuffer()
+    gl_meshes, materials, nodes = [], [], []
     for name, (pos, tri, color) in meshes.items():
-        pv = add_view(pos.astype('<f4').tobytes(), 34962)
-        iv = add_view(tri.astype('<u4').tobytes(), 34963)
-        accessors.append({'bufferView': pv, 'componentType': 5126, 'count': len(pos), 'type': 'VEC3',
-                          'min': [float(x) for x in pos.min(0)], 'max': [float(x) for x in pos.max(0)]})
-        accessors.append({'bufferView': iv, 'componentType': 5125, 'count': int(tri.size), 'type': 'SCALAR'})
+        pa, ia = buf.mesh(pos, tri)
         materials.append({'name': name, 'pbrMetallicRoughness': {
             'baseColorFactor': [*color, 1.0], 'metallicFactor': 0.0, 'roughnessFactor': 1.0}})
         gl_meshes.append({'name': name, 'primitives': [{
-            'attributes': {'POSITION': len(accessors) - 2}, 'indices': len(accessors) - 1,
+            'attributes': {'POSITION': pa}, 'indices': ia,
             'material': len(materials) - 1, 'mode': 4}]})
         nodes.append({'name': name, 'mesh': len(gl_meshes) - 1})
     nodes.append({'name': 'camera', 'camera': 0, 'matrix': camera_matrix()})
@@ -236,26 +218,15 @@ def write_gltf(out_dir, meshes):
             'yfov': math.radians(CAMERA_YFOV_DEG), 'aspectRatio': 1.0, 'znear': 0.01}}],
         'meshes': gl_meshes,
         'materials': materials,
-        'accessors': accessors,
-        'bufferViews': views,
-        'buffers': [{'uri': 'env-check.bin', 'byteLength': len(blob)}],
+        'accessors': buf.accessors,
+        'bufferViews': buf.views,
+        'buffers': [{'uri': 'env-check.bin', 'byteLength': len(buf.blob)}],
     }
     with open(os.path.join(out_dir, 'env-check.bin'), 'wb') as f:
-        f.write(blob)
+        f.write(buf.blob)
     with open(os.path.join(out_dir, 'env-check.gltf'), 'w') as f:
         json.dump(gltf, f, indent=1)
         f.write('\n')
-
-
-def write_ply(path, pos, tri):
-    head = ('ply\nformat binary_little_endian 1.0\n'
-            f'element vertex {len(pos)}\nproperty float x\nproperty float y\nproperty float z\n'
-            f'element face {len(tri)}\nproperty list uchar int vertex_indices\nend_header\n')
-    with open(path, 'wb') as f:
-        f.write(head.encode('ascii'))
-        f.write(pos.astype('<f4').tobytes())
-        for t in tri:
-            f.write(struct.pack('<Biii', 3, *map(int, t)))
 
 
 def write_mitsuba_twin(out_dir, meshes):

@@ -24,9 +24,11 @@ cornell-bunny's floor is, so the bunny stands on it).
 
 usage: make_open_scenes.py [--source scenes/cornell-bunny.gltf] [--out scenes/open-bunny]
 """
-import argparse, json, math, os, struct
+import argparse, json, math, os
 
 import numpy as np
+
+from scene_files import GltfBuffer, look_at_matrix, write_ply
 
 CAMERA_POS = (0.0, 0.3, 3.2)
 CAMERA_TARGET = (0.0, -0.55, 0.0)
@@ -66,18 +68,6 @@ def quad(y, half, facing_up, cx=0.0, cz=0.0):
     return p, t
 
 
-def camera_matrix():
-    eye, target = np.array(CAMERA_POS), np.array(CAMERA_TARGET)
-    z = eye - target
-    z /= np.linalg.norm(z)  # the glTF camera looks down its -z
-    x = np.cross([0.0, 1.0, 0.0], z)
-    x /= np.linalg.norm(x)
-    y = np.cross(z, x)
-    m = np.identity(4)
-    m[:3, 0], m[:3, 1], m[:3, 2], m[:3, 3] = x, y, z, eye
-    return [float(f) for f in m.T.reshape(-1)]  # column-major
-
-
 def base(color):
     return {'baseColorFactor': [*color, 1.0], 'metallicFactor': 0.0, 'roughnessFactor': 1.0}
 
@@ -100,25 +90,12 @@ BUNNY_MATERIALS = {
 
 
 def write_buffer(out_dir, meshes):
-    blob = bytearray()
-    views, accessors = [], []
-
-    def add_view(data, target):
-        while len(blob) % 4:
-            blob.append(0)
-        views.append({'buffer': 0, 'byteOffset': len(blob), 'byteLength': len(data), 'target': target})
-        blob.extend(data)
-        return len(views) - 1
-
+    buf = GltfBuffer()
     for pos, tri in meshes.values():
-        pv = add_view(pos.astype('<f4').tobytes(), 34962)
-        iv = add_view(tri.astype('<u4').tobytes(), 34963)
-        accessors.append({'bufferView': pv, 'componentType': 5126, 'count': len(pos), 'type': 'VEC3',
-                          'min': [float(x) for x in pos.min(0)], 'max': [float(x) for x in pos.max(0)]})
-        accessors.append({'bufferView': iv, 'componentType': 5125, 'count': int(tri.size), 'type': 'SCALAR'})
+        buf.mesh(pos, tri)
     with open(os.path.join(out_dir, 'open-bunny.bin'), 'wb') as f:
-        f.write(blob)
-    return views, accessors, len(blob)
+        f.write(buf.blob)
+    return buf.views, buf.accessors, len(buf.blob)
 
 
 def write_gltf(out_dir, suffix, meshes, views, accessors, blob_len):
@@ -132,7 +109,7 @@ def write_gltf(out_dir, suffix, meshes, views, accessors, blob_len):
         gl_meshes.append({'name': name, 'primitives': [{'attributes': {'POSITION': 2 * i}, 'indices': 2 * i + 1,
                                                         'material': i, 'mode': 4}]})
         nodes.append({'name': name, 'mesh': i})
-    nodes.append({'name': 'camera', 'camera': 0, 'matrix': camera_matrix()})
+    nodes.append({'name': 'camera', 'camera': 0, 'matrix': look_at_matrix(CAMERA_POS, CAMERA_TARGET)})
     used = sorted({'KHR_materials_emissive_strength', *bunny_material.get('extensions', {})})
     gltf = {
         'asset': {'version': '2.0', 'generator': 'tools/make_open_scenes.py'},
@@ -151,17 +128,6 @@ def write_gltf(out_dir, suffix, meshes, views, accessors, blob_len):
     with open(os.path.join(out_dir, f'open-bunny{suffix}.gltf'), 'w') as f:
         json.dump(gltf, f, indent=1)
         f.write('\n')
-
-
-def write_ply(path, pos, tri):
-    head = ('ply\nformat binary_little_endian 1.0\n'
-            f'element vertex {len(pos)}\nproperty float x\nproperty float y\nproperty float z\n'
-            f'element face {len(tri)}\nproperty list uchar int vertex_indices\nend_header\n')
-    with open(path, 'wb') as f:
-        f.write(head.encode('ascii'))
-        f.write(pos.astype('<f4').tobytes())
-        for t in tri:
-            f.write(struct.pack('<Biii', 3, *map(int, t)))
 
 
 def write_mitsuba_twin(out_dir, meshes):
