@@ -19,9 +19,9 @@ const std::vector<BenchScene>& bench_scenes() {
           {"-glass", "open floor, one small light, glass bunny (IOR 1.5)"}})
       v.push_back({"open-bunny" + suffix, "scenes/open-bunny/open-bunny" + suffix + ".gltf", 320, 240, 4, 4, 5,
                    "tools/mitsuba_env_render.py", "scenes/open-bunny/mitsuba",
-                   {"--env", "uniform:0,0,0", "--scene-json", "scene" + suffix + ".json", "--width", "320", "--height",
+                   {"--env", "none", "--scene-json", "scene" + suffix + ".json", "--width", "320", "--height",
                     "240"},
-                   "", what});
+                   suffix.empty() ? "scenes/open-bunny/refs/open-bunny-320x240-d5.exr" : "", what});
     v.push_back({"bunny-field", "scenes/bunny-field.gltf", 320, 180, 2, 2, 5, "", "", {}, "",
                  "1,024 bunny instances (71 M triangles) on a floor: no Mitsuba twin (instancing)"});
     return v;

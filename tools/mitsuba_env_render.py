@@ -10,6 +10,9 @@ object's optional `bsdf` is a Mitsuba BSDF dict used in place of the diffuse
 `yfov_deg` and optionally `look_at` (default the origin), with +Y up.
 
 The environment:
+  --env none               no environment emitter: escaped rays carry nothing (a
+                           black `constant` would still take a share of the
+                           emitter samples)
   --env uniform:R,G,B      Mitsuba `constant` emitter, radiance (R, G, B)
   --env map:FILE.exr       Mitsuba `envmap` emitter, `scale` = --strength and
                            to_world = rotation about +Y by --rotation-deg A
@@ -37,6 +40,8 @@ import mitsuba as mi
 
 
 def environment(spec, rotation_deg, strength):
+    if spec == 'none':
+        return None
     kind, _, arg = spec.partition(':')
     if kind == 'uniform':
         rgb = [float(x) for x in arg.split(',')]
@@ -50,7 +55,7 @@ def environment(spec, rotation_deg, strength):
             raise SystemExit(f'no map file {arg!r}')
         return {'type': 'envmap', 'filename': os.path.abspath(arg), 'scale': strength,
                 'to_world': mi.ScalarTransform4f().rotate([0, 1, 0], rotation_deg)}
-    raise SystemExit(f'--env: expected uniform:R,G,B or map:FILE, got {spec!r}')
+    raise SystemExit(f'--env: expected none, uniform:R,G,B or map:FILE, got {spec!r}')
 
 
 ap = argparse.ArgumentParser()
@@ -89,8 +94,10 @@ scene = {'type': 'scene',
                         origin=cam['position'], target=cam.get('look_at', [0, 0, 0]), up=[0, 1, 0]),
                     'sampler': {'type': 'independent', 'sample_count': a.spp, 'seed': a.seed},
                     'film': {'type': 'hdrfilm', 'width': a.width, 'height': a.height,
-                             'rfilter': {'type': 'box'}, 'pixel_format': 'rgb'}},
-         'environment': environment(a.env, a.rotation_deg, a.strength)}
+                             'rfilter': {'type': 'box'}, 'pixel_format': 'rgb'}}}
+env = environment(a.env, a.rotation_deg, a.strength)
+if env is not None:
+    scene['environment'] = env
 for name, m in meta.items():
     shape = {'type': 'ply', 'filename': os.path.join(a.scene_dir, name + '.ply'),
              'face_normals': True,
