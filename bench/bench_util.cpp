@@ -1,7 +1,9 @@
 #include "bench/bench_util.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <ctime>
+#include <exception>
 #include <fstream>
 
 #if defined(__SSE2__)
@@ -9,6 +11,15 @@
 #endif
 
 namespace tessera::bench {
+
+int run_main(const char* name, int argc, char** argv, int (*run)(int, char**)) {
+  try {
+    return run(argc, argv);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s: %s\n", name, e.what());
+    return 2;
+  }
+}
 
 std::string cpu_model() {
   std::ifstream f("/proc/cpuinfo");

@@ -6,6 +6,10 @@
 
 namespace tessera::bench {
 
+/// A benchmark executable's main: run(argc, argv), an exception printed as
+/// one line "NAME: what" with exit status 2.
+int run_main(const char* name, int argc, char** argv, int (*run)(int, char**));
+
 /// "model name" from /proc/cpuinfo, or "unknown".
 [[nodiscard]] std::string cpu_model();
 

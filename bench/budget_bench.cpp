@@ -155,11 +155,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "tessera_budget_bench: %s\n", e.what());
-    return 2;
-  }
-}
+int main(int argc, char** argv) { return tessera::bench::run_main("tessera_budget_bench", argc, argv, run); }
