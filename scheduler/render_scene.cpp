@@ -1,6 +1,7 @@
 #include "scheduler/render_scene.h"
 
 #include "scheduler/flip_metric.h"
+#include "scheduler/pass_runner.h"
 
 #include "render/error_metrics.h"
 #include "scheduler/progressive_plan.h"
@@ -53,12 +54,28 @@ void record_sample_counts(const Film& film, RenderStats& st) {
 
 }  // namespace
 
-RenderResult render_scene(ArenaPool& pool, const Scene& scene, const RenderConfig& cfg, const RenderCallbacks& cb) {
-  RenderResult out;
-  RenderStats& st = out.stats;
+ScheduleResult run_pass_locally(RenderSession& session, const PassWork& w) {
+  return w.plan.has_counts() ? session.add_samples(w.plan.per_pixel.counts, w.progress, w.cancel, w.tile_done, w.closed)
+                             : session.add_samples(w.plan.uniform, w.progress, w.cancel, w.tile_done, w.closed);
+}
+
+std::unique_ptr<RenderSession> make_render_session(ArenaPool& pool, const Scene& scene, const RenderConfig& cfg,
+                                                   const RenderCallbacks& cb) {
   const std::shared_ptr<const EnvironmentLight> image_environment =
       cb.environment ? std::shared_ptr<const EnvironmentLight>(cb.environment, &cb.environment->light) : nullptr;
-  RenderSession session(pool, scene, cfg, image_environment, cb.prepared);
+  return std::make_unique<RenderSession>(pool, scene, cfg, image_environment, cb.prepared);
+}
+
+RenderResult render_scene(ArenaPool& pool, const Scene& scene, const RenderConfig& cfg, const RenderCallbacks& cb) {
+  return render_scene_with(pool, scene, cfg, cb, run_pass_locally);
+}
+
+RenderResult render_scene_with(ArenaPool& pool, const Scene& scene, const RenderConfig& cfg, const RenderCallbacks& cb,
+                               const PassRunner& run) {
+  RenderResult out;
+  RenderStats& st = out.stats;
+  const std::unique_ptr<RenderSession> owned = make_render_session(pool, scene, cfg, cb);
+  RenderSession& session = *owned;
   if (cb.reference) check_same_size(session.film(), *cb.reference, "reference");
   st.build_seconds = session.build_seconds();
   st.accel_cached = session.reused_prepared() && cb.prepared_reused;
@@ -126,9 +143,7 @@ RenderResult render_scene(ArenaPool& pool, const Scene& scene, const RenderConfi
       };
     }
     tile_estimate = plan.predicted_seconds * double(threads) / double(n_tiles);
-    ScheduleResult sr = plan.has_counts()
-                            ? session.add_samples(plan.per_pixel.counts, progress, cb.cancel, cb.tile_done, closed)
-                            : session.add_samples(plan.uniform, progress, cb.cancel, cb.tile_done, closed);
+    ScheduleResult sr = run(session, PassWork{plan, progress, cb.cancel, cb.tile_done, closed});
     // From the second pass on no tile starts that is predicted to end past
     // the time limit: the first always completes, so the image has at least
     // its samples everywhere.
