@@ -38,17 +38,23 @@ std::string stats_comment(const RenderStats& st, const RenderConfig& cfg) {
   return buf;
 }
 
-void write_render_outputs(const RenderOutputs& out, const Film& film, const RenderStats& st, const RenderConfig& cfg) {
+void write_render_outputs(const RenderOutputs& out, const Film& film, const RenderStats& st, const RenderConfig& cfg,
+                          const nlohmann::json& extra_stats) {
   const ImageFormat format = image_format_for(out.image, out.image_field);
   ImageOutputOptions opt;
   opt.exr = film_exr_options(st, cfg);
+  if (extra_stats.is_object()) opt.exr.attributes.update(extra_stats);
   opt.display = out.display;
   opt.comment = stats_comment(st, cfg);
   StagedOutputs staged;
   const RgbImage image = film.image();
   const std::vector<ChannelPlane> extra = holds_extra_channels(format) ? film.extra_channels() : std::vector<ChannelPlane>{};
   staged.stage(out.image, [&](const std::string& tmp) { write_image(tmp, format, image, opt, extra); });
-  if (!out.stats.empty()) staged.stage_text(out.stats, stats_document(st, cfg).dump(2) + "\n");
+  if (!out.stats.empty()) {
+    nlohmann::json doc = stats_document(st, cfg);
+    if (extra_stats.is_object()) doc.update(extra_stats);
+    staged.stage_text(out.stats, doc.dump(2) + "\n");
+  }
   staged.commit();
 }
 

@@ -7,6 +7,8 @@
 #include "render/render_config.h"
 #include "scheduler/render_stats.h"
 
+#include <nlohmann/json.hpp>
+
 #include <string>
 
 namespace tessera {
@@ -27,8 +29,11 @@ void check_render_outputs(const RenderOutputs& out);
 /// document in the header; PNG/JPEG: the colour alone, a one-line summary as
 /// the image description) and the stats JSON, each to a
 /// temporary, and puts them in place only when all are written. On failure
-/// it throws and leaves every target as it was.
-void write_render_outputs(const RenderOutputs& out, const Film& film, const RenderStats& st, const RenderConfig& cfg);
+/// it throws and leaves every target as it was. `extra_stats` (an object, or
+/// null): keys added to the stats document, in the EXR header and the JSON
+/// alike (a render across MPI ranks adds its per-rank figures).
+void write_render_outputs(const RenderOutputs& out, const Film& film, const RenderStats& st, const RenderConfig& cfg,
+                          const nlohmann::json& extra_stats = nullptr);
 
 /// The one-line summary a PNG or JPEG carries: size, samples, time, threads,
 /// noise estimate and error against a reference when there is one.
