@@ -42,6 +42,25 @@ elseif(TESSERA_SANITIZE STREQUAL "thread")
   add_link_options(-fsanitize=thread)
 endif()
 
+# One frame across MPI ranks (cluster/, `tessera render --mpi`): AUTO builds
+# it when MPI is found, ON insists on it, OFF leaves it out.
+set(TESSERA_MPI AUTO CACHE STRING "Build the MPI frame distribution: AUTO, ON or OFF")
+set_property(CACHE TESSERA_MPI PROPERTY STRINGS AUTO ON OFF)
+string(TOUPPER "${TESSERA_MPI}" tessera_mpi_mode)
+if(NOT tessera_mpi_mode MATCHES "^(AUTO|ON|OFF)$")
+  message(FATAL_ERROR "TESSERA_MPI must be AUTO, ON or OFF (got '${TESSERA_MPI}')")
+endif()
+set(TESSERA_WITH_MPI OFF)
+if(NOT tessera_mpi_mode STREQUAL "OFF")
+  find_package(MPI COMPONENTS CXX)
+  if(MPI_CXX_FOUND)
+    set(TESSERA_WITH_MPI ON)
+  elseif(tessera_mpi_mode STREQUAL "ON")
+    message(FATAL_ERROR "TESSERA_MPI=ON but no MPI C++ library was found (Debian: libopenmpi-dev)")
+  endif()
+endif()
+message(STATUS "tessera: MPI frame distribution ${TESSERA_WITH_MPI}")
+
 find_package(TBB 2021 REQUIRED)
 find_package(glm REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -63,6 +82,9 @@ add_subdirectory(lights)     # light sampling
 add_subdirectory(io)         # glTF, EXR, textures, reference images
 add_subdirectory(render)     # the integrator and its variants, config, film
 add_subdirectory(scheduler)  # tiles on threads, sessions, stats
+if(TESSERA_WITH_MPI)
+  add_subdirectory(cluster)  # one frame across MPI ranks: rank 0 hands out tiles
+endif()
 add_subdirectory(server)     # the HTTP service
 add_subdirectory(lab)        # studies and the stability cases
 add_subdirectory(bench)      # benchmarks

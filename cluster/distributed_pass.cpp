@@ -1,0 +1,221 @@
+#include "cluster/distributed_pass.h"
+
+#include "cluster/mpi_wire.h"
+#include "cluster/tile_state.h"
+
+#include <tbb/parallel_for.h>
+
+#include <time.h>
+
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+namespace tessera::cluster {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double thread_cpu_seconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
+}
+
+/// One per local arena slot, on its own cache lines.
+struct alignas(128) ThreadSlot {
+  TraceCounters counters;
+  double busy = 0.0;
+  size_t tiles = 0;
+};
+
+}  // namespace
+
+DistributedPasses::DistributedPasses(const MpiRuntime& mpi, ArenaPool& pool, const RenderConfig& cfg)
+    : mpi_(mpi),
+      pool_(pool),
+      cfg_(cfg),
+      asked_(size_t(mpi.size()), false),
+      in_flight_(size_t(mpi.size()), -1),
+      stats_(mpi.size()) {}
+
+ScheduleResult DistributedPasses::run(RenderSession& session, const PassWork& w) {
+  Film& film = session.film();
+  const std::vector<Tile>& tiles = session.tiles();
+  const size_t n = tiles.size();
+  const int threads = session.threads();
+  // Every pixel goes on from its own next sample (render_tile with counts):
+  // the same values add_samples' uniform pass computes, since each sample is
+  // a function of (seed, pixel, sample index) alone.
+  if (w.plan.has_counts()) {
+    if (cfg_.adaptive.enabled()) film.keep_spp_channel(true);
+    counts_ = w.plan.per_pixel.counts;
+  } else {
+    counts_.assign(film.samples_taken().size(), uint32_t(w.plan.uniform));
+  }
+
+  ScheduleResult res;
+  res.tiles.resize(n);
+  std::vector<ThreadSlot> slots(static_cast<size_t>(threads));
+  std::atomic<size_t> next{0}, done{0}, cut{0};
+  std::atomic<bool> failed{false};
+  const auto cancelled = [&] { return (w.cancel && w.cancel->is_cancelled()) || failed.load(); };
+  // The next tile any rank may start, or none: the queue is empty, the pass
+  // is cancelled, or the time gate shuts the rest out (counted as cut).
+  const auto take = [&]() -> std::optional<size_t> {
+    for (;;) {
+      if (cancelled()) return std::nullopt;
+      const size_t i = next.fetch_add(1, std::memory_order_relaxed);
+      if (i >= n) return std::nullopt;
+      if (w.closed && w.closed()) {
+        cut.fetch_add(1, std::memory_order_relaxed);
+        if (w.progress) w.progress(done.fetch_add(1) + 1, n);
+        continue;
+      }
+      return i;
+    }
+  };
+  const auto finished = [&](size_t i) {
+    if (w.tile_done) w.tile_done(tiles[i], film);
+    if (w.progress) w.progress(done.fetch_add(1) + 1, n);
+  };
+
+  const auto t0 = Clock::now();
+  std::exception_ptr local_error;
+  std::thread local([&] {
+    try {
+      tbb::task_arena& arena = pool_.get(threads);
+      arena.execute([&] {
+        tbb::parallel_for(
+            tbb::blocked_range<int>(0, threads, 1),
+            [&](const tbb::blocked_range<int>&) {
+              ThreadSlot& ts = slots[size_t(tbb::this_task_arena::current_thread_index())];
+              while (const std::optional<size_t> i = take()) {
+                const auto s = Clock::now();
+                const double cpu0 = thread_cpu_seconds();
+                TraceCounters tc;
+                session.integrator().render_tile(tiles[*i], film, tc, counts_.data());
+                const double dt = std::chrono::duration<double>(Clock::now() - s).count();
+                res.tiles[*i] = {tbb::this_task_arena::current_thread_index(), dt, thread_cpu_seconds() - cpu0,
+                                 tc.rays()};
+                ts.counters += tc;
+                ts.busy += dt;
+                ts.tiles++;
+                finished(*i);
+              }
+            },
+            tbb::simple_partitioner());
+      });
+    } catch (...) {
+      local_error = std::current_exception();
+      failed.store(true);
+    }
+  });
+
+  // Serve the other ranks until the queue is empty and every tile sent out is back.
+  TraceCounters remote;
+  size_t outstanding = 0;
+  bool exhausted = false;
+  try {
+    for (;;) {
+      while (!exhausted && !idle_.empty()) {
+        const std::optional<size_t> i = take();
+        if (!i) {
+          exhausted = true;
+          break;
+        }
+        const int r = idle_.back();
+        idle_.pop_back();
+        asked_[size_t(r)] = false;
+        const Tile& t = tiles[*i];
+        std::vector<std::byte> msg;
+        append_struct(msg, WorkHeader{uint32_t(*i), t.x0, t.y0, t.x1, t.y1});
+        pack_pixels(film, t, counts_.data(), msg);
+        send_bytes(r, kWork, msg);
+        stats_.bytes_sent += msg.size();
+        in_flight_[size_t(r)] = int64_t(*i);
+        ++outstanding;
+      }
+      if (next.load(std::memory_order_relaxed) >= n || cancelled()) exhausted = true;
+      if (exhausted && outstanding == 0) break;
+      MPI_Status st;
+      if (!message_waiting(MPI_ANY_SOURCE, st)) {
+        std::this_thread::sleep_for(std::chrono::microseconds(50));
+        continue;
+      }
+      const int r = st.MPI_SOURCE;
+      const std::vector<std::byte> msg = receive_bytes(st);
+      if (st.MPI_TAG == kResult) {
+        const ResultHeader h = read_struct<ResultHeader>(msg);
+        if (int64_t(h.tile) != in_flight_[size_t(r)])
+          throw std::runtime_error("rank " + std::to_string(r) + " sent back tile " + std::to_string(h.tile) +
+                                   ", not the one it was given");
+        const Tile& t = tiles[h.tile];
+        unpack_pixels(film, t, nullptr, msg.data() + sizeof h, msg.size() - sizeof h);
+        res.tiles[h.tile] = {-1, h.seconds, h.cpu_seconds, h.counters.rays()};
+        remote += h.counters;
+        stats_.bytes_sent += msg.size();
+        stats_.rank_tiles[size_t(r)]++;
+        stats_.rank_busy_seconds[size_t(r)] += h.seconds * double(threads);
+        in_flight_[size_t(r)] = -1;
+        --outstanding;
+        finished(h.tile);
+      } else if (st.MPI_TAG != kRequest) {
+        throw std::runtime_error("unexpected MPI message (tag " + std::to_string(st.MPI_TAG) + ") from rank " +
+                                 std::to_string(r));
+      }
+      idle_.push_back(r);
+      asked_[size_t(r)] = true;
+    }
+  } catch (...) {
+    failed.store(true);
+    local.join();
+    throw;
+  }
+  local.join();
+  if (local_error) std::rethrow_exception(local_error);
+
+  res.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  wall_seconds_ += res.seconds;
+  res.cancelled = w.cancel && w.cancel->is_cancelled();
+  res.tiles_cut = cut.load();
+  res.counters = remote;
+  for (const ThreadSlot& ts : slots) {
+    res.counters += ts.counters;
+    res.thread_busy_seconds.push_back(ts.busy);
+    res.thread_tiles.push_back(ts.tiles);
+    res.threads_used += ts.tiles > 0;
+    stats_.rank_tiles[0] += ts.tiles;
+    stats_.rank_busy_seconds[0] += ts.busy;
+  }
+  return res;
+}
+
+void DistributedPasses::stop_workers() {
+  // A rank whose first request has not arrived yet (its build was slower
+  // than the whole frame) is waited for, so that no message is left unread.
+  for (int r = 1; r < mpi_.size(); ++r) {
+    while (!asked_[size_t(r)]) {
+      const MPI_Status st = wait_for_message(r);
+      (void)receive_bytes(st);
+      if (st.MPI_TAG != kRequest)
+        throw std::runtime_error("unexpected MPI message (tag " + std::to_string(st.MPI_TAG) + ") from rank " +
+                                 std::to_string(r));
+      asked_[size_t(r)] = true;
+    }
+    send_empty(r, kStop);
+  }
+  idle_.clear();
+}
+
+ClusterStats DistributedPasses::stats(int threads) const {
+  ClusterStats s = stats_;
+  s.finish(threads, wall_seconds_);
+  return s;
+}
+
+}  // namespace tessera::cluster

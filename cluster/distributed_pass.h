@@ -1,0 +1,41 @@
+#pragma once
+/// Rank 0's side of a frame across ranks: a PassRunner (scheduler/pass_runner.h)
+/// whose tiles go to one queue in the configured order, drained at once by
+/// rank 0's own render threads and by the other ranks, one tile per request,
+/// so fast and slow ranks balance. The main thread serves the other ranks
+/// while a second thread runs the local arena; only the main thread calls MPI.
+#include "cluster/cluster_stats.h"
+#include "cluster/mpi_runtime.h"
+#include "scheduler/pass_runner.h"
+
+#include <cstdint>
+#include <vector>
+
+namespace tessera::cluster {
+
+class DistributedPasses {
+ public:
+  DistributedPasses(const MpiRuntime& mpi, ArenaPool& pool, const RenderConfig& cfg);
+
+  /// One pass: every tile rendered on some rank, its state back in the film.
+  /// Tiles of other ranks have thread −1 in the result's tile records; the
+  /// counters include theirs.
+  ScheduleResult run(RenderSession& session, const PassWork& work);
+  /// After the last pass: tells every other rank the frame is done.
+  void stop_workers();
+  /// The per-rank figures so far (idle times set).
+  [[nodiscard]] ClusterStats stats(int threads) const;
+
+ private:
+  const MpiRuntime& mpi_;
+  ArenaPool& pool_;
+  const RenderConfig& cfg_;
+  std::vector<int> idle_;            ///< ranks whose request waits for a tile
+  std::vector<bool> asked_;          ///< by rank: its request is in idle_
+  std::vector<int64_t> in_flight_;   ///< by rank: the tile it renders, −1 none
+  std::vector<uint32_t> counts_;     ///< this pass's samples per pixel, row-major
+  ClusterStats stats_;
+  double wall_seconds_ = 0.0;        ///< all passes so far
+};
+
+}  // namespace tessera::cluster

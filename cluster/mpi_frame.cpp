@@ -1,0 +1,40 @@
+#include "cluster/mpi_frame.h"
+
+#include "cluster/distributed_pass.h"
+#include "cluster/tile_worker.h"
+#include "scheduler/pass_runner.h"
+
+#include <numeric>
+
+namespace tessera::cluster {
+
+FrameResult render_frame(const MpiRuntime& mpi, ArenaPool& pool, const Scene& scene, const RenderConfig& cfg,
+                         const RenderCallbacks& cb) {
+  FrameResult out;
+  const int threads = cfg.resolved_threads();
+  if (mpi.size() == 1) {
+    out.render = render_scene(pool, scene, cfg, cb);
+    const RenderStats& st = out.render->stats;
+    out.cluster.rank_tiles[0] = std::accumulate(st.thread_tiles.begin(), st.thread_tiles.end(), uint64_t(0));
+    out.cluster.rank_busy_seconds[0] =
+        std::accumulate(st.thread_busy_seconds.begin(), st.thread_busy_seconds.end(), 0.0);
+    out.cluster.finish(threads, st.render_seconds);
+    return out;
+  }
+  if (!mpi.root()) {
+    RenderCallbacks worker_cb;
+    worker_cb.environment_map = cb.environment_map;
+    worker_cb.prepared = cb.prepared;
+    const std::unique_ptr<RenderSession> session = make_render_session(pool, scene, cfg, worker_cb);
+    serve_tiles(pool, *session);
+    return out;
+  }
+  DistributedPasses passes(mpi, pool, cfg);
+  out.render = render_scene_with(pool, scene, cfg, cb,
+                                 [&](RenderSession& s, const PassWork& w) { return passes.run(s, w); });
+  passes.stop_workers();
+  out.cluster = passes.stats(threads);
+  return out;
+}
+
+}  // namespace tessera::cluster

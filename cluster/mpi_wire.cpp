@@ -1,0 +1,38 @@
+#include "cluster/mpi_wire.h"
+
+#include <chrono>
+#include <stdexcept>
+#include <thread>
+
+namespace tessera::cluster {
+
+bool message_waiting(int source, MPI_Status& status) {
+  int flag = 0;
+  MPI_Iprobe(source, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
+  return flag != 0;
+}
+
+MPI_Status wait_for_message(int source) {
+  MPI_Status status;
+  // 50 µs: far below a tile's time, so the wait costs little latency.
+  while (!message_waiting(source, status)) std::this_thread::sleep_for(std::chrono::microseconds(50));
+  return status;
+}
+
+std::vector<std::byte> receive_bytes(const MPI_Status& status) {
+  int count = 0;
+  MPI_Get_count(&status, MPI_BYTE, &count);
+  if (count < 0) throw std::runtime_error("MPI message of unknown size");
+  std::vector<std::byte> bytes(static_cast<size_t>(count));
+  MPI_Recv(bytes.data(), count, MPI_BYTE, status.MPI_SOURCE, status.MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+  return bytes;
+}
+
+void send_bytes(int dest, Tag tag, const std::vector<std::byte>& bytes) {
+  if (bytes.size() > size_t(INT32_MAX)) throw std::runtime_error("MPI message over 2 GiB (a smaller tile_size fits)");
+  MPI_Send(bytes.data(), int(bytes.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD);
+}
+
+void send_empty(int dest, Tag tag) { MPI_Send(nullptr, 0, MPI_BYTE, dest, tag, MPI_COMM_WORLD); }
+
+}  // namespace tessera::cluster

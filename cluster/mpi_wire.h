@@ -1,0 +1,29 @@
+#pragma once
+/// The messages between rank 0 and the others, and the waits for them.
+/// A worker asks (kRequest, or a kResult that asks for more), rank 0 answers
+/// with one tile (kWork) or, once the frame is done, kStop. Only the main
+/// thread of each rank calls these.
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include <mpi.h>
+
+namespace tessera::cluster {
+
+enum Tag : int { kRequest = 1, kWork = 2, kResult = 3, kStop = 4 };
+
+/// Waits for the next message from `source` (MPI_ANY_SOURCE: anyone) and
+/// returns its envelope without receiving it. Polls with short sleeps
+/// rather than blocking in MPI, whose busy wait would take a core from the
+/// render threads of this rank or of a rank sharing the machine.
+[[nodiscard]] MPI_Status wait_for_message(int source);
+/// The envelope of a message already there, if any.
+[[nodiscard]] bool message_waiting(int source, MPI_Status& status);
+
+/// Receives the message `status` announced, whole.
+[[nodiscard]] std::vector<std::byte> receive_bytes(const MPI_Status& status);
+void send_bytes(int dest, Tag tag, const std::vector<std::byte>& bytes);
+void send_empty(int dest, Tag tag);
+
+}  // namespace tessera::cluster
