@@ -12,6 +12,10 @@ target_link_libraries(tessera_client PUBLIC tessera_cli tessera_server)
 # The product: render and serve, and the client commands.
 add_executable(tessera tessera.cpp render_command.cpp serve_command.cpp submit_command.cpp jobs_command.cpp)
 target_link_libraries(tessera PRIVATE tessera_cli tessera_client tessera_server)
+if(TESSERA_WITH_MPI)
+  target_link_libraries(tessera PRIVATE tessera_cluster)
+  set_source_files_properties(render_command.cpp PROPERTIES COMPILE_DEFINITIONS TESSERA_WITH_MPI=1)
+endif()
 
 # The lab commands, which `tessera` runs through this executable.
 add_executable(tessera-lab tessera_lab.cpp bench_command.cpp bench_sampler_command.cpp converge_command.cpp

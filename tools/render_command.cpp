@@ -13,6 +13,12 @@
 #include "scheduler/render_outputs.h"
 #include "scheduler/render_scene.h"
 
+#ifdef TESSERA_WITH_MPI
+#include "cluster/frame_hash.h"
+#include "cluster/mpi_frame.h"
+#include "core/input_file.h"
+#endif
+
 #include <chrono>
 #include <cstdio>
 #include <cstring>
@@ -56,6 +62,11 @@ max_spp caps them. --set 'adaptive={"threshold":0.02}' stops each pixel once
 its relative standard error and its neighbours' are below the threshold
 (EXR channel spp: the samples each pixel took). The stats list every pass
 (spp, seconds, est_relmse, relmse).
+  --mpi                 one frame across the ranks of `mpirun -np N tessera
+                        render ... --mpi`: every rank loads the scene, rank 0
+                        hands out tiles and writes the outputs; the image is
+                        bit-identical to one process's (README: Across
+                        machines)
   --quiet               no summary on stdout, no progress bar
   -h, --help            this text
 )";
@@ -99,13 +110,95 @@ void print_summary(const RenderStats& st, const std::string& out) {
   for (const std::string& w : st.warnings) std::printf("warning  %s\n", w.c_str());
 }
 
+/// What a render reads before it starts: the scene, the reference and the
+/// environment map.
+struct RenderInputs {
+  Scene scene;
+  double load_seconds = 0.0;
+  std::optional<RgbImage> reference;
+  std::string reference_name;
+  std::optional<RgbImage> environment_map;
+};
+
+RenderInputs load_render_inputs(const std::string& scene_path, const std::string& reference_path,
+                                const RenderConfig& cfg, bool with_reference) {
+  RenderInputs in;
+  const auto t0 = std::chrono::steady_clock::now();
+  LoadOptions lo;
+  lo.scene_index = cfg.scene_index;
+  in.scene = load_gltf_file(scene_path, lo);
+  in.load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  // --reference is the user's own path; the config's key is confined to the scene's folder.
+  if (!with_reference) {
+  } else if (!reference_path.empty()) {
+    in.reference = load_reference(reference_path, cfg.width, cfg.height, "--reference");
+    in.reference_name = reference_path;
+  } else if (!cfg.reference.empty()) {
+    in.reference = load_config_reference(cfg, std::filesystem::absolute(scene_path).parent_path());
+    in.reference_name = cfg.reference;
+  }
+
+  in.environment_map = load_environment_map(cfg, std::filesystem::absolute(scene_path).parent_path());
+  return in;
+}
+
+RenderCallbacks render_callbacks(const RenderInputs& in, const RenderConfig& cfg, ProgressBar& bar, bool flip) {
+  RenderCallbacks cb;
+  cb.progress = [&](size_t d, size_t t) { bar.update(d, t); };
+  if (in.environment_map)
+    cb.environment = std::make_shared<const PreparedEnvironment>(cfg.environment, *in.environment_map);
+  if (in.reference) {
+    cb.reference = &*in.reference;
+    cb.reference_name = in.reference_name;
+    cb.flip = flip;
+  }
+  return cb;
+}
+
+#ifdef TESSERA_WITH_MPI
+void print_cluster_summary(const cluster::ClusterStats& c) {
+  std::printf("ranks    %d, tiles per rank", c.ranks);
+  for (const uint64_t t : c.rank_tiles) std::printf(" %llu", (unsigned long long)t);
+  std::printf(", %.1f MB of tile state sent\n", double(c.bytes_sent) * 1e-6);
+}
+
+/// `render --mpi`: every rank loads and checks the same frame; rank 0 writes it.
+int render_across_ranks(const std::string& scene_path, const std::string& reference_path, const RenderOutputs& outputs,
+                        const RenderConfig& cfg, bool flip, bool quiet) {
+  const cluster::MpiRuntime mpi;
+  return cluster::run_on_every_rank(mpi, [&]() -> int {
+    if (mpi.root()) check_render_outputs(outputs);
+    const RenderInputs in = load_render_inputs(scene_path, reference_path, cfg, mpi.root());
+    const std::string scene_bytes = read_input_file(scene_path, scene_path, "scene file", LoadOptions{}.max_file_bytes);
+    // Rank 0 names the rank that differs; every rank then leaves through MPI_Finalize.
+    if (cluster::first_mismatching_rank(mpi, cluster::frame_hash(scene_bytes, cfg.to_json().dump())) >= 0) return 2;
+    ArenaPool pool;
+    ProgressBar bar(!quiet && mpi.root());
+    const RenderCallbacks cb = render_callbacks(in, cfg, bar, flip);
+    cluster::FrameResult fr = cluster::render_frame(mpi, pool, in.scene, cfg, cb);
+    if (!mpi.root()) return 0;
+    bar.finish();
+    RenderResult& r = *fr.render;
+    r.stats.load_seconds = in.load_seconds;
+    if (in.reference && !flip) r.stats.flip_note = "flip skipped (--no-flip)";
+    write_render_outputs(outputs, r.film, r.stats, cfg, fr.cluster.to_json());
+    if (!quiet) {
+      print_summary(r.stats, outputs.image);
+      print_cluster_summary(fr.cluster);
+    }
+    return 0;
+  });
+}
+#endif
+
 }  // namespace
 
 int run_render(int argc, char** argv) {
   std::string scene_path, reference_path;
   RenderOutputs outputs;
   ConfigFlags config_flags;
-  bool quiet = false, flip = true;
+  bool quiet = false, flip = true, mpi = false;
   std::string display_option;  // the first of --exposure / --tonemap given
   for (ArgCursor args(argc, argv, "render"); args.next();) {
     const std::string& a = args.arg();
@@ -128,49 +221,32 @@ int run_render(int argc, char** argv) {
     else if (a == "--reference") reference_path = args.value();
     else if (a == "--no-flip") flip = false;
     else if (a == "--quiet") quiet = true;
+    else if (a == "--mpi") mpi = true;
     else args.positional(scene_path, " (one scene per render)");
   }
   if (scene_path.empty()) throw UsageError("missing the scene file (see tessera render --help)");
   if (outputs.image.empty()) throw UsageError("missing -o OUT.exr|OUT.png|OUT.jpg (see tessera render --help)");
-  check_render_outputs(outputs);
+  if (!mpi) check_render_outputs(outputs);  // under --mpi, rank 0 alone writes them
   if (!display_option.empty() && image_format_of(outputs.image) == ImageFormat::Exr)
     throw UsageError(display_option + " applies to .png, .jpg and .jpeg outputs only (an EXR keeps the linear values)");
 
   const RenderConfig cfg = config_flags.config();
-  const auto t0 = std::chrono::steady_clock::now();
-  LoadOptions lo;
-  lo.scene_index = cfg.scene_index;
-  const Scene scene = load_gltf_file(scene_path, lo);
-  const double load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
-  // --reference is the user's own path; the config's key is confined to the scene's folder.
-  std::optional<RgbImage> reference;
-  std::string reference_name;
-  if (!reference_path.empty()) {
-    reference = load_reference(reference_path, cfg.width, cfg.height, "--reference");
-    reference_name = reference_path;
-  } else if (!cfg.reference.empty()) {
-    reference = load_config_reference(cfg, std::filesystem::absolute(scene_path).parent_path());
-    reference_name = cfg.reference;
+  if (mpi) {
+#ifdef TESSERA_WITH_MPI
+    return render_across_ranks(scene_path, reference_path, outputs, cfg, flip, quiet);
+#else
+    throw UsageError("--mpi is not compiled in: rebuild with MPI installed (Debian: libopenmpi-dev)");
+#endif
   }
-
-  const std::optional<RgbImage> environment_map =
-      load_environment_map(cfg, std::filesystem::absolute(scene_path).parent_path());
+  const RenderInputs in = load_render_inputs(scene_path, reference_path, cfg, true);
 
   ArenaPool pool;
   ProgressBar bar(!quiet);
-  RenderCallbacks cb;
-  cb.progress = [&](size_t d, size_t t) { bar.update(d, t); };
-  if (environment_map) cb.environment = std::make_shared<const PreparedEnvironment>(cfg.environment, *environment_map);
-  if (reference) {
-    cb.reference = &*reference;
-    cb.reference_name = reference_name;
-    cb.flip = flip;
-  }
-  RenderResult r = render_scene(pool, scene, cfg, cb);
+  const RenderCallbacks cb = render_callbacks(in, cfg, bar, flip);
+  RenderResult r = render_scene(pool, in.scene, cfg, cb);
   bar.finish();
-  r.stats.load_seconds = load_seconds;
-  if (reference && !flip) r.stats.flip_note = "flip skipped (--no-flip)";
+  r.stats.load_seconds = in.load_seconds;
+  if (in.reference && !flip) r.stats.flip_note = "flip skipped (--no-flip)";
 
   write_render_outputs(outputs, r.film, r.stats, cfg);
   if (!quiet) print_summary(r.stats, outputs.image);
