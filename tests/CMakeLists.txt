@@ -51,3 +51,13 @@ add_test(NAME web_page
   COMMAND ${TESSERA_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/server/web_page_test.py
           $<TARGET_FILE:tessera> ${PROJECT_SOURCE_DIR} --screenshot ${CMAKE_CURRENT_BINARY_DIR}/web-page.png)
 set_tests_properties(web_page PROPERTIES LABELS browser TIMEOUT 300)
+
+# One frame across MPI ranks against one process (cluster/), when MPI is built.
+if(TESSERA_WITH_MPI)
+  foreach(case matches_np2 matches_np3 progressive singleton hash_mismatch load_failure)
+    add_test(NAME mpi_frame_${case}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/mpi_frame_test.sh ${case} $<TARGET_FILE:tessera>
+              ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR})
+    set_tests_properties(mpi_frame_${case} PROPERTIES TIMEOUT 120)
+  endforeach()
+endif()

@@ -1,0 +1,79 @@
+#!/usr/bin/env bash
+# One frame across MPI ranks (tessera render --mpi) against one process.
+# usage: mpi_frame_test.sh CASE TESSERA MPIEXEC SOURCE_DIR
+#   matches_np2, matches_np3  the EXR's pixels equal a one-process render's, bit for bit,
+#                             over tile sizes, tile orders and thread counts
+#   progressive               the same for adaptive and relMSE-target passes, with AOVs
+#   singleton                 --mpi without mpirun renders alone, equal to a plain render
+#   hash_mismatch             ranks given different configs refuse, naming the rank
+#   load_failure              a rank that cannot read the scene fails the job, naming the rank
+set -u
+case_name=$1 tessera=$2 mpiexec=$3 src=$4
+scene=$src/scenes/cornell-bunny.gltf
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+small=(--set width=64 --set height=48 --set spp=2)
+fail() { echo "FAIL: $*"; exit 1; }
+
+# The pixels of two EXRs (every channel) compared exactly; the headers differ in their stats.
+same_pixels() {
+  oiiotool "$1" "$2" --fail 0 --failpercent 0 --diff >"$tmp/diff.txt" 2>&1 || { cat "$tmp/diff.txt"; return 1; }
+}
+
+# one_case NP NAME ARGS...: a one-process render against NP ranks with the same ARGS.
+one_case() {
+  local np=$1 name=$2
+  shift 2
+  "$tessera" render "$scene" -o "$tmp/$name-one.exr" --quiet "$@" || fail "$name: one-process render"
+  "$mpiexec" --bind-to none -np "$np" "$tessera" render "$scene" --mpi -o "$tmp/$name-mpi.exr" --stats "$tmp/$name.json" --quiet "$@" \
+    || fail "$name: render on $np ranks"
+  same_pixels "$tmp/$name-one.exr" "$tmp/$name-mpi.exr" || fail "$name: $np ranks differ from one process"
+  grep -q "\"ranks\": $np" "$tmp/$name.json" || fail "$name: stats lack ranks $np"
+  echo "ok  $name on $np ranks"
+}
+
+case $case_name in
+  matches_np2 | matches_np3)
+    np=${case_name#matches_np}
+    one_case "$np" t8-row-1 "${small[@]}" --set tile_size=8 --set tile_order=row-major --set threads=1
+    one_case "$np" t16-morton-2 "${small[@]}" --set tile_size=16 --set tile_order=morton --set threads=2
+    one_case "$np" t5-spiral-1 "${small[@]}" --set tile_size=5 --set tile_order=spiral --set threads=1
+    ;;
+  progressive)
+    one_case 2 adaptive --set width=64 --set height=48 --set spp=1 --set tile_size=8 --set threads=1 \
+      --set 'adaptive={"threshold":0.1,"min_spp":2,"max_spp":16}' --set 'aovs=["albedo","depth"]'
+    grep -q '"passes"' "$tmp/adaptive.json" || fail "adaptive: no passes in the stats"
+    one_case 3 target --set width=64 --set height=48 --set spp=1 --set tile_size=12 --set tile_order=morton \
+      --set threads=2 --set target_relmse=0.05
+    ;;
+  singleton)
+    "$tessera" render "$scene" -o "$tmp/plain.exr" --quiet "${small[@]}" || fail "plain render"
+    "$tessera" render "$scene" --mpi -o "$tmp/alone.exr" --stats "$tmp/alone.json" --quiet "${small[@]}" \
+      || fail "--mpi alone"
+    same_pixels "$tmp/plain.exr" "$tmp/alone.exr" || fail "--mpi alone differs from a plain render"
+    grep -q '"ranks": 1' "$tmp/alone.json" || fail "stats lack ranks 1"
+    echo "ok  singleton"
+    ;;
+  hash_mismatch)
+    "$mpiexec" --bind-to none -np 1 "$tessera" render "$scene" --mpi -o "$tmp/x.exr" --quiet "${small[@]}" : \
+      -np 1 "$tessera" render "$scene" --mpi -o "$tmp/x.exr" --quiet "${small[@]}" --set spp=3 >"$tmp/out.txt" 2>&1
+    rc=$?
+    cat "$tmp/out.txt"
+    [ "$rc" -ne 0 ] || fail "ranks with different configs rendered (exit 0)"
+    grep -q "rank 1's scene file, config or build differs" "$tmp/out.txt" || fail "the message does not name rank 1"
+    [ ! -e "$tmp/x.exr" ] || fail "an image was written"
+    echo "ok  hash mismatch refused"
+    ;;
+  load_failure)
+    "$mpiexec" --bind-to none -np 1 "$tessera" render "$scene" --mpi -o "$tmp/x.exr" --quiet "${small[@]}" : \
+      -np 1 "$tessera" render "$tmp/missing.gltf" --mpi -o "$tmp/x.exr" --quiet "${small[@]}" >"$tmp/out.txt" 2>&1
+    rc=$?
+    cat "$tmp/out.txt"
+    [ "$rc" -ne 0 ] || fail "a rank without its scene rendered (exit 0)"
+    grep -q "tessera: rank 1 of 2: .*missing.gltf" "$tmp/out.txt" || fail "the message does not name rank 1 and the file"
+    [ ! -e "$tmp/x.exr" ] || fail "an image was written"
+    echo "ok  load failure names its rank"
+    ;;
+  *) fail "unknown case $case_name" ;;
+esac
