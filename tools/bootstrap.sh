@@ -11,14 +11,16 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 mode="${1:-render}"
 
-# What `tessera` needs to build and run, and what the test suite adds
+# What `tessera` needs to build and run (OpenMPI for `render --mpi`: the
+# build uses MPI when it finds it), and what the test suite adds
 # (GoogleTest, Embree for the traversal benchmark's comparison, the plot
 # scripts' matplotlib and numpy, curl for the server tests, Chromium and
 # Selenium for the web page's browser test, openssl for the TLS test's
 # certificate, clang and its libFuzzer runtime for the fuzz targets' smoke run).
 PRODUCT_PACKAGES=(cmake ninja-build g++ pkg-config
   libtbb-dev libglm-dev libtinygltf-dev libopenimageio-dev openimageio-tools
-  libcpp-httplib-dev nlohmann-json3-dev libsqlite3-dev libssl-dev python3)
+  libcpp-httplib-dev nlohmann-json3-dev libsqlite3-dev libssl-dev python3
+  libopenmpi-dev openmpi-bin)
 TEST_PACKAGES=(libgtest-dev libembree-dev python3-matplotlib python3-numpy curl
   chromium chromium-driver python3-selenium openssl clang libclang-rt-14-dev)
 
