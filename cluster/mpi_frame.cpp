@@ -22,10 +22,7 @@ FrameResult render_frame(const MpiRuntime& mpi, ArenaPool& pool, const Scene& sc
     return out;
   }
   if (!mpi.root()) {
-    RenderCallbacks worker_cb;
-    worker_cb.environment_map = cb.environment_map;
-    worker_cb.prepared = cb.prepared;
-    const std::unique_ptr<RenderSession> session = make_render_session(pool, scene, cfg, worker_cb);
+    const std::unique_ptr<RenderSession> session = make_render_session(pool, scene, cfg, cb);
     serve_tiles(pool, *session);
     return out;
   }

@@ -110,7 +110,8 @@ void print_summary(const RenderStats& st, const std::string& out) {
   for (const std::string& w : st.warnings) std::printf("warning  %s\n", w.c_str());
 }
 
-/// What a render reads before it starts: the scene, the reference and the
+/// What a render reads before it starts: the scene, the reference (unless
+/// `with_reference` is false: only rank 0 of an MPI render compares) and the
 /// environment map.
 struct RenderInputs {
   Scene scene;
@@ -130,11 +131,10 @@ RenderInputs load_render_inputs(const std::string& scene_path, const std::string
   in.load_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   // --reference is the user's own path; the config's key is confined to the scene's folder.
-  if (!with_reference) {
-  } else if (!reference_path.empty()) {
+  if (with_reference && !reference_path.empty()) {
     in.reference = load_reference(reference_path, cfg.width, cfg.height, "--reference");
     in.reference_name = reference_path;
-  } else if (!cfg.reference.empty()) {
+  } else if (with_reference && !cfg.reference.empty()) {
     in.reference = load_config_reference(cfg, std::filesystem::absolute(scene_path).parent_path());
     in.reference_name = cfg.reference;
   }
