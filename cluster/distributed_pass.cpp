@@ -120,6 +120,7 @@ ScheduleResult DistributedPasses::run(RenderSession& session, const PassWork& w)
   TraceCounters remote;
   size_t outstanding = 0;
   bool exhausted = false;
+  PollBackoff backoff;
   try {
     for (;;) {
       while (!exhausted && !idle_.empty()) {
@@ -144,9 +145,10 @@ ScheduleResult DistributedPasses::run(RenderSession& session, const PassWork& w)
       if (exhausted && outstanding == 0) break;
       MPI_Status st;
       if (!message_waiting(MPI_ANY_SOURCE, st)) {
-        std::this_thread::sleep_for(std::chrono::microseconds(50));
+        backoff.sleep();
         continue;
       }
+      backoff.reset();
       const int r = st.MPI_SOURCE;
       const std::vector<std::byte> msg = receive_bytes(st);
       if (st.MPI_TAG == kResult) {

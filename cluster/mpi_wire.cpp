@@ -12,10 +12,15 @@ bool message_waiting(int source, MPI_Status& status) {
   return flag != 0;
 }
 
+void PollBackoff::sleep() {
+  std::this_thread::sleep_for(std::chrono::microseconds(us_));
+  us_ = us_ * 2 > kMaxUs ? kMaxUs : us_ * 2;
+}
+
 MPI_Status wait_for_message(int source) {
   MPI_Status status;
-  // 50 µs: far below a tile's time, so the wait costs little latency.
-  while (!message_waiting(source, status)) std::this_thread::sleep_for(std::chrono::microseconds(50));
+  PollBackoff backoff;
+  while (!message_waiting(source, status)) backoff.sleep();
   return status;
 }
 

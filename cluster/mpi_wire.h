@@ -14,10 +14,24 @@ namespace tessera::cluster {
 enum Tag : int { kRequest = 1, kWork = 2, kResult = 3, kStop = 4 };
 
 /// Waits for the next message from `source` (MPI_ANY_SOURCE: anyone) and
-/// returns its envelope without receiving it. Polls with short sleeps
+/// returns its envelope without receiving it. Polls with sleeps (PollBackoff)
 /// rather than blocking in MPI, whose busy wait would take a core from the
 /// render threads of this rank or of a rank sharing the machine.
 [[nodiscard]] MPI_Status wait_for_message(int source);
+
+/// The sleep between polls: 50 µs after a message, doubling while none
+/// comes, up to 1 ms. Short when messages are frequent; when they are not
+/// (one per tile, tens of ms) the waiting thread wakes rarely, since every
+/// wake-up takes its core from a render thread for a moment.
+class PollBackoff {
+ public:
+  void sleep();
+  void reset() { us_ = kFirstUs; }
+
+ private:
+  static constexpr int kFirstUs = 50, kMaxUs = 1000;
+  int us_ = kFirstUs;
+};
 /// The envelope of a message already there, if any.
 [[nodiscard]] bool message_waiting(int source, MPI_Status& status);
 
