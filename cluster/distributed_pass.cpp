@@ -39,8 +39,8 @@ DistributedPasses::DistributedPasses(const MpiRuntime& mpi, ArenaPool& pool, con
     : mpi_(mpi),
       pool_(pool),
       cfg_(cfg),
-      asked_(size_t(mpi.size()), false),
-      in_flight_(size_t(mpi.size()), -1),
+      asked_(size_t(mpi.size()), 0),
+      in_flight_(size_t(mpi.size())),
       stats_(mpi.size()) {}
 
 ScheduleResult DistributedPasses::run(RenderSession& session, const PassWork& w) {
@@ -129,18 +129,19 @@ ScheduleResult DistributedPasses::run(RenderSession& session, const PassWork& w)
           exhausted = true;
           break;
         }
-        const int r = idle_.back();
-        idle_.pop_back();
-        asked_[size_t(r)] = false;
+        const int r = idle_.front();
+        idle_.pop_front();
+        asked_[size_t(r)]--;
         const Tile& t = tiles[*i];
         std::vector<std::byte> msg;
         append_struct(msg, WorkHeader{uint32_t(*i), t.x0, t.y0, t.x1, t.y1});
         pack_pixels(film, t, counts_.data(), msg);
-        send_bytes(r, kWork, msg);
         stats_.bytes_sent += msg.size();
-        in_flight_[size_t(r)] = int64_t(*i);
+        sends_.post(r, kWork, std::move(msg));
+        in_flight_[size_t(r)].push_back(uint32_t(*i));
         ++outstanding;
       }
+      sends_.reap();
       if (next.load(std::memory_order_relaxed) >= n || cancelled()) exhausted = true;
       if (exhausted && outstanding == 0) break;
       MPI_Status st;
@@ -153,7 +154,8 @@ ScheduleResult DistributedPasses::run(RenderSession& session, const PassWork& w)
       const std::vector<std::byte> msg = receive_bytes(st);
       if (st.MPI_TAG == kResult) {
         const ResultHeader h = read_struct<ResultHeader>(msg);
-        if (int64_t(h.tile) != in_flight_[size_t(r)])
+        std::deque<uint32_t>& held = in_flight_[size_t(r)];
+        if (held.empty() || h.tile != held.front())
           throw std::runtime_error("rank " + std::to_string(r) + " sent back tile " + std::to_string(h.tile) +
                                    ", not the one it was given");
         const Tile& t = tiles[h.tile];
@@ -163,7 +165,7 @@ ScheduleResult DistributedPasses::run(RenderSession& session, const PassWork& w)
         stats_.bytes_sent += msg.size();
         stats_.rank_tiles[size_t(r)]++;
         stats_.rank_busy_seconds[size_t(r)] += h.seconds * double(threads);
-        in_flight_[size_t(r)] = -1;
+        held.pop_front();
         --outstanding;
         finished(h.tile);
       } else if (st.MPI_TAG != kRequest) {
@@ -171,7 +173,7 @@ ScheduleResult DistributedPasses::run(RenderSession& session, const PassWork& w)
                                  std::to_string(r));
       }
       idle_.push_back(r);
-      asked_[size_t(r)] = true;
+      asked_[size_t(r)]++;
     }
   } catch (...) {
     failed.store(true);
@@ -180,6 +182,7 @@ ScheduleResult DistributedPasses::run(RenderSession& session, const PassWork& w)
   }
   local.join();
   if (local_error) std::rethrow_exception(local_error);
+  sends_.drain();  // every tile came back, so every send was received
 
   res.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   wall_seconds_ += res.seconds;
@@ -198,16 +201,16 @@ ScheduleResult DistributedPasses::run(RenderSession& session, const PassWork& w)
 }
 
 void DistributedPasses::stop_workers() {
-  // A rank whose first request has not arrived yet (its build was slower
+  // A rank whose first requests have not arrived yet (its build was slower
   // than the whole frame) is waited for, so that no message is left unread.
   for (int r = 1; r < mpi_.size(); ++r) {
-    while (!asked_[size_t(r)]) {
+    while (asked_[size_t(r)] < kTilesInFlight) {
       const MPI_Status st = wait_for_message(r);
       (void)receive_bytes(st);
       if (st.MPI_TAG != kRequest)
         throw std::runtime_error("unexpected MPI message (tag " + std::to_string(st.MPI_TAG) + ") from rank " +
                                  std::to_string(r));
-      asked_[size_t(r)] = true;
+      asked_[size_t(r)]++;
     }
     send_empty(r, kStop);
   }

@@ -6,9 +6,11 @@
 /// while a second thread runs the local arena; only the main thread calls MPI.
 #include "cluster/cluster_stats.h"
 #include "cluster/mpi_runtime.h"
+#include "cluster/mpi_wire.h"
 #include "scheduler/pass_runner.h"
 
 #include <cstdint>
+#include <deque>
 #include <vector>
 
 namespace tessera::cluster {
@@ -30,9 +32,10 @@ class DistributedPasses {
   const MpiRuntime& mpi_;
   ArenaPool& pool_;
   const RenderConfig& cfg_;
-  std::vector<int> idle_;            ///< ranks whose request waits for a tile
-  std::vector<bool> asked_;          ///< by rank: its request is in idle_
-  std::vector<int64_t> in_flight_;   ///< by rank: the tile it renders, −1 none
+  std::deque<int> idle_;             ///< one entry per open request, oldest first
+  std::vector<int> asked_;           ///< by rank: its requests in idle_
+  std::vector<std::deque<uint32_t>> in_flight_;  ///< by rank: the tiles it holds, in the order sent
+  SendQueue sends_;
   std::vector<uint32_t> counts_;     ///< this pass's samples per pixel, row-major
   ClusterStats stats_;
   double wall_seconds_ = 0.0;        ///< all passes so far

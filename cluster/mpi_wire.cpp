@@ -33,9 +33,25 @@ std::vector<std::byte> receive_bytes(const MPI_Status& status) {
   return bytes;
 }
 
-void send_bytes(int dest, Tag tag, const std::vector<std::byte>& bytes) {
+void SendQueue::post(int dest, Tag tag, std::vector<std::byte> bytes) {
   if (bytes.size() > size_t(INT32_MAX)) throw std::runtime_error("MPI message over 2 GiB (a smaller tile_size fits)");
-  MPI_Send(bytes.data(), int(bytes.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD);
+  pending_.push_back({MPI_REQUEST_NULL, std::move(bytes)});
+  Pending& p = pending_.back();
+  MPI_Isend(p.bytes.data(), int(p.bytes.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD, &p.request);
+}
+
+void SendQueue::reap() {
+  while (!pending_.empty()) {
+    int done = 0;
+    MPI_Test(&pending_.front().request, &done, MPI_STATUS_IGNORE);
+    if (!done) return;
+    pending_.pop_front();
+  }
+}
+
+void SendQueue::drain() {
+  for (Pending& p : pending_) MPI_Wait(&p.request, MPI_STATUS_IGNORE);
+  pending_.clear();
 }
 
 void send_empty(int dest, Tag tag) { MPI_Send(nullptr, 0, MPI_BYTE, dest, tag, MPI_COMM_WORLD); }

@@ -1,10 +1,13 @@
 #pragma once
 /// The messages between rank 0 and the others, and the waits for them.
 /// A worker asks (kRequest, or a kResult that asks for more), rank 0 answers
-/// with one tile (kWork) or, once the frame is done, kStop. Only the main
-/// thread of each rank calls these.
+/// with one tile (kWork) or, once the frame is done, kStop. A worker keeps
+/// kTilesInFlight requests open, so its next tile is there when it finishes
+/// one and the round trip costs it no time. Only the main thread of each
+/// rank calls these.
 #include <cstddef>
 #include <cstdint>
+#include <deque>
 #include <vector>
 
 #include <mpi.h>
@@ -12,6 +15,7 @@
 namespace tessera::cluster {
 
 enum Tag : int { kRequest = 1, kWork = 2, kResult = 3, kStop = 4 };
+inline constexpr int kTilesInFlight = 2;
 
 /// Waits for the next message from `source` (MPI_ANY_SOURCE: anyone) and
 /// returns its envelope without receiving it. Polls with sleeps (PollBackoff)
@@ -37,7 +41,29 @@ class PollBackoff {
 
 /// Receives the message `status` announced, whole.
 [[nodiscard]] std::vector<std::byte> receive_bytes(const MPI_Status& status);
-void send_bytes(int dest, Tag tag, const std::vector<std::byte>& bytes);
 void send_empty(int dest, Tag tag);
+
+/// Sends that do not wait for the receiver (MPI_Isend): a tile's state is
+/// larger than MPI's eager limit, and a blocking send would wait until the
+/// receiver, busy rendering, next looks for a message.
+class SendQueue {
+ public:
+  SendQueue() = default;
+  SendQueue(const SendQueue&) = delete;
+  SendQueue& operator=(const SendQueue&) = delete;
+  void post(int dest, Tag tag, std::vector<std::byte> bytes);
+  /// Frees the sends that have completed.
+  void reap();
+  /// Waits for every send to complete; due before MPI_Finalize (not in a
+  /// destructor: on the way to MPI_Abort it could wait on a dead rank).
+  void drain();
+
+ private:
+  struct Pending {
+    MPI_Request request;
+    std::vector<std::byte> bytes;  ///< its buffer, alive until the send completes
+  };
+  std::deque<Pending> pending_;
+};
 
 }  // namespace tessera::cluster

@@ -28,11 +28,15 @@ void serve_tiles(ArenaPool& pool, RenderSession& session) {
   const int threads = session.threads();
   tbb::task_arena& arena = pool.get(threads);
   std::vector<uint32_t> counts(film.samples_taken().size(), 0);
-  send_empty(0, kRequest);
+  for (int k = 0; k < kTilesInFlight; ++k) send_empty(0, kRequest);
+  SendQueue sends;
   for (;;) {
     const MPI_Status st = wait_for_message(0);
     const std::vector<std::byte> msg = receive_bytes(st);
-    if (st.MPI_TAG == kStop) return;
+    if (st.MPI_TAG == kStop) {
+      sends.drain();
+      return;
+    }
     if (st.MPI_TAG != kWork) throw std::runtime_error("unexpected MPI message (tag " + std::to_string(st.MPI_TAG) + ")");
     const WorkHeader h = read_struct<WorkHeader>(msg);
     const Tile tile{h.x0, h.y0, h.x1, h.y1};
@@ -59,7 +63,8 @@ void serve_tiles(ArenaPool& pool, RenderSession& session) {
     std::vector<std::byte> out;
     append_struct(out, r);
     pack_pixels(film, tile, nullptr, out);
-    send_bytes(0, kResult, out);
+    sends.reap();
+    sends.post(0, kResult, std::move(out));
   }
 }
 
