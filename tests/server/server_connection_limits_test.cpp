@@ -69,6 +69,9 @@ TEST(ServerConnectionLimits, ServerWideCapRefusesPastIt) {
   server::ServerOptions o = limited_options();
   o.max_connections = 4;
   o.max_client_connections = 100;
+  // The four must stay held while the fifth is tried: not dropped at the
+  // header deadline, however slowly a loaded machine admits them.
+  o.header_timeout_s = 30.0;
   TestServer s(o);
   std::vector<std::unique_ptr<RawConnection>> held;
   for (int i = 0; i < 4; ++i) {
