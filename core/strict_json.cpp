@@ -163,7 +163,7 @@ JsonProblem parse_strict_json(std::string_view text, Json& out, int max_depth) {
   StrictDomSax<Json> sax(out, max_depth);
   const bool ok = Json::sax_parse(text, &sax, nlohmann::detail::input_format_t::json, true);
   JsonProblem p = sax.t.problem();
-  if (!ok && p.ok()) p = {Kind::Malformed, {}, "the parser stopped"};
+  if (!ok && p.ok()) p = {Kind::Malformed, {}, "the parser stopped", {}};
   return p;
 }
 
@@ -174,7 +174,7 @@ JsonProblem check_strict_json(std::string_view text, int max_depth) {
   CheckSax sax{StrictTracker(max_depth)};
   const bool ok = nlohmann::json::sax_parse(text, &sax, nlohmann::detail::input_format_t::json, true);
   JsonProblem p = sax.t.problem();
-  if (!ok && p.ok()) p = {Kind::Malformed, {}, "the parser stopped"};
+  if (!ok && p.ok()) p = {Kind::Malformed, {}, "the parser stopped", {}};
   return p;
 }
 

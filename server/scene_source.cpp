@@ -19,10 +19,6 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-std::span<const uint8_t> as_bytes(const std::string& s) {
-  return {reinterpret_cast<const uint8_t*>(s.data()), s.size()};
-}
-
 /// A GLB's JSON chunk, for the depth check before tinygltf reads it; the
 /// container itself is validated by tinygltf (lengths, alignment, chunk types).
 std::string_view glb_json_chunk(const std::vector<uint8_t>& b) {
@@ -34,7 +30,7 @@ std::string_view glb_json_chunk(const std::vector<uint8_t>& b) {
 }
 
 /// An InputError of the loader as the API's error, named `field` when it names none.
-ApiError api_error(const InputError& e, const std::string& field, uint64_t max_bytes) {
+ApiError api_error(const InputError& e, const std::string& field) {
   ApiError a = to_api_error(e);
   std::string msg = a.what();
   if (dynamic_cast<const OverBudgetError*>(&e))
@@ -54,11 +50,11 @@ uint64_t scene_memory_bytes(const Scene& s) {
 }
 
 template <typename F>
-auto loader_call(F&& f, const std::string& field, uint64_t max_bytes) {
+auto loader_call(F&& f, const std::string& field) {
   try {
     return f();
   } catch (const InputError& e) {
-    throw api_error(e, field, max_bytes);
+    throw api_error(e, field);
   }
 }
 
@@ -152,7 +148,7 @@ LoadedScene SceneLibrary::load(const Json& spec, int scene_index, uint64_t max_b
   lo.max_scene_bytes = max_bytes;
   out.scene = std::make_shared<const Scene>(loader_call(
       [&] { return src.path.empty() ? load_gltf_memory(src.bytes, src.field, lo) : load_gltf_file(src.path, lo); },
-      src.field, max_bytes));
+      src.field));
   out.load_seconds = seconds_since(t0);
   remember(src, out.scene);
   return out;
@@ -178,7 +174,7 @@ SceneCheck SceneLibrary::check(const Json& spec, int scene_index, uint64_t max_b
       lo.max_scene_bytes = max_bytes;
       out.bytes = loader_call(
           [&] { return src.path.empty() ? check_gltf_memory(src.bytes, src.field, lo) : check_gltf_file(src.path, lo); },
-          src.field, max_bytes).bytes;
+          src.field).bytes;
       std::lock_guard lock(mu_);
       if (checked_.size() >= kCheckedEntries) checked_.clear();  // small entries: forgetting them all is cheap
       checked_[src.key] = Checked{src.mtime, src.size, out.bytes};

@@ -73,8 +73,12 @@ TEST(EnvironmentFurnace, LambertianBoxShowsAlbedoTimesRadianceAndTheSkyAroundIt)
         }
         const bool all_box = p.opaque == p.n, all_sky = p.opaque == 0;
         for (int c = 0; c < 3; ++c) {
-          if (all_sky) EXPECT_EQ(p.mean(c), 0.0);
-          if (all_box) EXPECT_NEAR(p.mean(c), kAlbedo * kRadiance, 2e-6);
+          if (all_sky) {
+            EXPECT_EQ(p.mean(c), 0.0);
+          }
+          if (all_box) {
+            EXPECT_NEAR(p.mean(c), kAlbedo * kRadiance, 2e-6);
+          }
         }
         covered += all_box;
         open += all_sky;
