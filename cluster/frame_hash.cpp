@@ -22,10 +22,47 @@ uint64_t fnv1a(uint64_t h, std::string_view bytes) {
   return h;
 }
 
+/// A vector's length, then its elements' bytes (plain glm and integer types: no padding).
+template <typename T>
+uint64_t fnv1a(uint64_t h, const std::vector<T>& v) {
+  h = fnv1a(h, std::to_string(v.size()));
+  return fnv1a(h, std::string_view(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T)));
+}
+
+/// What the loader made of the files the scene names: every mesh's
+/// attributes, every instance's mesh and placement, every texture's pixels.
+uint64_t scene_content_hash(uint64_t h, const Scene& scene) {
+  for (const Mesh& m : scene.meshes) {
+    h = fnv1a(h, m.positions);
+    h = fnv1a(h, m.triangles);
+    h = fnv1a(h, m.triangle_material);
+    h = fnv1a(h, m.normals);
+    h = fnv1a(h, m.tangents);
+    h = fnv1a(h, m.uv[0]);
+    h = fnv1a(h, m.uv[1]);
+    h = fnv1a(h, m.colors);
+  }
+  for (const Instance& i : scene.instances) {
+    h = fnv1a(h, std::to_string(i.mesh));
+    h = fnv1a(h, std::string_view(reinterpret_cast<const char*>(&i.to_world), sizeof i.to_world));
+  }
+  for (const TextureImage& t : scene.textures) {
+    h = fnv1a(h, std::to_string(t.width) + "x" + std::to_string(t.height));
+    h = fnv1a(h, t.rgba);
+  }
+  return h;
+}
+
 }  // namespace
 
-uint64_t frame_hash(const std::string& scene_bytes, const std::string& config_json) {
+uint64_t frame_hash(const std::string& scene_bytes, const Scene& scene, const RgbImage* environment_map,
+                    const std::string& config_json) {
   uint64_t h = 0xcbf29ce484222325ULL;
+  h = scene_content_hash(h, scene);
+  if (environment_map) {
+    h = fnv1a(h, std::to_string(environment_map->width) + "x" + std::to_string(environment_map->height));
+    h = fnv1a(h, environment_map->rgb);
+  }
   // Lengths between the parts, so that bytes moved from one to the next still differ.
   for (const std::string_view part : {std::string_view(scene_bytes), std::string_view(config_json),
                                       std::string_view(TESSERA_BUILD_ID " " __DATE__ " " __TIME__)}) {
@@ -44,7 +81,7 @@ int first_mismatching_rank(const MpiRuntime& mpi, uint64_t hash) {
       if (all[size_t(r)] != all[0]) bad = r;
     if (bad >= 0)
       std::fprintf(stderr,
-                   "tessera: --mpi: rank %d's scene file, config or build differs from rank 0's (frame hash %016" PRIx64
+                   "tessera: --mpi: rank %d's scene, config or build differs from rank 0's (frame hash %016" PRIx64
                    " against %016" PRIx64 "); every rank must run the same build on the same scene and options\n",
                    bad, all[size_t(bad)], all[0]);
   }

@@ -172,7 +172,9 @@ int render_across_ranks(const std::string& scene_path, const std::string& refere
     const RenderInputs in = load_render_inputs(scene_path, reference_path, cfg, mpi.root());
     const std::string scene_bytes = read_input_file(scene_path, scene_path, "scene file", LoadOptions{}.max_file_bytes);
     // Rank 0 names the rank that differs; every rank then leaves through MPI_Finalize.
-    if (cluster::first_mismatching_rank(mpi, cluster::frame_hash(scene_bytes, cfg.to_json().dump())) >= 0) return 2;
+    const uint64_t hash = cluster::frame_hash(scene_bytes, in.scene, in.environment_map ? &*in.environment_map : nullptr,
+                                              cfg.to_json().dump());
+    if (cluster::first_mismatching_rank(mpi, hash) >= 0) return 2;
     ArenaPool pool;
     ProgressBar bar(!quiet && mpi.root());
     const RenderCallbacks cb = render_callbacks(in, cfg, bar, flip);

@@ -6,6 +6,7 @@
 #   progressive               the same for adaptive and relMSE-target passes, with AOVs
 #   singleton                 --mpi without mpirun renders alone, equal to a plain render
 #   hash_mismatch             ranks given different configs refuse, naming the rank
+#   buffer_mismatch           ranks whose .gltf is the same but whose .bin differs refuse too
 #   load_failure              a rank that cannot read the scene fails the job, naming the rank
 set -u
 case_name=$1 tessera=$2 mpiexec=$3 src=$4
@@ -61,9 +62,30 @@ case $case_name in
     rc=$?
     cat "$tmp/out.txt"
     [ "$rc" -ne 0 ] || fail "ranks with different configs rendered (exit 0)"
-    grep -q "rank 1's scene file, config or build differs" "$tmp/out.txt" || fail "the message does not name rank 1"
+    grep -q "rank 1's scene, config or build differs" "$tmp/out.txt" || fail "the message does not name rank 1"
     [ ! -e "$tmp/x.exr" ] || fail "an image was written"
     echo "ok  hash mismatch refused"
+    ;;
+  buffer_mismatch)
+    # The same .gltf bytes over another .bin (one vertex moved): the ranks load different geometry.
+    mkdir -p "$tmp/b"
+    cp "$scene" "$tmp/b/cornell-bunny.gltf"
+    python3 - "$src/scenes/cornell-bunny.bin" "$tmp/b/cornell-bunny.bin" <<'PY'
+import struct, sys
+b = bytearray(open(sys.argv[1], 'rb').read())
+x, = struct.unpack_from('<f', b, 0)
+struct.pack_into('<f', b, 0, x + 0.25)   # the floor's first vertex
+open(sys.argv[2], 'wb').write(b)
+PY
+    cmp -s "$scene" "$tmp/b/cornell-bunny.gltf" || fail "the copied .gltf differs"
+    "$mpiexec" --bind-to none -np 1 "$tessera" render "$scene" --mpi -o "$tmp/x.exr" --quiet "${small[@]}" : \
+      -np 1 "$tessera" render "$tmp/b/cornell-bunny.gltf" --mpi -o "$tmp/x.exr" --quiet "${small[@]}" >"$tmp/out.txt" 2>&1
+    rc=$?
+    cat "$tmp/out.txt"
+    [ "$rc" -ne 0 ] || fail "ranks with different buffers rendered (exit 0)"
+    grep -q "rank 1's scene, config or build differs" "$tmp/out.txt" || fail "the message does not name rank 1"
+    [ ! -e "$tmp/x.exr" ] || fail "an image was written"
+    echo "ok  buffer mismatch refused"
     ;;
   load_failure)
     "$mpiexec" --bind-to none -np 1 "$tessera" render "$scene" --mpi -o "$tmp/x.exr" --quiet "${small[@]}" : \
