@@ -28,7 +28,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   using namespace tessera::server;
   static const ServerOptions opt = fuzz_options();
   static SceneLibrary scenes(TESSERA_FUZZ_SCENES);
-  static PreparedSceneCache prepared(0);  // nothing kept between inputs
+  static tessera::PreparedSceneCache prepared(0);  // nothing kept between inputs
   try {
     const Json body = parse_json_body(std::string_view(reinterpret_cast<const char*>(data), size));
     (void)parse_render_request(body, scenes, prepared, opt);
