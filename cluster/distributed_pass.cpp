@@ -35,13 +35,28 @@ struct alignas(128) ThreadSlot {
 
 }  // namespace
 
-DistributedPasses::DistributedPasses(const MpiRuntime& mpi, ArenaPool& pool, const RenderConfig& cfg)
+DistributedPasses::DistributedPasses(const MpiRuntime& mpi, ArenaPool& pool, const RenderConfig& cfg,
+                                     double rank_timeout_s)
     : mpi_(mpi),
       pool_(pool),
       cfg_(cfg),
       asked_(size_t(mpi.size()), 0),
       in_flight_(size_t(mpi.size())),
+      heard_(size_t(mpi.size()), Clock::now()),
+      rank_timeout_s_(rank_timeout_s),
       stats_(mpi.size()) {}
+
+void DistributedPasses::check_ranks_answer() const {
+  const Clock::time_point now = Clock::now();
+  for (int r = 1; r < mpi_.size(); ++r) {
+    const double silent = std::chrono::duration<double>(now - heard_[size_t(r)]).count();
+    if (!in_flight_[size_t(r)].empty() && silent > rank_timeout_s_)
+      throw std::runtime_error("rank " + std::to_string(r) + " has held tile " +
+                               std::to_string(in_flight_[size_t(r)].front()) + " for " + std::to_string(int(silent)) +
+                               " s without an answer (past --mpi-timeout " + std::to_string(rank_timeout_s_) +
+                               " s): it hangs or has died");
+  }
+}
 
 ScheduleResult DistributedPasses::run(RenderSession& session, const PassWork& w) {
   Film& film = session.film();
@@ -138,6 +153,7 @@ ScheduleResult DistributedPasses::run(RenderSession& session, const PassWork& w)
         pack_pixels(film, t, counts_.data(), msg);
         stats_.bytes_sent += msg.size();
         sends_.post(r, kWork, std::move(msg));
+        if (in_flight_[size_t(r)].empty()) heard_[size_t(r)] = Clock::now();
         in_flight_[size_t(r)].push_back(uint32_t(*i));
         ++outstanding;
       }
@@ -146,11 +162,13 @@ ScheduleResult DistributedPasses::run(RenderSession& session, const PassWork& w)
       if (exhausted && outstanding == 0) break;
       MPI_Status st;
       if (!message_waiting(MPI_ANY_SOURCE, st)) {
+        check_ranks_answer();
         backoff.sleep();
         continue;
       }
       backoff.reset();
       const int r = st.MPI_SOURCE;
+      heard_[size_t(r)] = Clock::now();
       const std::vector<std::byte> msg = receive_bytes(st);
       if (st.MPI_TAG == kResult) {
         const ResultHeader h = read_struct<ResultHeader>(msg);
@@ -203,9 +221,15 @@ ScheduleResult DistributedPasses::run(RenderSession& session, const PassWork& w)
 void DistributedPasses::stop_workers() {
   // A rank whose first requests have not arrived yet (its build was slower
   // than the whole frame) is waited for, so that no message is left unread.
+  const Clock::time_point deadline =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(rank_timeout_s_));
   for (int r = 1; r < mpi_.size(); ++r) {
     while (asked_[size_t(r)] < kTilesInFlight) {
-      const MPI_Status st = wait_for_message(r);
+      MPI_Status st;
+      for (PollBackoff backoff; !message_waiting(r, st); backoff.sleep())
+        if (Clock::now() > deadline)
+          throw std::runtime_error("rank " + std::to_string(r) + " has not asked for work past --mpi-timeout " +
+                                   std::to_string(rank_timeout_s_) + " s: it hangs or has died");
       (void)receive_bytes(st);
       if (st.MPI_TAG != kRequest)
         throw std::runtime_error("unexpected MPI message (tag " + std::to_string(st.MPI_TAG) + ") from rank " +

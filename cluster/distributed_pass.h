@@ -9,6 +9,7 @@
 #include "cluster/mpi_wire.h"
 #include "scheduler/pass_runner.h"
 
+#include <chrono>
 #include <cstdint>
 #include <deque>
 #include <vector>
@@ -17,7 +18,9 @@ namespace tessera::cluster {
 
 class DistributedPasses {
  public:
-  DistributedPasses(const MpiRuntime& mpi, ArenaPool& pool, const RenderConfig& cfg);
+  /// `rank_timeout_s`: a rank that holds a tile this long without a word
+  /// (hung, stopped, or dead without MPI noticing) fails the frame, named.
+  DistributedPasses(const MpiRuntime& mpi, ArenaPool& pool, const RenderConfig& cfg, double rank_timeout_s);
 
   /// One pass: every tile rendered on some rank, its state back in the film.
   /// Tiles of other ranks have thread −1 in the result's tile records; the
@@ -35,6 +38,11 @@ class DistributedPasses {
   std::deque<int> idle_;             ///< one entry per open request, oldest first
   std::vector<int> asked_;           ///< by rank: its requests in idle_
   std::vector<std::deque<uint32_t>> in_flight_;  ///< by rank: the tiles it holds, in the order sent
+  using Clock = std::chrono::steady_clock;
+  std::vector<Clock::time_point> heard_;  ///< by rank: its last message, or the tile sent to it while it held none
+  double rank_timeout_s_;
+  /// Throws naming the first rank that holds a tile past the timeout.
+  void check_ranks_answer() const;
   SendQueue sends_;
   std::vector<uint32_t> counts_;     ///< this pass's samples per pixel, row-major
   ClusterStats stats_;

@@ -9,7 +9,7 @@
 namespace tessera::cluster {
 
 FrameResult render_frame(const MpiRuntime& mpi, ArenaPool& pool, const Scene& scene, const RenderConfig& cfg,
-                         const RenderCallbacks& cb) {
+                         const RenderCallbacks& cb, double rank_timeout_s) {
   FrameResult out;
   const int threads = cfg.resolved_threads();
   if (mpi.size() == 1) {
@@ -26,7 +26,7 @@ FrameResult render_frame(const MpiRuntime& mpi, ArenaPool& pool, const Scene& sc
     serve_tiles(pool, *session);
     return out;
   }
-  DistributedPasses passes(mpi, pool, cfg);
+  DistributedPasses passes(mpi, pool, cfg, rank_timeout_s);
   out.render = render_scene_with(pool, scene, cfg, cb,
                                  [&](RenderSession& s, const PassWork& w) { return passes.run(s, w); });
   passes.stop_workers();

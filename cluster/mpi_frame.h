@@ -20,8 +20,10 @@ struct FrameResult {
 };
 
 /// Collective over MPI_COMM_WORLD. `cb` as for render_scene(); only rank
-/// 0's reference, progress and pass callbacks are used.
+/// 0's reference, progress and pass callbacks are used. A rank silent for
+/// `rank_timeout_s` while it holds a tile fails the frame on rank 0
+/// (std::runtime_error naming it).
 [[nodiscard]] FrameResult render_frame(const MpiRuntime& mpi, ArenaPool& pool, const Scene& scene,
-                                       const RenderConfig& cfg, const RenderCallbacks& cb);
+                                       const RenderConfig& cfg, const RenderCallbacks& cb, double rank_timeout_s);
 
 }  // namespace tessera::cluster

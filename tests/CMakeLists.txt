@@ -54,7 +54,7 @@ set_tests_properties(web_page PROPERTIES LABELS browser TIMEOUT 300)
 
 # One frame across MPI ranks against one process (cluster/), when MPI is built.
 if(TESSERA_WITH_MPI)
-  foreach(case matches_np2 matches_np3 progressive singleton hash_mismatch buffer_mismatch load_failure)
+  foreach(case matches_np2 matches_np3 progressive singleton hash_mismatch buffer_mismatch load_failure hung_rank)
     add_test(NAME mpi_frame_${case}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/mpi_frame_test.sh ${case} $<TARGET_FILE:tessera>
               ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR})

@@ -67,6 +67,9 @@ its relative standard error and its neighbours' are below the threshold
                         hands out tiles and writes the outputs; the image is
                         bit-identical to one process's (README: Across
                         machines)
+  --mpi-timeout S       with --mpi: a rank that holds a tile S seconds
+                        without a word (hung, stopped) fails the job, named
+                        (default 300; raise it for tiles slower than that)
   --quiet               no summary on stdout, no progress bar
   -h, --help            this text
 )";
@@ -165,7 +168,7 @@ void print_cluster_summary(const cluster::ClusterStats& c) {
 
 /// `render --mpi`: every rank loads and checks the same frame; rank 0 writes it.
 int render_across_ranks(const std::string& scene_path, const std::string& reference_path, const RenderOutputs& outputs,
-                        const RenderConfig& cfg, bool flip, bool quiet) {
+                        const RenderConfig& cfg, bool flip, bool quiet, double rank_timeout_s) {
   const cluster::MpiRuntime mpi;
   return cluster::run_on_every_rank(mpi, [&]() -> int {
     if (mpi.root()) check_render_outputs(outputs);
@@ -178,7 +181,7 @@ int render_across_ranks(const std::string& scene_path, const std::string& refere
     ArenaPool pool;
     ProgressBar bar(!quiet && mpi.root());
     const RenderCallbacks cb = render_callbacks(in, cfg, bar, flip);
-    cluster::FrameResult fr = cluster::render_frame(mpi, pool, in.scene, cfg, cb);
+    cluster::FrameResult fr = cluster::render_frame(mpi, pool, in.scene, cfg, cb, rank_timeout_s);
     if (!mpi.root()) return 0;
     bar.finish();
     RenderResult& r = *fr.render;
@@ -200,7 +203,8 @@ int run_render(int argc, char** argv) {
   std::string scene_path, reference_path;
   RenderOutputs outputs;
   ConfigFlags config_flags;
-  bool quiet = false, flip = true, mpi = false;
+  bool quiet = false, flip = true, mpi = false, mpi_timeout_given = false;
+  double mpi_timeout_s = 300.0;
   std::string display_option;  // the first of --exposure / --tonemap given
   for (ArgCursor args(argc, argv, "render"); args.next();) {
     const std::string& a = args.arg();
@@ -224,10 +228,17 @@ int run_render(int argc, char** argv) {
     else if (a == "--no-flip") flip = false;
     else if (a == "--quiet") quiet = true;
     else if (a == "--mpi") mpi = true;
+    else if (a == "--mpi-timeout") {
+      mpi_timeout_s = parse_number(args.value(), a);
+      if (!(mpi_timeout_s > 0.0) || mpi_timeout_s > 1e7)
+        throw UsageError("--mpi-timeout expects seconds in (0, 1e7], got " + args.value());
+      mpi_timeout_given = true;
+    }
     else args.positional(scene_path, " (one scene per render)");
   }
   if (scene_path.empty()) throw UsageError("missing the scene file (see tessera render --help)");
   if (outputs.image.empty()) throw UsageError("missing -o OUT.exr|OUT.png|OUT.jpg (see tessera render --help)");
+  if (mpi_timeout_given && !mpi) throw UsageError("--mpi-timeout applies with --mpi only");
   if (!mpi) check_render_outputs(outputs);  // under --mpi, rank 0 alone writes them
   if (!display_option.empty() && image_format_of(outputs.image) == ImageFormat::Exr)
     throw UsageError(display_option + " applies to .png, .jpg and .jpeg outputs only (an EXR keeps the linear values)");
@@ -235,7 +246,7 @@ int run_render(int argc, char** argv) {
   const RenderConfig cfg = config_flags.config();
   if (mpi) {
 #ifdef TESSERA_WITH_MPI
-    return render_across_ranks(scene_path, reference_path, outputs, cfg, flip, quiet);
+    return render_across_ranks(scene_path, reference_path, outputs, cfg, flip, quiet, mpi_timeout_s);
 #else
     throw UsageError("--mpi is not compiled in: rebuild with MPI installed (Debian: libopenmpi-dev)");
 #endif

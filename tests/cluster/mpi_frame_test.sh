@@ -8,6 +8,7 @@
 #   hash_mismatch             ranks given different configs refuse, naming the rank
 #   buffer_mismatch           ranks whose .gltf is the same but whose .bin differs refuse too
 #   load_failure              a rank that cannot read the scene fails the job, naming the rank
+#   hung_rank                 a rank stopped mid-frame fails the job after --mpi-timeout, named
 set -u
 case_name=$1 tessera=$2 mpiexec=$3 src=$4
 scene=$src/scenes/cornell-bunny.gltf
@@ -96,6 +97,39 @@ PY
     grep -q "tessera: rank 1 of 2: .*missing.gltf" "$tmp/out.txt" || fail "the message does not name rank 1 and the file"
     [ ! -e "$tmp/x.exr" ] || fail "an image was written"
     echo "ok  load failure names its rank"
+    ;;
+  hung_rank)
+    # Rank 1 stopped (SIGSTOP) in the middle of the frame: rank 0 names it after --mpi-timeout and the job ends.
+    "$mpiexec" --bind-to none -np 2 "$tessera" render "$scene" --mpi -o "$tmp/x.exr" --quiet --mpi-timeout 2 \
+      --set width=160 --set height=120 --set spp=512 --set tile_size=8 --set threads=1 >"$tmp/out.txt" 2>&1 &
+    job=$!
+    rank1=""
+    for _ in $(seq 100); do  # the rank whose environment says it is rank 1, once it renders
+      for p in $(pgrep -f "render $scene --mpi -o $tmp/x.exr"); do
+        tr '\0' '\n' </proc/"$p"/environ 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=1" && rank1=$p
+      done
+      [ -n "$rank1" ] && break
+      sleep 0.1
+    done
+    [ -n "$rank1" ] || { kill "$job"; fail "rank 1 never started"; }
+    # Stopped while it renders tiles (a second of CPU: past loading, building
+    # and the frame hash, which every rank must reach), long before the end.
+    for _ in $(seq 300); do
+      ticks=$(awk '{print $14 + $15}' /proc/"$rank1"/stat 2>/dev/null || echo 0)
+      [ "$ticks" -ge "$(getconf CLK_TCK)" ] && break
+      sleep 0.05
+    done
+    kill -STOP "$rank1"
+    start=$(date +%s)
+    wait "$job"
+    rc=$?
+    kill -KILL "$rank1" 2>/dev/null
+    cat "$tmp/out.txt"
+    [ "$rc" -ne 0 ] || fail "the job with a stopped rank exited 0"
+    [ $(( $(date +%s) - start )) -le 30 ] || fail "the job took more than 30 s to notice"
+    grep -q "rank 1 has held tile .* --mpi-timeout" "$tmp/out.txt" || fail "the message does not name rank 1 and the timeout"
+    [ ! -e "$tmp/x.exr" ] || fail "an image was written"
+    echo "ok  a stopped rank fails the job, named"
     ;;
   *) fail "unknown case $case_name" ;;
 esac
