@@ -4,6 +4,7 @@
 #include "io/gltf_loader.h"
 #include "lab/scaling_study.h"
 #include "lab/schedule_sim.h"
+#include "support/cornell_bunny.h"
 #include "support/test_scenes.h"
 
 #include <gtest/gtest.h>
@@ -21,14 +22,9 @@ RenderConfig small_config() {
   return c;
 }
 
-const Scene& cornell() {
-  static const Scene s = load_gltf_file(test::source_path("scenes/cornell-bunny.gltf"));
-  return s;
-}
-
 TEST(ScalingStudy, ThreadCountsGiveIdenticalImagesAndAProjection) {
   ArenaPool pool;
-  const ScalingReport r = run_scaling(pool, cornell(), small_config(), {1, 2, 3}, {1, 4, 64}, 1);
+  const ScalingReport r = run_scaling(pool, test::cornell_bunny(), small_config(), {1, 2, 3}, {1, 4, 64}, 1);
   ASSERT_EQ(r.runs.size(), 3u);
   EXPECT_TRUE(r.all_identical);
   for (const ScalingRun& run : r.runs) {
@@ -66,7 +62,7 @@ TEST(ScalingStudy, TileLayoutsDoNotChangeTheImage) {
   ArenaPool pool;
   RenderConfig c = small_config();
   c.threads = 2;
-  const auto runs = compare_tile_layouts(pool, cornell(), c, {8, 13}, {TileOrder::RowMajor, TileOrder::Morton, TileOrder::Spiral},
+  const auto runs = compare_tile_layouts(pool, test::cornell_bunny(), c, {8, 13}, {TileOrder::RowMajor, TileOrder::Morton, TileOrder::Spiral},
                                          {16}, 1);
   ASSERT_EQ(runs.size(), 6u);
   for (const TileLayoutRun& r : runs) {

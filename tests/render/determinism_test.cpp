@@ -4,6 +4,7 @@
 // which are sums of per-pixel work, are identical too.
 #include "io/gltf_loader.h"
 #include "scheduler/render_scene.h"
+#include "support/cornell_bunny.h"
 #include "support/test_scenes.h"
 
 #include <gtest/gtest.h>
@@ -12,11 +13,6 @@
 
 namespace tessera {
 namespace {
-
-const Scene& cornell_bunny() {
-  static const Scene s = load_gltf_file(test::source_path("scenes/cornell-bunny.gltf"));
-  return s;
-}
 
 RenderConfig small_config() {
   RenderConfig c;
@@ -62,7 +58,7 @@ TEST(Determinism, ThreadsTileSizesAndOrdersGiveBitIdenticalImages) {
   RenderConfig base = small_config();
   base.threads = 1;
   base.tile_size = 32;
-  const RenderResult ref = render_scene(pool(), cornell_bunny(), base);
+  const RenderResult ref = render_scene(pool(), test::cornell_bunny(), base);
   // Not a trivially identical image: the render really has light and noise.
   ASSERT_GT(ref.film.mean_rgb().x, 0.1);
   ASSERT_EQ(ref.stats.counters.camera_rays, 64u * 64u * 4u);
@@ -76,7 +72,7 @@ TEST(Determinism, ThreadsTileSizesAndOrdersGiveBitIdenticalImages) {
         c.threads = threads;
         c.tile_size = tile;
         c.tile_order = order;
-        const RenderResult r = render_scene(pool(), cornell_bunny(), c);
+        const RenderResult r = render_scene(pool(), test::cornell_bunny(), c);
         expect_identical(ref, r,
                          "threads " + std::to_string(threads) + " tile " + std::to_string(tile) + " order " +
                              std::string(tile_order_name(order)));
@@ -104,7 +100,7 @@ TEST(Determinism, EverySamplerIsScheduleIndependent) {
     b.threads = 2;
     b.tile_size = 5;
     b.tile_order = TileOrder::Spiral;
-    expect_identical(render_scene(pool(), cornell_bunny(), a), render_scene(pool(), cornell_bunny(), b),
+    expect_identical(render_scene(pool(), test::cornell_bunny(), a), render_scene(pool(), test::cornell_bunny(), b),
                      std::string(sampler_type_name(s)));
   }
 }
@@ -115,10 +111,10 @@ TEST(Determinism, RepeatableAndSeedSensitive) {
   RenderConfig c = small_config();
   c.threads = 2;
   c.tile_size = 8;
-  const RenderResult a = render_scene(pool(), cornell_bunny(), c);
-  expect_identical(a, render_scene(pool(), cornell_bunny(), c), "repeat");
+  const RenderResult a = render_scene(pool(), test::cornell_bunny(), c);
+  expect_identical(a, render_scene(pool(), test::cornell_bunny(), c), "repeat");
   c.seed = 1;
-  const RenderResult b = render_scene(pool(), cornell_bunny(), c);
+  const RenderResult b = render_scene(pool(), test::cornell_bunny(), c);
   size_t differing = 0;
   for (size_t i = 0; i < a.film.pixels().size(); ++i) differing += a.film.pixels()[i].sum[0] != b.film.pixels()[i].sum[0];
   EXPECT_GT(differing, a.film.pixels().size() / 2);

@@ -8,6 +8,7 @@
 #include "render/error_metrics.h"
 #include "io/gltf_loader.h"
 #include "scheduler/render_session.h"
+#include "support/cornell_bunny.h"
 #include "support/test_scenes.h"
 
 #include <gtest/gtest.h>
@@ -39,15 +40,10 @@ struct Reference {
   double own_relmse = 0.0;  ///< the reference's own noise in relMSE terms
 };
 
-const Scene& cornell() {
-  static const Scene s = load_gltf_file(test::source_path("scenes/cornell-bunny.gltf"));
-  return s;
-}
-
 const Reference& reference() {
   static const Reference r = [] {
     ArenaPool pool;
-    RenderSession ref(pool, cornell(), config(SamplerType::Independent, 1000));
+    RenderSession ref(pool, test::cornell_bunny(), config(SamplerType::Independent, 1000));
     (void)ref.add_samples(kRefSpp);
     Reference out;
     out.image = ref.film().image();
@@ -65,7 +61,7 @@ std::pair<double, double> estimate_and_truth(SamplerType s) {
   ArenaPool pool;
   double est = 0.0, truth = 0.0;
   for (int k = 0; k < kSeeds; ++k) {
-    RenderSession session(pool, cornell(), config(s, uint64_t(k)));
+    RenderSession session(pool, test::cornell_bunny(), config(s, uint64_t(k)));
     (void)session.add_samples(kSpp);
     est += estimated_relmse(session.film()).value();
     truth += reference_error(session.film(), reference().image).relmse - reference().own_relmse;

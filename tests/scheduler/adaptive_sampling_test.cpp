@@ -9,6 +9,7 @@
 #include "scheduler/adaptive_plan.h"
 #include "scheduler/render_scene.h"
 #include "scheduler/render_session.h"
+#include "support/cornell_bunny.h"
 #include "support/test_scenes.h"
 
 #include <gtest/gtest.h>
@@ -121,14 +122,9 @@ RenderConfig adaptive_config() {
   return c;
 }
 
-const Scene& cornell() {
-  static const Scene s = load_gltf_file(test::source_path("scenes/cornell-bunny.gltf"));
-  return s;
-}
-
 TEST(AdaptiveRender, TheImageDoesNotDependOnThreadsTilesOrOrder) {
   ArenaPool pool;
-  const RenderResult base = render_scene(pool, cornell(), adaptive_config());
+  const RenderResult base = render_scene(pool, test::cornell_bunny(), adaptive_config());
   ASSERT_EQ(base.stats.stop_reason, StopReason::Converged);
   ASSERT_LT(base.stats.spp_min, base.stats.spp_max) << "no pixel went past another: nothing adaptive to compare";
   struct Variant {
@@ -141,7 +137,7 @@ TEST(AdaptiveRender, TheImageDoesNotDependOnThreadsTilesOrOrder) {
     c.threads = v.threads;
     c.tile_size = v.tile_size;
     c.tile_order = v.order;
-    const RenderResult r = render_scene(pool, cornell(), c);
+    const RenderResult r = render_scene(pool, test::cornell_bunny(), c);
     const FilmDiff d = compare_films(base.film, r.film);
     EXPECT_TRUE(d.identical) << v.threads << " threads, tile " << v.tile_size << ": " << d.reason;
     EXPECT_EQ(base.film.samples_taken(), r.film.samples_taken());
@@ -151,11 +147,11 @@ TEST(AdaptiveRender, TheImageDoesNotDependOnThreadsTilesOrOrder) {
 TEST(AdaptiveRender, EachPixelHoldsItsOwnFirstSamples) {
   ArenaPool pool;
   const RenderConfig c = adaptive_config();
-  const RenderResult r = render_scene(pool, cornell(), c);
+  const RenderResult r = render_scene(pool, test::cornell_bunny(), c);
   RenderConfig one = c;
   one.threads = 1;
   one.adaptive = AdaptiveSpec{};
-  RenderSession session(pool, cornell(), one);
+  RenderSession session(pool, test::cornell_bunny(), one);
   // A pixel with the fewest samples, one with the most, and one of a partial round (none here: whole rounds).
   const std::vector<uint32_t>& taken = r.film.samples_taken();
   const size_t lo = size_t(std::min_element(taken.begin(), taken.end()) - taken.begin());
@@ -178,7 +174,7 @@ TEST(AdaptiveRender, EachPixelHoldsItsOwnFirstSamples) {
 TEST(AdaptiveRender, PixelsStopOnlyBelowTheThresholdOrAtTheCap) {
   ArenaPool pool;
   const RenderConfig c = adaptive_config();
-  const RenderResult r = render_scene(pool, cornell(), c);
+  const RenderResult r = render_scene(pool, test::cornell_bunny(), c);
   size_t at_cap = 0, below = 0;
   for (int y = 0; y < 32; ++y)
     for (int x = 0; x < 32; ++x) {
@@ -212,7 +208,7 @@ TEST(AdaptiveRender, UnderATimeLimitTheFirstPassIsOneSamplePerPixel) {
   RenderConfig c = adaptive_config();
   c.time_limit_s = 1e-9;  // nothing but the first pass fits
   ArenaPool pool;
-  const RenderResult r = render_scene(pool, cornell(), c);
+  const RenderResult r = render_scene(pool, test::cornell_bunny(), c);
   ASSERT_EQ(r.stats.passes.size(), 1u);
   EXPECT_EQ(r.stats.stop_reason, StopReason::TimeLimit);
   EXPECT_EQ(r.stats.spp_min, 1u);
@@ -221,7 +217,7 @@ TEST(AdaptiveRender, UnderATimeLimitTheFirstPassIsOneSamplePerPixel) {
 
 TEST(AdaptiveRender, TheExrCarriesTheSampleCounts) {
   ArenaPool pool;
-  const RenderResult r = render_scene(pool, cornell(), adaptive_config());
+  const RenderResult r = render_scene(pool, test::cornell_bunny(), adaptive_config());
   const std::vector<ChannelPlane> extra = r.film.extra_channels();
   const auto spp = std::find_if(extra.begin(), extra.end(), [](const ChannelPlane& p) { return p.name == "spp"; });
   ASSERT_NE(spp, extra.end());
@@ -229,7 +225,7 @@ TEST(AdaptiveRender, TheExrCarriesTheSampleCounts) {
   // A uniform render has no such channel: its count is in the stats.
   RenderConfig plain = adaptive_config();
   plain.adaptive = AdaptiveSpec{};
-  const RenderResult u = render_scene(pool, cornell(), plain);
+  const RenderResult u = render_scene(pool, test::cornell_bunny(), plain);
   for (const ChannelPlane& p : u.film.extra_channels()) EXPECT_NE(p.name, "spp");
 }
 

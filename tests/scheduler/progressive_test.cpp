@@ -6,6 +6,7 @@
 #include "scheduler/progressive_plan.h"
 #include "scheduler/render_session.h"
 #include "scheduler/render_scene.h"
+#include "support/cornell_bunny.h"
 #include "support/test_scenes.h"
 
 #include <gtest/gtest.h>
@@ -26,11 +27,6 @@ RenderConfig small_config() {
   c.threads = 2;
   c.tile_size = 8;
   return c;
-}
-
-const Scene& cornell() {
-  static const Scene s = load_gltf_file(test::source_path("scenes/cornell-bunny.gltf"));
-  return s;
 }
 
 constexpr uint64_t kPixels = 32 * 32;
@@ -166,7 +162,7 @@ TEST(ProgressivePlan, MaxSppCapsThePass) {
 
 TEST(ProgressiveRender, PlainRenderIsOnePass) {
   ArenaPool pool;
-  const RenderResult r = render_scene(pool, cornell(), small_config());
+  const RenderResult r = render_scene(pool, test::cornell_bunny(), small_config());
   EXPECT_FALSE(r.stats.progressive);
   ASSERT_EQ(r.stats.passes.size(), 1u);
   EXPECT_EQ(r.stats.passes[0].spp, 9u);
@@ -183,7 +179,7 @@ TEST(ProgressiveRender, TargetReachedStopsAndImageIsAPureFunctionOfSpp) {
   RenderConfig c = small_config();
   c.spp = {2, 2};
   c.target_relmse = 0.02;
-  const RenderResult r = render_scene(pool, cornell(), c);
+  const RenderResult r = render_scene(pool, test::cornell_bunny(), c);
   ASSERT_EQ(r.stats.stop_reason, StopReason::TargetRelmse);
   ASSERT_GE(r.stats.passes.size(), 2u) << "target too loose to need a second pass";
   EXPECT_LE(*r.stats.passes.back().est_relmse, c.target_relmse);
@@ -194,13 +190,13 @@ TEST(ProgressiveRender, TargetReachedStopsAndImageIsAPureFunctionOfSpp) {
   // Each pixel's samples in one pass, on one thread: the same bits.
   RenderConfig one = c;
   one.threads = 1;
-  RenderSession session(pool, cornell(), one);
+  RenderSession session(pool, test::cornell_bunny(), one);
   (void)session.add_samples(r.film.samples_taken());
   const FilmDiff d = compare_films(r.film, session.film());
   EXPECT_TRUE(d.identical) << d.reason;
 
   // Rendering again with the same rule stops at the same point, same bits.
-  const RenderResult again = render_scene(pool, cornell(), c);
+  const RenderResult again = render_scene(pool, test::cornell_bunny(), c);
   EXPECT_EQ(again.stats.samples_per_pixel, n);
   EXPECT_TRUE(compare_films(r.film, again.film).identical);
 }
@@ -209,9 +205,9 @@ TEST(ProgressiveRender, FirstPassEqualsThePlainRender) {
   ArenaPool pool;
   RenderConfig c = small_config();
   c.spp = {2, 2};
-  const RenderResult plain = render_scene(pool, cornell(), c);
+  const RenderResult plain = render_scene(pool, test::cornell_bunny(), c);
   c.target_relmse = 1.0;  // met after the first pass
-  const RenderResult prog = render_scene(pool, cornell(), c);
+  const RenderResult prog = render_scene(pool, test::cornell_bunny(), c);
   ASSERT_EQ(prog.stats.passes.size(), 1u);
   EXPECT_EQ(prog.stats.stop_reason, StopReason::TargetRelmse);
   EXPECT_TRUE(compare_films(plain.film, prog.film).identical);
@@ -259,7 +255,7 @@ TEST(ProgressiveRender, TimeLimitIsUsedAndNotOverrun) {
     std::vector<PassRecord> seen;
     cb.pass_done = [&](const PassRecord& p) { seen.push_back(p); };
     clock.attach(cb, seen);
-    const RenderResult r = render_scene(pool, cornell(), c, cb);
+    const RenderResult r = render_scene(pool, test::cornell_bunny(), c, cb);
     EXPECT_EQ(r.stats.stop_reason, StopReason::TimeLimit) << limit;
     EXPECT_GE(r.stats.render_seconds, 0.9 * limit) << limit;
     EXPECT_LE(r.stats.render_seconds, limit) << limit;
@@ -282,7 +278,7 @@ TEST(ProgressiveRender, APassThatRunsLongIsCutAtTheLimitWithinATile) {
   std::vector<PassRecord> seen;
   cb.pass_done = [&](const PassRecord& p) { seen.push_back(p); };
   clock.attach(cb, seen);
-  const RenderResult r = render_scene(pool, cornell(), c, cb);
+  const RenderResult r = render_scene(pool, test::cornell_bunny(), c, cb);
   EXPECT_EQ(r.stats.stop_reason, StopReason::TimeLimit);
   EXPECT_GT(r.stats.tiles_cut, 0u);
   EXPECT_GT(r.stats.render_seconds, c.time_limit_s);
@@ -291,7 +287,7 @@ TEST(ProgressiveRender, APassThatRunsLongIsCutAtTheLimitWithinATile) {
   EXPECT_LT(r.stats.spp_min, r.stats.spp_max);
   // A pixel of each count holds its own first samples: the same bits as it
   // alone rendered with that many in one pass.
-  RenderSession session(pool, cornell(), c);
+  RenderSession session(pool, test::cornell_bunny(), c);
   const std::vector<uint32_t>& taken = r.film.samples_taken();
   for (const auto it : {std::min_element(taken.begin(), taken.end()), std::max_element(taken.begin(), taken.end())}) {
     const size_t i = size_t(it - taken.begin());
@@ -311,12 +307,12 @@ TEST(ProgressiveRender, ReferenceGivesRelMsePerPassAndItFalls) {
   RenderConfig ref_cfg = c;
   ref_cfg.spp = {16, 16};
   ref_cfg.seed = 99;
-  const RenderResult ref = render_scene(pool, cornell(), ref_cfg);
+  const RenderResult ref = render_scene(pool, test::cornell_bunny(), ref_cfg);
   const RgbImage ref_img{ref.film.width(), ref.film.height(), ref.film.rgb()};
   c.target_relmse = 1e-12;  // unreachable: max_spp stops it
   RenderCallbacks cb;
   cb.reference = &ref_img;
-  const RenderResult r = render_scene(pool, cornell(), c, cb);
+  const RenderResult r = render_scene(pool, test::cornell_bunny(), c, cb);
   EXPECT_EQ(r.stats.stop_reason, StopReason::MaxSpp);
   EXPECT_EQ(r.stats.samples_per_pixel, 64u);
   ASSERT_EQ(r.stats.passes.size(), 7u);  // 1 2 4 8 16 32 64
@@ -334,7 +330,7 @@ TEST(ProgressiveRender, ReferenceGivesRelMsePerPassAndItFalls) {
 
   RgbImage wrong{16, 32, std::vector<float>(16 * 32 * 3, 0.0f)};
   cb.reference = &wrong;
-  EXPECT_THROW((void)render_scene(pool, cornell(), c, cb), InputError);
+  EXPECT_THROW((void)render_scene(pool, test::cornell_bunny(), c, cb), InputError);
 }
 
 }  // namespace
