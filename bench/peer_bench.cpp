@@ -36,6 +36,7 @@
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <sched.h>
 #include <unistd.h>
 #include <vector>
 
@@ -72,6 +73,16 @@ std::string quote(const std::string& s) {
   return q + "'";
 }
 
+/// The first CPU this process may run on (Mitsuba is pinned to it).
+int one_cpu() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0)
+    for (int c = 0; c < CPU_SETSIZE; ++c)
+      if (CPU_ISSET(c, &set)) return c;
+  return 0;
+}
+
 struct PeerRun {
   double seconds = 0.0;
   double relmse = 0.0;
@@ -82,8 +93,12 @@ struct PeerRun {
 PeerRun run_mitsuba(const std::string& python, const bench::BenchScene& b, const RgbImage* reference, int spp) {
   const std::string src = TESSERA_SOURCE_DIR;
   const fs::path out = fs::temp_directory_path() / ("tessera_peer_" + std::to_string(getpid()) + ".exr");
-  std::string cmd = quote(python) + " " + quote(src + "/" + b.mitsuba_script) + " " + quote(src + "/" + b.mitsuba_scene) +
-                    " " + quote(out.string());
+  // Pinned to one core: Mitsuba's scalar variants keep a pool of worker
+  // threads whatever --threads says (measured: 1.7 cores busy with
+  // --threads 1), so only the affinity makes it a 1-thread render.
+  std::string cmd = "taskset -c " + std::to_string(one_cpu()) + " " + quote(python) + " " +
+                    quote(src + "/" + b.mitsuba_script) + " " + quote(src + "/" + b.mitsuba_scene) + " " +
+                    quote(out.string());
   for (const std::string& a : b.mitsuba_args) {
     cmd += ' ';
     cmd += quote(a);

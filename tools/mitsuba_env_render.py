@@ -24,6 +24,8 @@ FILE must be on Mitsuba's texel grid (rows at v = j/(H-1)), not Tessera's
 Usage: mitsuba_env_render.py SCENE_DIR OUT.exr --env SPEC [--scene-json scene.json] [--rotation-deg 0]
        [--strength 1] [--width 96] [--height 96] [--spp 1024] [--depth 10]
        [--variant scalar_rgb] [--threads 0] [--seed 0] [--passes 1] [--stderr-out SE.exr]
+--threads N pins the process to N cores (the first it may use): Mitsuba's
+scalar thread pool does not obey a thread count alone.
 --depth is the project's convention (number of scattering events, next-event
 estimation at every one of them); Mitsuba's max_depth is that plus one; no
 Russian roulette. Box pixel filter.
@@ -78,6 +80,10 @@ a = ap.parse_args()
 
 mi.set_variant(a.variant)
 if a.threads:
+    # Mitsuba's scalar variants keep a pool of worker threads whatever the
+    # thread count says; only the affinity bounds the cores it uses.
+    allowed = sorted(os.sched_getaffinity(0))
+    os.sched_setaffinity(0, allowed[:a.threads])
     mi.set_log_level(mi.LogLevel.Warn)
     try:
         import drjit as dr
