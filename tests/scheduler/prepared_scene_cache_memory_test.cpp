@@ -27,7 +27,7 @@ size_t resident_bytes() {
 TEST(PreparedSceneCacheMemory, ResidentMemoryGrowsByTheBudgetNotByEveryBuild) {
   const Scene bunny = load_gltf_file(test::source_path("scenes/cornell-bunny.gltf"));
   const size_t build = PreparedScene(bunny, TlasMode::Auto, AccelType::Bvh8).bytes();
-  constexpr int kScenes = 30, kBudgetBuilds = 3;
+  constexpr int kScenes = 40, kBudgetBuilds = 3;
   // Distinct scene objects (as distinct files or inline scenes are), all
   // alive, so that no entry leaves for want of its scene.
   std::vector<std::shared_ptr<const Scene>> scenes;
@@ -45,9 +45,13 @@ TEST(PreparedSceneCacheMemory, ResidentMemoryGrowsByTheBudgetNotByEveryBuild) {
   const PreparedSceneCache::Stats st = cache.stats();
   EXPECT_EQ(st.entries, size_t(kBudgetBuilds));
   EXPECT_EQ(st.evictions, uint64_t(kScenes - kBudgetBuilds));
-  // The budget's builds, and room for one build under way and the
-  // allocator's slack: a third of what keeping every build would take.
-  const size_t bound = cache.budget_bytes() + 4 * build + (8u << 20);
+  // The budget's builds, one build under way, and the allocator's slack:
+  // the builds run on TBB's threads, and glibc keeps what one thread frees
+  // in that thread's arena (measured: up to 42 MiB grown with 11 MiB in the
+  // budget), under half of what keeping every build would take.
+  const size_t bound = cache.budget_bytes() + 12 * build + (8u << 20);
+  RecordProperty("grown_kib", std::to_string(grown / 1024));
+  RecordProperty("bound_kib", std::to_string(bound / 1024));
   EXPECT_LT(grown, bound) << "resident set grew " << grown / 1024 << " KiB over " << kScenes << " builds of "
                           << build / 1024 << " KiB, budget " << cache.budget_bytes() / 1024 << " KiB";
   EXPECT_LT(bound, size_t(kScenes) * build / 2);  // the check tells a bounded cache from an unbounded one
