@@ -2,10 +2,9 @@
 
 #include "cluster/mpi_wire.h"
 #include "cluster/tile_state.h"
+#include "scheduler/thread_slot.h"
 
 #include <tbb/parallel_for.h>
-
-#include <time.h>
 
 #include <atomic>
 #include <chrono>
@@ -16,24 +15,6 @@
 #include <thread>
 
 namespace tessera::cluster {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-
-double thread_cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
-}
-
-/// One per local arena slot, on its own cache lines.
-struct alignas(128) ThreadSlot {
-  TraceCounters counters;
-  double busy = 0.0;
-  size_t tiles = 0;
-};
-
-}  // namespace
 
 DistributedPasses::DistributedPasses(const MpiRuntime& mpi, ArenaPool& pool, const RenderConfig& cfg,
                                      double rank_timeout_s)

@@ -1,9 +1,9 @@
 #include "scheduler/tile_scheduler.h"
 
+#include "scheduler/thread_slot.h"
+
 #include <tbb/parallel_for.h>
 #include <tbb/task_group.h>
-
-#include <time.h>
 
 #include <chrono>
 
@@ -11,19 +11,6 @@ namespace tessera {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double thread_cpu_seconds() {
-  timespec ts{};
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return double(ts.tv_sec) + 1e-9 * double(ts.tv_nsec);
-}
-
-/// One per arena slot, on its own cache lines so threads never share one.
-struct alignas(128) ThreadSlot {
-  TraceCounters counters;
-  double busy = 0.0;
-  size_t tiles = 0;
-};
 
 }  // namespace
 
