@@ -35,6 +35,22 @@ one_case() {
   echo "ok  $name on $np ranks"
 }
 
+# refused WHAT PATTERN RANK1_ARGS...: rank 0 renders the small frame of $scene
+# and rank 1 the one RANK1_ARGS give; the job must fail with PATTERN in its
+# output and write no image.
+refused() {
+  local what=$1 pattern=$2
+  shift 2
+  "$mpiexec" --bind-to none -np 1 "$tessera" render "$scene" --mpi -o "$tmp/x.exr" --quiet "${small[@]}" : \
+    -np 1 "$tessera" render --mpi -o "$tmp/x.exr" --quiet "${small[@]}" "$@" >"$tmp/out.txt" 2>&1
+  local rc=$?
+  cat "$tmp/out.txt"
+  [ "$rc" -ne 0 ] || fail "$what: rendered (exit 0)"
+  grep -q "$pattern" "$tmp/out.txt" || fail "$what: the output lacks '$pattern'"
+  [ ! -e "$tmp/x.exr" ] || fail "$what: an image was written"
+  echo "ok  $what refused"
+}
+
 case $case_name in
   matches_np2 | matches_np3)
     np=${case_name#matches_np}
@@ -58,14 +74,7 @@ case $case_name in
     echo "ok  singleton"
     ;;
   hash_mismatch)
-    "$mpiexec" --bind-to none -np 1 "$tessera" render "$scene" --mpi -o "$tmp/x.exr" --quiet "${small[@]}" : \
-      -np 1 "$tessera" render "$scene" --mpi -o "$tmp/x.exr" --quiet "${small[@]}" --set spp=3 >"$tmp/out.txt" 2>&1
-    rc=$?
-    cat "$tmp/out.txt"
-    [ "$rc" -ne 0 ] || fail "ranks with different configs rendered (exit 0)"
-    grep -q "rank 1's scene, config or build differs" "$tmp/out.txt" || fail "the message does not name rank 1"
-    [ ! -e "$tmp/x.exr" ] || fail "an image was written"
-    echo "ok  hash mismatch refused"
+    refused "another config on rank 1" "rank 1's scene, config or build differs" "$scene" --set spp=3
     ;;
   buffer_mismatch)
     # The same .gltf bytes over another .bin (one vertex moved): the ranks load different geometry.
@@ -79,24 +88,10 @@ struct.pack_into('<f', b, 0, x + 0.25)   # the floor's first vertex
 open(sys.argv[2], 'wb').write(b)
 PY
     cmp -s "$scene" "$tmp/b/cornell-bunny.gltf" || fail "the copied .gltf differs"
-    "$mpiexec" --bind-to none -np 1 "$tessera" render "$scene" --mpi -o "$tmp/x.exr" --quiet "${small[@]}" : \
-      -np 1 "$tessera" render "$tmp/b/cornell-bunny.gltf" --mpi -o "$tmp/x.exr" --quiet "${small[@]}" >"$tmp/out.txt" 2>&1
-    rc=$?
-    cat "$tmp/out.txt"
-    [ "$rc" -ne 0 ] || fail "ranks with different buffers rendered (exit 0)"
-    grep -q "rank 1's scene, config or build differs" "$tmp/out.txt" || fail "the message does not name rank 1"
-    [ ! -e "$tmp/x.exr" ] || fail "an image was written"
-    echo "ok  buffer mismatch refused"
+    refused "another .bin on rank 1" "rank 1's scene, config or build differs" "$tmp/b/cornell-bunny.gltf"
     ;;
   load_failure)
-    "$mpiexec" --bind-to none -np 1 "$tessera" render "$scene" --mpi -o "$tmp/x.exr" --quiet "${small[@]}" : \
-      -np 1 "$tessera" render "$tmp/missing.gltf" --mpi -o "$tmp/x.exr" --quiet "${small[@]}" >"$tmp/out.txt" 2>&1
-    rc=$?
-    cat "$tmp/out.txt"
-    [ "$rc" -ne 0 ] || fail "a rank without its scene rendered (exit 0)"
-    grep -q "tessera: rank 1 of 2: .*missing.gltf" "$tmp/out.txt" || fail "the message does not name rank 1 and the file"
-    [ ! -e "$tmp/x.exr" ] || fail "an image was written"
-    echo "ok  load failure names its rank"
+    refused "a missing scene on rank 1" "tessera: rank 1 of 2: .*missing.gltf" "$tmp/missing.gltf"
     ;;
   hung_rank)
     # Rank 1 stopped (SIGSTOP) in the middle of the frame: rank 0 names it after --mpi-timeout and the job ends.
