@@ -222,6 +222,12 @@ void DistributedPasses::stop_workers() {
   idle_.clear();
 }
 
+bool DistributedPasses::tiles_held() const {
+  for (const std::deque<uint32_t>& held : in_flight_)
+    if (!held.empty()) return true;
+  return false;
+}
+
 ClusterStats DistributedPasses::stats(int threads) const {
   ClusterStats s = stats_;
   s.finish(threads, wall_seconds_);

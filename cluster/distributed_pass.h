@@ -28,6 +28,9 @@ class DistributedPasses {
   ScheduleResult run(RenderSession& session, const PassWork& work);
   /// After the last pass: tells every other rank the frame is done.
   void stop_workers();
+  /// Whether some rank holds a tile rank 0 has not had back (after a
+  /// failed pass: those ranks' state is unknown).
+  [[nodiscard]] bool tiles_held() const;
   /// The per-rank figures so far (idle times set).
   [[nodiscard]] ClusterStats stats(int threads) const;
 

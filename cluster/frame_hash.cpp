@@ -53,16 +53,13 @@ uint64_t scene_content_hash(uint64_t h, const Scene& scene) {
   return h;
 }
 
-}  // namespace
-
-uint64_t frame_hash(const std::string& scene_bytes, const Scene& scene, const RgbImage* environment_map,
-                    const std::string& config_json) {
+/// The scene's content, then `environment(h)`, then the parts given whole.
+template <typename HashEnvironment>
+uint64_t frame_hash_with(const std::string& scene_bytes, const Scene& scene, HashEnvironment environment,
+                         const std::string& config_json) {
   uint64_t h = 0xcbf29ce484222325ULL;
   h = scene_content_hash(h, scene);
-  if (environment_map) {
-    h = fnv1a(h, std::to_string(environment_map->width) + "x" + std::to_string(environment_map->height));
-    h = fnv1a(h, environment_map->rgb);
-  }
+  h = environment(h);
   // Lengths between the parts, so that bytes moved from one to the next still differ.
   for (const std::string_view part : {std::string_view(scene_bytes), std::string_view(config_json),
                                       std::string_view(TESSERA_BUILD_ID " " __DATE__ " " __TIME__)}) {
@@ -70,6 +67,34 @@ uint64_t frame_hash(const std::string& scene_bytes, const Scene& scene, const Rg
     h = fnv1a(h, part);
   }
   return h;
+}
+
+}  // namespace
+
+uint64_t frame_hash(const std::string& scene_bytes, const Scene& scene, const RgbImage* environment_map,
+                    const std::string& config_json) {
+  return frame_hash_with(scene_bytes, scene, [&](uint64_t h) {
+    if (!environment_map) return h;
+    h = fnv1a(h, std::to_string(environment_map->width) + "x" + std::to_string(environment_map->height));
+    return fnv1a(h, environment_map->rgb);
+  }, config_json);
+}
+
+uint64_t frame_hash(const std::string& scene_bytes, const Scene& scene, const EnvironmentLight* environment,
+                    const std::string& config_json) {
+  return frame_hash_with(scene_bytes, scene, [&](uint64_t h) {
+    if (!environment || environment->is_uniform()) return h;
+    h = fnv1a(h, std::to_string(environment->width()) + "x" + std::to_string(environment->height()));
+    std::vector<float> row(size_t(environment->width()) * 3);
+    for (int j = 0; j < environment->height(); ++j) {
+      for (int i = 0; i < environment->width(); ++i) {
+        const vec3 t = environment->texel(i, j);
+        for (int c = 0; c < 3; ++c) row[size_t(i) * 3 + size_t(c)] = t[c];
+      }
+      h = fnv1a(h, std::string_view(reinterpret_cast<const char*>(row.data()), row.size() * sizeof(float)));
+    }
+    return h;
+  }, config_json);
 }
 
 int first_mismatching_rank(const MpiRuntime& mpi, uint64_t hash) {

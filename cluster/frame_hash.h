@@ -6,6 +6,7 @@
 /// build. Rank 0 gathers every rank's hash before any tile is rendered.
 #include "cluster/mpi_runtime.h"
 #include "core/image.h"
+#include "lights/environment_light.h"
 #include "scene/scene.h"
 
 #include <cstdint>
@@ -17,6 +18,10 @@ namespace tessera::cluster {
 /// environment map (null: none), `config_json` and the build id.
 [[nodiscard]] uint64_t frame_hash(const std::string& scene_bytes, const Scene& scene, const RgbImage* environment_map,
                                   const std::string& config_json);
+/// The same with an image environment's light as the server prepares it
+/// (its texels, strength applied; null or uniform: none).
+[[nodiscard]] uint64_t frame_hash(const std::string& scene_bytes, const Scene& scene,
+                                  const EnvironmentLight* environment, const std::string& config_json);
 
 /// Collective: the lowest rank whose hash differs from rank 0's, or −1 when
 /// all agree; every rank gets the same answer. Rank 0 prints the mismatch.

@@ -27,9 +27,23 @@ FrameResult render_frame(const MpiRuntime& mpi, ArenaPool& pool, const Scene& sc
     return out;
   }
   DistributedPasses passes(mpi, pool, cfg, rank_timeout_s);
-  out.render = render_scene_with(pool, scene, cfg, cb,
-                                 [&](RenderSession& s, const PassWork& w) { return passes.run(s, w); });
-  passes.stop_workers();
+  try {
+    out.render = render_scene_with(pool, scene, cfg, cb,
+                                   [&](RenderSession& s, const PassWork& w) { return passes.run(s, w); });
+  } catch (const std::exception& e) {
+    if (passes.tiles_held()) throw RanksInDoubt(e.what());
+    try {
+      passes.stop_workers();
+    } catch (const std::exception& stop) {
+      throw RanksInDoubt(stop.what());
+    }
+    throw;
+  }
+  try {
+    passes.stop_workers();
+  } catch (const std::exception& e) {
+    throw RanksInDoubt(e.what());
+  }
   out.cluster = passes.stats(threads);
   return out;
 }

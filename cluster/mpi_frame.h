@@ -11,8 +11,16 @@
 #include "scheduler/render_scene.h"
 
 #include <optional>
+#include <stdexcept>
 
 namespace tessera::cluster {
+
+/// A frame that failed while other ranks held its tiles (or would not
+/// stop): their state is unknown, and no later frame can count on them.
+/// The message is the cause's.
+struct RanksInDoubt : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
 
 struct FrameResult {
   std::optional<RenderResult> render;  ///< rank 0 only
@@ -22,7 +30,9 @@ struct FrameResult {
 /// Collective over MPI_COMM_WORLD. `cb` as for render_scene(); only rank
 /// 0's reference, progress and pass callbacks are used. A rank silent for
 /// `rank_timeout_s` while it holds a tile fails the frame on rank 0
-/// (std::runtime_error naming it).
+/// (std::runtime_error naming it). On rank 0 a failure while no other rank
+/// holds a tile stops the others cleanly, ready for another frame, and
+/// rethrows; one while they do throws RanksInDoubt.
 [[nodiscard]] FrameResult render_frame(const MpiRuntime& mpi, ArenaPool& pool, const Scene& scene,
                                        const RenderConfig& cfg, const RenderCallbacks& cb, double rank_timeout_s);
 

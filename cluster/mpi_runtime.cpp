@@ -12,15 +12,17 @@
 
 namespace tessera::cluster {
 
-MpiRuntime::MpiRuntime() {
+MpiRuntime::MpiRuntime(MpiThreads threads) {
+  const int wanted = threads == MpiThreads::Funneled ? MPI_THREAD_FUNNELED : MPI_THREAD_SERIALIZED;
   int provided = MPI_THREAD_SINGLE;
-  MPI_Init_thread(nullptr, nullptr, MPI_THREAD_FUNNELED, &provided);
+  MPI_Init_thread(nullptr, nullptr, wanted, &provided);
   MPI_Comm_rank(MPI_COMM_WORLD, &rank_);
   MPI_Comm_size(MPI_COMM_WORLD, &size_);
-  if (provided < MPI_THREAD_FUNNELED) {
+  if (provided < wanted) {
     MPI_Finalize();
-    throw std::runtime_error("--mpi: the MPI library offers thread level " + std::to_string(provided) +
-                             ", below MPI_THREAD_FUNNELED, which rank 0's render threads beside its MPI thread need");
+    throw std::runtime_error("--mpi: the MPI library offers thread level " + std::to_string(provided) + ", below " +
+                             (threads == MpiThreads::Funneled ? "MPI_THREAD_FUNNELED" : "MPI_THREAD_SERIALIZED") +
+                             ", which render threads beside the thread that calls MPI need");
   }
 }
 

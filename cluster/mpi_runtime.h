@@ -1,15 +1,20 @@
 #pragma once
-/// MPI for the life of one `tessera render --mpi`: initialised with the
-/// thread level the cluster code needs (only the main thread calls MPI, so
-/// MPI_THREAD_FUNNELED) and finalised when it goes out of scope.
+/// MPI for the life of one `tessera render --mpi` or `serve --mpi`:
+/// initialised with the thread level the caller needs and finalised when it
+/// goes out of scope.
 #include <functional>
 
 namespace tessera::cluster {
 
+/// Which threads call MPI: only the one that made the MpiRuntime (a render),
+/// or one at a time any thread (the server's render thread, beside the main
+/// thread that makes and ends the runtime).
+enum class MpiThreads { Funneled, Serialized };
+
 class MpiRuntime {
  public:
-  /// Throws std::runtime_error when the library offers less than MPI_THREAD_FUNNELED.
-  MpiRuntime();
+  /// Throws std::runtime_error when the library offers less than `threads` asks.
+  explicit MpiRuntime(MpiThreads threads = MpiThreads::Funneled);
   ~MpiRuntime();
   MpiRuntime(const MpiRuntime&) = delete;
   MpiRuntime& operator=(const MpiRuntime&) = delete;

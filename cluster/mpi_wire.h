@@ -3,8 +3,11 @@
 /// A worker asks (kRequest, or a kResult that asks for more), rank 0 answers
 /// with one tile (kWork) or, once the frame is done, kStop. A worker keeps
 /// kTilesInFlight requests open, so its next tile is there when it finishes
-/// one and the round trip costs it no time. Only the main thread of each
-/// rank calls these.
+/// one and the round trip costs it no time. Between the frames of the
+/// service (job_channel.h) rank 0 sends a job's request (kJob), each rank
+/// answers with its frame hash or why it cannot render it (kReady), and
+/// rank 0 says render (kGo) or skip (kSkip), or lets the ranks go (kQuit).
+/// One thread of each rank at a time calls these.
 #include <cstddef>
 #include <cstdint>
 #include <deque>
@@ -14,7 +17,7 @@
 
 namespace tessera::cluster {
 
-enum Tag : int { kRequest = 1, kWork = 2, kResult = 3, kStop = 4 };
+enum Tag : int { kRequest = 1, kWork = 2, kResult = 3, kStop = 4, kJob = 5, kReady = 6, kGo = 7, kSkip = 8, kQuit = 9 };
 inline constexpr int kTilesInFlight = 2;
 
 /// Waits for the next message from `source` (MPI_ANY_SOURCE: anyone) and

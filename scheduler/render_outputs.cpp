@@ -42,8 +42,7 @@ void write_render_outputs(const RenderOutputs& out, const Film& film, const Rend
                           const nlohmann::json& extra_stats) {
   const ImageFormat format = image_format_for(out.image, out.image_field);
   ImageOutputOptions opt;
-  opt.exr = film_exr_options(st, cfg);
-  if (extra_stats.is_object()) opt.exr.attributes.update(extra_stats);
+  opt.exr = film_exr_options(st, cfg, extra_stats);
   opt.display = out.display;
   opt.comment = stats_comment(st, cfg);
   StagedOutputs staged;
@@ -51,9 +50,7 @@ void write_render_outputs(const RenderOutputs& out, const Film& film, const Rend
   const std::vector<ChannelPlane> extra = holds_extra_channels(format) ? film.extra_channels() : std::vector<ChannelPlane>{};
   staged.stage(out.image, [&](const std::string& tmp) { write_image(tmp, format, image, opt, extra); });
   if (!out.stats.empty()) {
-    nlohmann::json doc = stats_document(st, cfg);
-    if (extra_stats.is_object()) doc.update(extra_stats);
-    staged.stage_text(out.stats, doc.dump(2) + "\n");
+    staged.stage_text(out.stats, stats_document(st, cfg, extra_stats).dump(2) + "\n");
   }
   staged.commit();
 }

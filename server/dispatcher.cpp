@@ -9,12 +9,14 @@
 
 namespace tessera::server {
 
-Dispatcher::Dispatcher(Metrics& metrics, JobStore& store, RequestLoader load, size_t max_queue, PreparedSceneCache& cache)
+Dispatcher::Dispatcher(Metrics& metrics, JobStore& store, RequestLoader load, size_t max_queue, PreparedSceneCache& cache,
+                       FrameRenderer render)
     : metrics_(metrics),
       store_(store),
       load_(std::move(load)),
       max_queue_(max_queue),
       cache_(cache),
+      render_(std::move(render)),
       thread_([this] { run(); }) {}
 
 Dispatcher::~Dispatcher() { shutdown(ShutdownMode::Cancel); }
@@ -152,8 +154,10 @@ void Dispatcher::run_job(const std::shared_ptr<Job>& job) {
     cb.prepared = prepared.prepared;
     cb.prepared_reused = prepared.hit;
     cb.flip = true;
-    RenderResult r = render_scene(pool_, *req.scene.scene, job->config(), cb);
+    RenderedFrame frame = render_(pool_, *job, req, job->config(), cb);
+    RenderResult& r = frame.render;
     metrics_.render(r.stats.counters.rays(), r.stats.render_seconds);
+    metrics_.rank_tiles(frame.rank_tiles);
     bool give_back = false;
     {
       std::lock_guard lock(mu_);
@@ -162,8 +166,8 @@ void Dispatcher::run_job(const std::shared_ptr<Job>& job) {
     if (give_back) {
       job->requeue(false);  // stopped by the shutdown, not by its client: it runs again on the next start
     } else {
-      std::optional<StoredImages> stored = store_.save_images(*job, r);
-      job->finish(std::move(r), std::move(stored));
+      std::optional<StoredImages> stored = store_.save_images(*job, r, frame.extra_stats);
+      job->finish(std::move(r), std::move(stored), frame.extra_stats);
     }
   } catch (const ApiError& e) {  // a stored request that no longer loads (a named scene removed)
     job->fail(e.code(), e.what());

@@ -11,6 +11,7 @@
 /// (and so the job database) before the next job starts.
 #include "scheduler/arena_pool.h"
 #include "scheduler/prepared_scene.h"
+#include "server/frame_renderer.h"
 #include "server/job.h"
 #include "server/job_store.h"
 #include "server/server_options.h"
@@ -31,8 +32,10 @@ class Dispatcher {
   /// `load` loads a queued job's request when it starts (accepted jobs hold
   /// their checked request, jobs read back from the database their stored
   /// one), on the dispatcher's thread; `cache`: where jobs find their
-  /// scenes' accels and light tables built before, and leave them.
-  Dispatcher(Metrics& metrics, JobStore& store, RequestLoader load, size_t max_queue, PreparedSceneCache& cache);
+  /// scenes' accels and light tables built before, and leave them;
+  /// `render`: how a job's frame is rendered (here, or across MPI ranks).
+  Dispatcher(Metrics& metrics, JobStore& store, RequestLoader load, size_t max_queue, PreparedSceneCache& cache,
+             FrameRenderer render = render_here);
   ~Dispatcher();  ///< shutdown(Cancel) if not done yet
   Dispatcher(const Dispatcher&) = delete;
   Dispatcher& operator=(const Dispatcher&) = delete;
@@ -68,6 +71,7 @@ class Dispatcher {
   const size_t max_queue_;
   ArenaPool pool_;  ///< used by the dispatcher thread only
   PreparedSceneCache& cache_;
+  const FrameRenderer render_;
   mutable std::mutex mu_;
   std::condition_variable cv_;
   std::deque<std::shared_ptr<Job>> queue_;

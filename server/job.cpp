@@ -207,6 +207,12 @@ void Job::on_tile(const Tile& t, const Film& film) {
     }
 }
 
+Json Job::request_body() const {
+  std::lock_guard lock(mu_);
+  const Json scene = scene_spec_ ? *scene_spec_ : request_ ? request_->scene_spec : Json();
+  return {{"scene", scene}, {"config", Json::parse(config_.to_json().dump())}};
+}
+
 RenderCallbacks Job::callbacks() {
   RenderCallbacks cb;
   cb.cancel = &cancel_;
@@ -220,17 +226,17 @@ RenderCallbacks Job::callbacks() {
   return cb;
 }
 
-void Job::finish(RenderResult&& r, std::optional<StoredImages> stored) {
+void Job::finish(RenderResult&& r, std::optional<StoredImages> stored, const nlohmann::json& extra_stats) {
   r.stats.load_seconds = load_seconds_;
   std::lock_guard lock(mu_);
-  stats_doc_ = stats_document(r.stats, config_);
+  stats_doc_ = stats_document(r.stats, config_, extra_stats);
   render_seconds_ = r.stats.render_seconds;
   if (!r.stats.cancelled) {
     if (stored) {
       stored_ = std::move(*stored);
       image_bytes_ = stored_.bytes;
     } else {
-      exr_options_ = film_exr_options(r.stats, config_);
+      exr_options_ = film_exr_options(r.stats, config_, extra_stats);
       image_ = r.film.image();
       channels_ = r.film.extra_channels();
       image_bytes_ = int64_t(image_.rgb.size() * sizeof(float));

@@ -101,11 +101,15 @@ class Job {
   /// (ApiError when it does not load). Kept until the job is final, so a
   /// retry renders the same request.
   [[nodiscard]] const RenderRequest& request(const RequestLoader& load);
+  /// {"scene", "config"} as the job database stores them: what another
+  /// process loads the same request from.
+  [[nodiscard]] Json request_body() const;
   /// The callbacks that feed progress, the live preview and pass events.
   [[nodiscard]] RenderCallbacks callbacks();
   /// Running → Done with the image (in files when `stored`), or → Cancelled
-  /// when the render was cancelled.
-  void finish(RenderResult&& result, std::optional<StoredImages> stored);
+  /// when the render was cancelled. `extra_stats`: keys added to its stats
+  /// document (an object, or null).
+  void finish(RenderResult&& result, std::optional<StoredImages> stored, const nlohmann::json& extra_stats = nullptr);
   /// Running or Queued → Failed, with an error code ("render_failed",
   /// "invalid" for a stored request that no longer loads, "interrupted").
   void fail(const std::string& code, const std::string& message);

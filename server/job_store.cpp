@@ -132,12 +132,13 @@ std::vector<std::shared_ptr<Job>> JobStore::list(const JobFilter& f, bool* more)
   return out;
 }
 
-std::optional<StoredImages> JobStore::save_images(const Job& job, const RenderResult& r) const {
+std::optional<StoredImages> JobStore::save_images(const Job& job, const RenderResult& r,
+                                                  const nlohmann::json& extra_stats) const {
   if (!db_ || !job.durable() || r.stats.cancelled) return std::nullopt;
   RenderStats st = r.stats;
   st.load_seconds = job.load_seconds();
   const RgbImage image = r.film.image();
-  const std::vector<uint8_t> exr = encode_exr(image, film_exr_options(st, job.config()), r.film.extra_channels());
+  const std::vector<uint8_t> exr = encode_exr(image, film_exr_options(st, job.config(), extra_stats), r.film.extra_channels());
   const std::vector<uint8_t> png = encode_preview_png(image);
   StoredImages s;
   s.exr = data_dir_->write_image(job.id() + ".exr", exr);

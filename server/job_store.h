@@ -73,7 +73,8 @@ class JobStore {
   // --- the dispatcher's side -------------------------------------------
   /// Writes a finished render's EXR and PNG into the data directory for a
   /// durable job; nullopt for an in-memory one. StoreError on a failed write.
-  [[nodiscard]] std::optional<StoredImages> save_images(const Job& job, const RenderResult& r) const;
+  [[nodiscard]] std::optional<StoredImages> save_images(const Job& job, const RenderResult& r,
+                                                        const nlohmann::json& extra_stats = nullptr) const;
   /// Writes the job's state to its row (durable jobs only).
   void persist(const Job& job);
   void persist_priority(const Job& job);

@@ -34,6 +34,16 @@ void Metrics::render(uint64_t rays, double seconds) {
   ++renders_;
 }
 
+void Metrics::set_ranks(int ranks) {
+  std::lock_guard lock(mu_);
+  rank_tiles_.assign(size_t(ranks < 1 ? 1 : ranks), 0);
+}
+
+void Metrics::rank_tiles(const std::vector<uint64_t>& tiles) {
+  std::lock_guard lock(mu_);
+  for (size_t r = 0; r < tiles.size() && r < rank_tiles_.size(); ++r) rank_tiles_[r] += tiles[r];
+}
+
 uint64_t Metrics::jobs_in(JobState s) const { return uint64_t(std::max<int64_t>(0, jobs_[size_t(s)].load(std::memory_order_relaxed))); }
 
 namespace {
@@ -76,6 +86,12 @@ std::string Metrics::prometheus_text(size_t queue_length, const PreparedSceneCac
          "Requests whose image environment's light was built before.", cache.environment_hits);
   metric(o, "tessera_environment_cache_misses_total", "counter", "Requests that decoded and built it.",
          cache.environment_misses);
+  metric(o, "tessera_mpi_ranks", "gauge", "MPI ranks the jobs render on (1: this process alone).",
+         rank_tiles_.size());
+  o << "# HELP tessera_rank_tiles_total Tiles rendered on each MPI rank, all jobs across ranks.\n"
+       "# TYPE tessera_rank_tiles_total counter\n";
+  for (size_t r = 0; r < rank_tiles_.size(); ++r)
+    o << "tessera_rank_tiles_total{rank=\"" << r << "\"} " << rank_tiles_[r] << "\n";
   o << "# HELP tessera_token_requests_total Requests that presented a valid token, by the token's name.\n"
        "# TYPE tessera_token_requests_total counter\n";
   for (const auto& [name, n] : authorized_) o << "tessera_token_requests_total{token=\"" << name << "\"} " << n << "\n";

@@ -11,6 +11,7 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace tessera::server {
 
@@ -35,6 +36,10 @@ class Metrics {
   void unauthorized();
   /// A render finished (done or cancelled): its rays and tile-loop seconds.
   void render(uint64_t rays, double seconds);
+  /// The MPI ranks the server renders on (1: this process alone).
+  void set_ranks(int ranks);
+  /// A render across ranks finished: the tiles each rank rendered (empty: rendered alone).
+  void rank_tiles(const std::vector<uint64_t>& tiles);
 
   [[nodiscard]] uint64_t jobs_in(JobState s) const;
   /// The exposition text; the queue length and the prepared-scene cache's
@@ -50,6 +55,7 @@ class Metrics {
   double render_seconds_ = 0.0;
   uint64_t rays_ = 0;
   uint64_t renders_ = 0;
+  std::vector<uint64_t> rank_tiles_ = std::vector<uint64_t>(1, 0);  ///< by rank: tiles rendered, all jobs
   std::array<std::atomic<int64_t>, 5> jobs_{};
 };
 

@@ -312,7 +312,7 @@ std::string RenderServer::route_label(const std::string& method, const std::stri
   return "other";
 }
 
-RenderServer::RenderServer(ServerOptions opt)
+RenderServer::RenderServer(ServerOptions opt, FrameRenderer render)
     : opt_(std::move(opt)),
       tokens_(opt_.token_file.empty() ? AccessTokens() : AccessTokens::load(opt_.token_file)),
       scenes_(opt_.scenes_dir, memory_shares(opt_).loaded_scenes),
@@ -321,11 +321,12 @@ RenderServer::RenderServer(ServerOptions opt)
              opt_.data_dir.empty() ? nullptr : std::make_unique<DataDir>(opt_.data_dir)),
       dispatcher_(
           metrics_, store_, [this](const Json& body) { return parse_render_request(body, scenes_, prepared_, opt_); },
-          size_t(std::max(0, opt_.max_queue)), prepared_),
+          size_t(std::max(0, opt_.max_queue)), prepared_, std::move(render)),
       http_(std::make_unique<HttpServer>(
           http_limits(opt_),
           opt_.tls_cert.empty() ? nullptr : std::make_shared<const TlsContext>(opt_.tls_cert, opt_.tls_key))) {
   install_routes();
+  metrics_.set_ranks(opt_.ranks);
   (void)dispatcher_.submit(store_.recover(&metrics_), /*recovered=*/true);
   store_.retain();  // limits lowered since the last run apply at once
 }
@@ -489,7 +490,7 @@ bool RenderServer::refuse_unauthorized(const Request& req, Response& res) {
 
 void RenderServer::get_healthz(const Request&, Response& res) {
   if (draining_) throw ApiError(503, "shutting_down", "the server is shutting down");
-  send_json(res, 200, {{"status", "ok"}, {"queue_length", dispatcher_.queue_length()}});
+  send_json(res, 200, {{"status", "ok"}, {"queue_length", dispatcher_.queue_length()}, {"ranks", opt_.ranks}});
 }
 
 void RenderServer::get_web_asset(const Request& req, Response& res) {

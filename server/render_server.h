@@ -7,6 +7,7 @@
 /// ones queued again, in their order.
 #include "server/access_tokens.h"
 #include "server/dispatcher.h"
+#include "server/frame_renderer.h"
 #include "server/job_store.h"
 #include "server/metrics.h"
 #include "server/scene_source.h"
@@ -33,7 +34,8 @@ class RenderServer {
  public:
   /// StoreError when opt.data_dir cannot be used (locked by another
   /// server, corrupt, of another schema, unwritable).
-  explicit RenderServer(ServerOptions opt);
+  /// `render`: how jobs are rendered (here, or across MPI ranks: opt.ranks).
+  explicit RenderServer(ServerOptions opt, FrameRenderer render = render_here);
   ~RenderServer();
   RenderServer(const RenderServer&) = delete;
   RenderServer& operator=(const RenderServer&) = delete;

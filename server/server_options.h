@@ -43,6 +43,8 @@ struct ServerOptions {
   /// min(1 GiB, max_memory / 8).
   uint64_t scene_cache_bytes = kFromBudget;
   ShutdownMode on_shutdown = ShutdownMode::Requeue;
+  /// The MPI ranks jobs render on (`serve --mpi`); 1: this process alone.
+  int ranks = 1;
   bool log_requests = false;       ///< one line per request on stderr
   /// Bearer tokens (AccessTokens' file format) every /v1 route and the web
   /// page need; "" serves them to anyone who can connect.

@@ -60,4 +60,17 @@ if(TESSERA_WITH_MPI)
               ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR})
     set_tests_properties(mpi_frame_${case} PROPERTIES TIMEOUT 120)
   endforeach()
+  # The service across MPI ranks against one process.
+  foreach(case answers_np2 answers_np3 scene_mismatch)
+    add_test(NAME mpi_serve_${case}
+      COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/mpi_serve_test.sh ${case} $<TARGET_FILE:tessera>
+              ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR})
+    set_tests_properties(mpi_serve_${case} PROPERTIES TIMEOUT 180)
+  endforeach()
+else()
+  # Without MPI the mpi_* cases are not built; --mpi must say so.
+  add_test(NAME mpi_not_built
+    COMMAND bash -c "echo 'MPI not found at configure time: the mpi_frame_* and mpi_serve_* cases are not built'; \
+      out=$($<TARGET_FILE:tessera> render ${PROJECT_SOURCE_DIR}/scenes/cornell-bunny.gltf --mpi -o x.exr 2>&1); rc=$?; \
+      echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q 'not compiled in'")
 endif()

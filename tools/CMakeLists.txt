@@ -14,7 +14,8 @@ add_executable(tessera tessera.cpp render_command.cpp serve_command.cpp submit_c
 target_link_libraries(tessera PRIVATE tessera_cli tessera_client tessera_server)
 if(TESSERA_WITH_MPI)
   target_link_libraries(tessera PRIVATE tessera_cluster)
-  set_source_files_properties(render_command.cpp PROPERTIES COMPILE_DEFINITIONS TESSERA_WITH_MPI=1)
+  target_sources(tessera PRIVATE serve_ranks.cpp)
+  set_source_files_properties(render_command.cpp serve_command.cpp PROPERTIES COMPILE_DEFINITIONS TESSERA_WITH_MPI=1)
 endif()
 
 # The lab commands, which `tessera` runs through this executable.

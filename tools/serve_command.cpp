@@ -14,11 +14,17 @@
 
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <optional>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
 #include <thread>
+
+#ifdef TESSERA_WITH_MPI
+#include "cluster/mpi_runtime.h"
+#include "tools/serve_ranks.h"
+#endif
 
 namespace tessera::cli {
 namespace {
@@ -78,6 +84,13 @@ options:
                         start, the rest are cancelled), cancel or finish the
                         queued and running jobs
   --log                 one line per request on stderr
+  --mpi                 under `mpirun -np N tessera serve --mpi ...`: rank 0
+                        serves HTTP and renders each job across all N ranks
+                        (tiles handed out as for `render --mpi`); the other
+                        ranks load each job as rank 0 did (named scenes from
+                        their own --scenes folder) and render tiles
+  --mpi-timeout S       with --mpi: a rank silent S seconds while it holds a
+                        tile or owes an answer stops every rank (default 300)
   -h, --help            this text
 )";
 
@@ -111,12 +124,101 @@ uint64_t parse_count(const std::string& flag, const std::string& v, uint64_t lo,
   return x;
 }
 
+/// Serves until SIGINT or SIGTERM, jobs rendered by `render`; `release`
+/// runs once no job renders any more, before the process ends.
+int serve(const server::ServerOptions& opt, server::FrameRenderer render, const std::function<void()>& release) {
+  // SIGINT and SIGTERM: a handler (not sigwait, since libraries such as
+  // OpenBLAS start threads of their own that block nothing) writes the signal
+  // to a pipe; a watcher thread reads it and shuts the server down.
+  if (pipe(g_signal_pipe) != 0) throw std::runtime_error("cannot create the signal pipe");
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESTART;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  // Our own threads (inheriting this mask) never take them; only the watcher
+  // does, so no listen or render call is interrupted, and a sanitizer that
+  // defers handlers to the next libc call finds the watcher in poll().
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
+
+  std::optional<server::RenderServer> made;
+  try {
+    made.emplace(opt, std::move(render));
+  } catch (const server::StoreError& e) {
+    throw InputError(InputError::Kind::Invalid, {}, e.what());  // the data directory is input: exit 2, one line
+  }
+  server::RenderServer& srv = *made;
+  const int port = srv.bind();
+  std::printf("tessera serve: listening on %s://%s:%d (scenes %s, %d threads per job at most, jobs %s%s)\n",
+              opt.tls_cert.empty() ? "http" : "https", opt.host.c_str(), port, opt.scenes_dir.c_str(), opt.resolved_max_threads(),
+              opt.data_dir.empty() ? "in memory only" : ("kept in " + opt.data_dir).c_str(),
+              opt.ranks > 1 ? (", rendered across " + std::to_string(opt.ranks) + " MPI ranks").c_str() : "");
+  std::fflush(stdout);
+
+  std::atomic<bool> done{false};
+  std::thread watcher([&] {
+    pthread_sigmask(SIG_UNBLOCK, &stop_signals, nullptr);
+    while (!done) {
+      pollfd p{g_signal_pipe[0], POLLIN, 0};
+      if (poll(&p, 1, 100) <= 0) continue;
+      unsigned char sig = 0;
+      if (read(g_signal_pipe[0], &sig, 1) != 1) continue;
+      std::fprintf(stderr, "tessera serve: %s, shutting down (%s jobs)\n", sig == SIGINT ? "SIGINT" : "SIGTERM",
+                   opt.on_shutdown == server::ShutdownMode::Cancel   ? "cancelling"
+                   : opt.on_shutdown == server::ShutdownMode::Finish ? "finishing"
+                                                                     : "keeping stored");
+      // A signal is honoured within a second: jobs are requeued or
+      // cancelled first, then a request still being parsed is cut off
+      // rather than waited for (it was never accepted, or it is stored).
+      if (!srv.shutdown(std::chrono::milliseconds(500))) {
+        release();
+        std::fprintf(stderr, "tessera serve: stopped (requests still being read or parsed were cut off)\n");
+        std::fflush(stderr);
+        _exit(0);
+      }
+      return;
+    }
+  });
+  srv.run();
+  done = true;
+  watcher.join();
+  srv.shutdown();
+  release();
+  std::fprintf(stderr, "tessera serve: stopped\n");
+  return 0;
+}
+
+#ifdef TESSERA_WITH_MPI
+/// `serve --mpi`: rank 0 serves, the others render its jobs' tiles.
+int serve_across_ranks(server::ServerOptions opt, double rank_timeout_s) {
+  const cluster::MpiRuntime mpi(cluster::MpiThreads::Serialized);
+  opt.ranks = mpi.size();
+  return cluster::run_on_every_rank(mpi, [&]() -> int {
+    if (!mpi.root()) {
+      // mpirun passes SIGINT and SIGTERM to every rank: rank 0 shuts the
+      // service down and then lets the others go, so they wait for that.
+      signal(SIGINT, SIG_IGN);
+      signal(SIGTERM, SIG_IGN);
+      serve_as_worker(opt);
+      return 0;
+    }
+    return serve(opt, render_across_ranks(mpi, opt, rank_timeout_s), [&] { release_ranks(mpi); });
+  });
+}
+#endif
+
 }  // namespace
 
 int run_serve(int argc, char** argv) {
   server::ServerOptions opt;
   opt.data_dir = "tessera-data";
-  bool ephemeral = false, data_dir_given = false, insecure = false;
+  bool ephemeral = false, data_dir_given = false, insecure = false, mpi = false, mpi_timeout_given = false;
+  double mpi_timeout_s = 300.0;
   for (ArgCursor args(argc, argv, "serve"); args.next();) {
     const std::string& a = args.arg();
     auto count = [&](uint64_t lo, uint64_t hi) { return parse_count(a, args.value(), lo, hi); };
@@ -156,12 +258,17 @@ int run_serve(int argc, char** argv) {
       else if (m == "finish") opt.on_shutdown = server::ShutdownMode::Finish;
       else throw UsageError("--on-shutdown expects requeue, cancel or finish, got '" + m + "'");
     } else if (a == "--log") opt.log_requests = true;
-    else if (a == "--token-file") opt.token_file = args.value();
+    else if (a == "--mpi") mpi = true;
+    else if (a == "--mpi-timeout") {
+      mpi_timeout_s = double(count(1, 10000000));
+      mpi_timeout_given = true;
+    } else if (a == "--token-file") opt.token_file = args.value();
     else if (a == "--insecure") insecure = true;
     else if (a == "--tls-cert") opt.tls_cert = args.value();
     else if (a == "--tls-key") opt.tls_key = args.value();
     else args.unknown();
   }
+  if (mpi_timeout_given && !mpi) throw UsageError("--mpi-timeout applies with --mpi only");
   if (ephemeral && data_dir_given) throw UsageError("--ephemeral and --data-dir exclude each other");
   if (ephemeral) opt.data_dir.clear();
   if (opt.tls_cert.empty() != opt.tls_key.empty()) throw UsageError("--tls-cert and --tls-key go together");
@@ -173,67 +280,14 @@ int run_serve(int argc, char** argv) {
                          "read, submit and delete jobs\n", opt.host.c_str());
   }
 
-  // SIGINT and SIGTERM: a handler (not sigwait, since libraries such as
-  // OpenBLAS start threads of their own that block nothing) writes the signal
-  // to a pipe; a watcher thread reads it and shuts the server down.
-  if (pipe(g_signal_pipe) != 0) throw std::runtime_error("cannot create the signal pipe");
-  struct sigaction sa {};
-  sa.sa_handler = on_stop_signal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESTART;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-  // Our own threads (inheriting this mask) never take them; only the watcher
-  // does, so no listen or render call is interrupted, and a sanitizer that
-  // defers handlers to the next libc call finds the watcher in poll().
-  sigset_t stop_signals;
-  sigemptyset(&stop_signals);
-  sigaddset(&stop_signals, SIGINT);
-  sigaddset(&stop_signals, SIGTERM);
-  pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
-
-  std::optional<server::RenderServer> made;
-  try {
-    made.emplace(opt);
-  } catch (const server::StoreError& e) {
-    throw InputError(InputError::Kind::Invalid, {}, e.what());  // the data directory is input: exit 2, one line
+  if (mpi) {
+#ifdef TESSERA_WITH_MPI
+    return serve_across_ranks(opt, mpi_timeout_s);
+#else
+    throw UsageError("--mpi is not compiled in: rebuild with MPI installed (Debian: libopenmpi-dev)");
+#endif
   }
-  server::RenderServer& srv = *made;
-  const int port = srv.bind();
-  std::printf("tessera serve: listening on %s://%s:%d (scenes %s, %d threads per job at most, jobs %s)\n",
-              opt.tls_cert.empty() ? "http" : "https", opt.host.c_str(), port, opt.scenes_dir.c_str(), opt.resolved_max_threads(),
-              opt.data_dir.empty() ? "in memory only" : ("kept in " + opt.data_dir).c_str());
-  std::fflush(stdout);
-
-  std::atomic<bool> done{false};
-  std::thread watcher([&] {
-    pthread_sigmask(SIG_UNBLOCK, &stop_signals, nullptr);
-    while (!done) {
-      pollfd p{g_signal_pipe[0], POLLIN, 0};
-      if (poll(&p, 1, 100) <= 0) continue;
-      unsigned char sig = 0;
-      if (read(g_signal_pipe[0], &sig, 1) != 1) continue;
-      std::fprintf(stderr, "tessera serve: %s, shutting down (%s jobs)\n", sig == SIGINT ? "SIGINT" : "SIGTERM",
-                   opt.on_shutdown == server::ShutdownMode::Cancel   ? "cancelling"
-                   : opt.on_shutdown == server::ShutdownMode::Finish ? "finishing"
-                                                                     : "keeping stored");
-      // A signal is honoured within a second: jobs are requeued or
-      // cancelled first, then a request still being parsed is cut off
-      // rather than waited for (it was never accepted, or it is stored).
-      if (!srv.shutdown(std::chrono::milliseconds(500))) {
-        std::fprintf(stderr, "tessera serve: stopped (requests still being read or parsed were cut off)\n");
-        std::fflush(stderr);
-        _exit(0);
-      }
-      return;
-    }
-  });
-  srv.run();
-  done = true;
-  watcher.join();
-  srv.shutdown();
-  std::fprintf(stderr, "tessera serve: stopped\n");
-  return 0;
+  return serve(opt, server::render_here, [] {});
 }
 
 }  // namespace tessera::cli
