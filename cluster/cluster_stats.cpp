@@ -10,11 +10,17 @@ void ClusterStats::finish(int threads, double wall_seconds) {
 }
 
 nlohmann::json ClusterStats::to_json() const {
-  return {{"ranks", ranks},
-          {"rank_tiles", rank_tiles},
-          {"rank_busy_seconds", rank_busy_seconds},
-          {"rank_idle_seconds", rank_idle_seconds},
-          {"bytes_sent", bytes_sent}};
+  nlohmann::json j = {{"ranks", ranks},
+                      {"rank_tiles", rank_tiles},
+                      {"rank_busy_seconds", rank_busy_seconds},
+                      {"rank_idle_seconds", rank_idle_seconds},
+                      {"bytes_sent", bytes_sent},
+                      {"tiles_sent", tiles_sent}};
+  if (link_bytes_per_s > 0.0) {
+    j["link_latency_seconds"] = link_latency_s;
+    j["link_bytes_per_second"] = link_bytes_per_s;
+  }
+  return j;
 }
 
 }  // namespace tessera::cluster

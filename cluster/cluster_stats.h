@@ -15,6 +15,9 @@ struct ClusterStats {
   std::vector<double> rank_busy_seconds;    ///< thread-seconds each rank spent rendering tiles
   std::vector<double> rank_idle_seconds;    ///< threads × the passes' wall time, less the busy time
   uint64_t bytes_sent = 0;                  ///< tile state over the wire, both ways
+  uint64_t tiles_sent = 0;                  ///< tiles rendered on other ranks, all passes
+  /// The link to the other ranks, timed before the frame (link_probe.h); 0: not measured.
+  double link_latency_s = 0.0, link_bytes_per_s = 0.0;
 
   explicit ClusterStats(int rank_count = 1)
       : ranks(rank_count),

@@ -163,6 +163,7 @@ ScheduleResult DistributedPasses::run(RenderSession& session, const PassWork& w)
         remote += h.counters;
         stats_.bytes_sent += msg.size();
         stats_.rank_tiles[size_t(r)]++;
+        stats_.tiles_sent++;
         stats_.rank_busy_seconds[size_t(r)] += h.seconds * double(threads);
         held.pop_front();
         --outstanding;

@@ -1,6 +1,7 @@
 #include "cluster/mpi_frame.h"
 
 #include "cluster/distributed_pass.h"
+#include "cluster/link_probe.h"
 #include "cluster/tile_worker.h"
 #include "scheduler/pass_runner.h"
 
@@ -9,7 +10,7 @@
 namespace tessera::cluster {
 
 FrameResult render_frame(const MpiRuntime& mpi, ArenaPool& pool, const Scene& scene, const RenderConfig& cfg,
-                         const RenderCallbacks& cb, double rank_timeout_s) {
+                         const RenderCallbacks& cb, double rank_timeout_s, bool probe_link) {
   FrameResult out;
   const int threads = cfg.resolved_threads();
   if (mpi.size() == 1) {
@@ -21,6 +22,7 @@ FrameResult render_frame(const MpiRuntime& mpi, ArenaPool& pool, const Scene& sc
     out.cluster.finish(threads, st.render_seconds);
     return out;
   }
+  const LinkFigures link = probe_link ? probe_links(mpi) : LinkFigures{};
   if (!mpi.root()) {
     const std::unique_ptr<RenderSession> session = make_render_session(pool, scene, cfg, cb);
     serve_tiles(pool, *session);
@@ -45,6 +47,8 @@ FrameResult render_frame(const MpiRuntime& mpi, ArenaPool& pool, const Scene& sc
     throw RanksInDoubt(e.what());
   }
   out.cluster = passes.stats(threads);
+  out.cluster.link_latency_s = link.latency_s;
+  out.cluster.link_bytes_per_s = link.bytes_per_s;
   return out;
 }
 

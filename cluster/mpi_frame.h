@@ -32,8 +32,10 @@ struct FrameResult {
 /// `rank_timeout_s` while it holds a tile fails the frame on rank 0
 /// (std::runtime_error naming it). On rank 0 a failure while no other rank
 /// holds a tile stops the others cleanly, ready for another frame, and
-/// rethrows; one while they do throws RanksInDoubt.
+/// rethrows; one while they do throws RanksInDoubt. `probe_link`: time the
+/// links first (link_probe.h), into the stats; every rank must pass the same.
 [[nodiscard]] FrameResult render_frame(const MpiRuntime& mpi, ArenaPool& pool, const Scene& scene,
-                                       const RenderConfig& cfg, const RenderCallbacks& cb, double rank_timeout_s);
+                                       const RenderConfig& cfg, const RenderCallbacks& cb, double rank_timeout_s,
+                                       bool probe_link = false);
 
 }  // namespace tessera::cluster

@@ -81,18 +81,18 @@ std::string scaling_report_text(const ScalingReport& rep, const RenderConfig& cf
 
 std::string scaling_report_csv(const ScalingReport& rep) {
   std::ostringstream csv;
-  csv << "source,threads,seconds,speedup,efficiency,mrays_per_s,tiles_min,tiles_max,imbalance,identical,cpu_cores\n";
+  csv << "source,ranks,threads,seconds,speedup,efficiency,mrays_per_s,tiles_min,tiles_max,imbalance,identical,cpu_cores\n";
   for (const ScalingRun& r : rep.runs)
-    csv << "measured," << r.threads << ',' << format_g(r.seconds) << ',' << format_g(r.speedup) << ',' << format_g(r.efficiency) << ','
+    csv << "measured,1," << r.threads << ',' << format_g(r.seconds) << ',' << format_g(r.speedup) << ',' << format_g(r.efficiency) << ','
         << format_g(r.mrays_per_second) << ',' << r.tiles_min << ',' << r.tiles_max << ',' << format_g(r.imbalance) << ','
         << (r.difference.identical ? "yes" : "no") << ',' << format_g(r.cpu_cores) << '\n';
   for (const ProjectionRow& p : rep.projection) {
     const double one = p.greedy_efficiency * p.threads * p.greedy_seconds;
-    csv << "dynamic-queue," << p.threads << ',' << format_g(p.greedy_seconds) << ',' << format_g(one / p.greedy_seconds) << ','
+    csv << "dynamic-queue,1," << p.threads << ',' << format_g(p.greedy_seconds) << ',' << format_g(one / p.greedy_seconds) << ','
         << format_g(p.greedy_efficiency) << ",," << p.tiles_min << ',' << p.tiles_max << ',' << format_g(p.imbalance) << ",,\n";
-    csv << "lpt," << p.threads << ',' << format_g(p.lpt_seconds) << ',' << format_g(one / p.lpt_seconds) << ','
+    csv << "lpt,1," << p.threads << ',' << format_g(p.lpt_seconds) << ',' << format_g(one / p.lpt_seconds) << ','
         << format_g(p.lpt_efficiency) << ",,,,,,\n";
-    csv << "lower-bound," << p.threads << ',' << format_g(p.bound_seconds) << ',' << format_g(one / p.bound_seconds) << ','
+    csv << "lower-bound,1," << p.threads << ',' << format_g(p.bound_seconds) << ',' << format_g(one / p.bound_seconds) << ','
         << format_g(one / (p.threads * p.bound_seconds)) << ",,,,,,\n";
   }
   return csv.str();

@@ -54,7 +54,8 @@ set_tests_properties(web_page PROPERTIES LABELS browser TIMEOUT 300)
 
 # One frame across MPI ranks against one process (cluster/), when MPI is built.
 if(TESSERA_WITH_MPI)
-  foreach(case matches_np2 matches_np3 progressive singleton hash_mismatch buffer_mismatch load_failure hung_rank)
+  foreach(case matches_np2 matches_np3 progressive singleton hash_mismatch buffer_mismatch load_failure hung_rank
+      without_flag scale_ranks)
     add_test(NAME mpi_frame_${case}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/mpi_frame_test.sh ${case} $<TARGET_FILE:tessera>
               ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR})
@@ -70,7 +71,5 @@ if(TESSERA_WITH_MPI)
 else()
   # Without MPI the mpi_* cases are not built; --mpi must say so.
   add_test(NAME mpi_not_built
-    COMMAND bash -c "echo 'MPI not found at configure time: the mpi_frame_* and mpi_serve_* cases are not built'; \
-      out=$($<TARGET_FILE:tessera> render ${PROJECT_SOURCE_DIR}/scenes/cornell-bunny.gltf --mpi -o x.exr 2>&1); rc=$?; \
-      echo \"$out\"; [ $rc -eq 2 ] && echo \"$out\" | grep -q 'not compiled in'")
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/mpi_not_built_test.sh $<TARGET_FILE:tessera> ${PROJECT_SOURCE_DIR})
 endif()

@@ -20,7 +20,7 @@ endif()
 
 # The lab commands, which `tessera` runs through this executable.
 add_executable(tessera-lab tessera_lab.cpp bench_command.cpp bench_sampler_command.cpp converge_command.cpp
-  scale_command.cpp stability_command.cpp)
+  scale_command.cpp scale_ranks.cpp stability_command.cpp)
 target_link_libraries(tessera-lab PRIVATE tessera_cli tessera_lab tessera_bench)
 
 # The helper scripts beside the executables, in the build tree as in an

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <mutex>
 #include <optional>
@@ -150,6 +151,17 @@ void ProgressBar::update(size_t done, size_t total) {
 
 void ProgressBar::finish() {
   if (enabled_) std::fprintf(stderr, "\n");
+}
+
+void refuse_ranks_without_mpi(const std::string& command) {
+  for (const char* var : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE"}) {
+    const char* v = std::getenv(var);
+    if (v && std::atoi(v) > 1)
+      throw UsageError(command + ": started as one of " + v + " MPI ranks (" + var + "=" + v +
+                       ") without --mpi, so every rank would " +
+                       (command == "serve" ? "serve and render alone" : "render the whole frame alone") +
+                       ": add --mpi");
+  }
 }
 
 }  // namespace tessera::cli

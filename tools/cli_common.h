@@ -60,6 +60,11 @@ void check_optional_output(const std::string& path, const std::string& option);
 void draw_plot(const std::string& script, const std::string& csv, const std::string& png,
                const std::vector<std::string>& extra_args = {});
 
+/// UsageError when this process is one of several MPI ranks (mpirun sets
+/// OMPI_COMM_WORLD_SIZE, MPICH's launchers and Slurm's srun PMI_SIZE) and
+/// `command` runs without --mpi: every rank would do the whole work alone.
+void refuse_ranks_without_mpi(const std::string& command);
+
 int run_render(int argc, char** argv);
 int run_serve(int argc, char** argv);
 int run_submit(int argc, char** argv);

@@ -163,7 +163,10 @@ RenderCallbacks render_callbacks(const RenderInputs& in, const RenderConfig& cfg
 void print_cluster_summary(const cluster::ClusterStats& c) {
   std::printf("ranks    %d, tiles per rank", c.ranks);
   for (const uint64_t t : c.rank_tiles) std::printf(" %llu", (unsigned long long)t);
-  std::printf(", %.1f MB of tile state sent\n", double(c.bytes_sent) * 1e-6);
+  std::printf(", %.1f MB of tile state sent", double(c.bytes_sent) * 1e-6);
+  if (c.link_bytes_per_s > 0.0)
+    std::printf(" (link: %.1f us latency, %.2f GB/s)", c.link_latency_s * 1e6, c.link_bytes_per_s * 1e-9);
+  std::printf("\n");
 }
 
 /// `render --mpi`: every rank loads and checks the same frame; rank 0 writes it.
@@ -181,7 +184,7 @@ int render_across_ranks(const std::string& scene_path, const std::string& refere
     ArenaPool pool;
     ProgressBar bar(!quiet && mpi.root());
     const RenderCallbacks cb = render_callbacks(in, cfg, bar, flip);
-    cluster::FrameResult fr = cluster::render_frame(mpi, pool, in.scene, cfg, cb, rank_timeout_s);
+    cluster::FrameResult fr = cluster::render_frame(mpi, pool, in.scene, cfg, cb, rank_timeout_s, /*probe_link=*/true);
     if (!mpi.root()) return 0;
     bar.finish();
     RenderResult& r = *fr.render;
@@ -239,6 +242,7 @@ int run_render(int argc, char** argv) {
   if (scene_path.empty()) throw UsageError("missing the scene file (see tessera render --help)");
   if (outputs.image.empty()) throw UsageError("missing -o OUT.exr|OUT.png|OUT.jpg (see tessera render --help)");
   if (mpi_timeout_given && !mpi) throw UsageError("--mpi-timeout applies with --mpi only");
+  if (!mpi) refuse_ranks_without_mpi("render");
   if (!mpi) check_render_outputs(outputs);  // under --mpi, rank 0 alone writes them
   if (!display_option.empty() && image_format_of(outputs.image) == ImageFormat::Exr)
     throw UsageError(display_option + " applies to .png, .jpg and .jpeg outputs only (an EXR keeps the linear values)");

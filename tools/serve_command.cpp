@@ -280,6 +280,7 @@ int run_serve(int argc, char** argv) {
                          "read, submit and delete jobs\n", opt.host.c_str());
   }
 
+  if (!mpi) refuse_ranks_without_mpi("serve");
   if (mpi) {
 #ifdef TESSERA_WITH_MPI
     return serve_across_ranks(opt, mpi_timeout_s);

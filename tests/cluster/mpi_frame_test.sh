@@ -9,6 +9,8 @@
 #   buffer_mismatch           ranks whose .gltf is the same but whose .bin differs refuse too
 #   load_failure              a rank that cannot read the scene fails the job, naming the rank
 #   hung_rank                 a rank stopped mid-frame fails the job after --mpi-timeout, named
+#   without_flag              render and serve under mpirun without --mpi refuse (each rank would work alone)
+#   scale_ranks               tessera scale --ranks 1,2,3: every image identical, the model's rows in the CSV
 set -u
 case_name=$1 tessera=$2 mpiexec=$3 src=$4
 scene=$src/scenes/cornell-bunny.gltf
@@ -125,6 +127,37 @@ PY
     grep -q "rank 1 has held tile .* --mpi-timeout" "$tmp/out.txt" || fail "the message does not name rank 1 and the timeout"
     [ ! -e "$tmp/x.exr" ] || fail "an image was written"
     echo "ok  a stopped rank fails the job, named"
+    ;;
+  without_flag)
+    for cmd in "render $scene -o $tmp/x.exr ${small[*]}" "serve --ephemeral --port 0"; do
+      "$mpiexec" --bind-to none -np 2 "$tessera" $cmd >"$tmp/out.txt" 2>&1
+      rc=$?
+      cat "$tmp/out.txt"
+      [ "$rc" -ne 0 ] || fail "$cmd under mpirun without --mpi exited 0"
+      grep -q "started as one of 2 MPI ranks (OMPI_COMM_WORLD_SIZE=2) without --mpi" "$tmp/out.txt" \
+        || fail "$cmd: the message does not say why"
+    done
+    [ ! -e "$tmp/x.exr" ] || fail "an image was written"
+    echo "ok  render and serve without --mpi under mpirun refused"
+    ;;
+  scale_ranks)
+    "$tessera" scale "$scene" --threads 1 --ranks 1,2,3 --project-ranks 2,64 --project-rank-threads 1,16 \
+      "${small[@]}" --set tile_size=8 --csv "$tmp/scale.csv" --mpirun "$mpiexec --bind-to none -np {ranks}" \
+      >"$tmp/out.txt" 2>&1 || { cat "$tmp/out.txt"; fail "scale --ranks failed"; }
+    cat "$tmp/out.txt"
+    python3 - "$tmp/scale.csv" <<'PY' || fail "the CSV lacks the rank rows"
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+measured = {int(r["ranks"]): r for r in rows if r["source"] == "measured-ranks"}
+assert sorted(measured) == [1, 2, 3], measured.keys()
+assert all(r["identical"] == "yes" and float(r["seconds"]) > 0 for r in measured.values())
+model = {(int(r["ranks"]), int(r["threads"])) for r in rows if r["source"] == "rank-model"}
+assert model == {(2, 1), (64, 1), (2, 16), (64, 16)}, model
+assert all(r["ranks"] == "1" for r in rows if r["source"] == "measured")
+PY
+    [ "$(grep -c ' identical$' "$tmp/out.txt")" -ge 3 ] || fail "the rank table does not say identical for each count"
+    grep -q "link: .* us latency" "$tmp/out.txt" || fail "no link figures"
+    echo "ok  scale --ranks"
     ;;
   *) fail "unknown case $case_name" ;;
 esac
