@@ -396,6 +396,7 @@ paths:
                 properties:
                   status: {type: string, enum: [ok]}
                   queue_length: {type: integer}
+                  ranks: {type: integer, description: "MPI ranks jobs render on (serve --mpi); 1 alone"}
         '503': {$ref: '#/components/responses/Unavailable'}
   /metrics:
     get:
@@ -408,7 +409,9 @@ paths:
         tessera_renders_total, tessera_scene_cache_{hits,misses,evictions}_total,
         tessera_scene_cache_bytes, tessera_token_requests_total{token} (by the
         token's name), tessera_unauthorized_requests_total,
-        tessera_http_connections_open, tessera_http_connections_refused_total.
+        tessera_http_connections_open, tessera_http_connections_refused_total,
+        tessera_environment_cache_{hits,misses}_total, tessera_mpi_ranks,
+        tessera_rank_tiles_total{rank} (tiles each MPI rank rendered).
       responses:
         '200':
           description: The metrics.

@@ -62,7 +62,7 @@ if(TESSERA_WITH_MPI)
     set_tests_properties(mpi_frame_${case} PROPERTIES TIMEOUT 120)
   endforeach()
   # The service across MPI ranks against one process.
-  foreach(case answers_np2 answers_np3 scene_mismatch)
+  foreach(case answers_np2 answers_np3 scene_mismatch rank_killed)
     add_test(NAME mpi_serve_${case}
       COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cluster/mpi_serve_test.sh ${case} $<TARGET_FILE:tessera>
               ${MPIEXEC_EXECUTABLE} ${PROJECT_SOURCE_DIR})

@@ -8,6 +8,8 @@
 #   answers_np3    3 ranks: tile sizes, orders, threads and adaptive passes, bit for bit
 #   scene_mismatch rank 1 whose scene file differs fails that job, named, and the
 #                  service goes on with a scene every rank has alike
+#   rank_killed    rank 1 killed mid-job ends every rank (no image, no hang); after a
+#                  restart the job renders, bit for bit
 set -u
 case_name=$1 tessera=$2 mpiexec=$3 src=$4
 tmp=$(mktemp -d)
@@ -154,6 +156,37 @@ PY
     job_field "$id" error | grep -q "rank 1's scene, config or build differs" || fail "the error does not name rank 1"
     echo "ok  a scene that differs on rank 1 fails the job, named"
     served alike alike "${small[@]}" --set threads=1
+    stop_server
+    ;;
+  rank_killed)
+    np=2
+    start_server -np 2 "$tessera" $(serve_args)
+    id=$("$tessera" submit cornell-bunny --server "$url" --set width=160 --set height=120 --set spp=64 --set threads=1 \
+      --set tile_size=8 | tail -1)
+    for _ in $(seq 100); do [ "$(job_field "$id" state)" = running ] && break; sleep 0.1; done
+    sleep 0.5
+    rank1=""
+    for p in $(pgrep -f "serve --mpi --port 0 --scenes $tmp/scenes"); do
+      tr '\0' '\n' </proc/"$p"/environ 2>/dev/null | grep -qx "OMPI_COMM_WORLD_RANK=1" && rank1=$p
+    done
+    [ -n "$rank1" ] || fail "no rank 1 found"
+    kill -KILL "$rank1"
+    start=$(date +%s)
+    wait "$server_pid"
+    rc=$?
+    server_pid=""
+    [ "$rc" -ne 0 ] || fail "mpirun exited 0 after a rank was killed"
+    [ $(( $(date +%s) - start )) -le 30 ] || fail "the job took more than 30 s to end"
+    pgrep -f "serve --mpi --port 0 --scenes $tmp/scenes" >/dev/null && fail "a rank outlived the killed one"
+    echo "ok  a killed rank ended every rank (mpirun exit $rc)"
+    start_server -np 2 "$tessera" $(serve_args)
+    for _ in $(seq 600); do [ "$(job_field "$id" state)" = done ] && break; sleep 0.1; done
+    [ "$(job_field "$id" state)" = done ] || fail "the job running when rank 1 died did not render after the restart"
+    curl -sf "$url/v1/jobs/$id/image.exr" -o "$tmp/after.exr" || fail "no image of the job"
+    "$tessera" render "$tmp/scenes/cornell-bunny.gltf" -o "$tmp/after-one.exr" --quiet --set width=160 \
+      --set height=120 --set spp=64 --set threads=1 --set tile_size=8
+    same_pixels "$tmp/after-one.exr" "$tmp/after.exr" || fail "the job after the restart differs from one process"
+    echo "ok  the job came back after the restart and rendered, bit for bit"
     stop_server
     ;;
   *) fail "unknown case $case_name" ;;

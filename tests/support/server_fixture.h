@@ -36,7 +36,8 @@ inline server::ServerOptions test_options() {
 
 class TestServer {
  public:
-  explicit TestServer(server::ServerOptions opt = test_options()) : srv_(std::move(opt)) {
+  explicit TestServer(server::ServerOptions opt = test_options(), server::FrameRenderer render = server::render_here)
+      : srv_(std::move(opt), std::move(render)) {
     port_ = srv_.bind();
     thread_ = std::thread([this] { srv_.run(); });
   }
