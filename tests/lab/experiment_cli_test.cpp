@@ -129,10 +129,15 @@ TEST_F(ExperimentCli, ScaleChecksImagesAndWritesTables) {
   EXPECT_NE(r.out.find("model check, 2 threads"), std::string::npos) << r.out;
   const auto rows = read_csv(csv);
   ASSERT_EQ(rows.size(), 1u + 2u + 3u * 3u);  // header, 2 measured, 3 projected x 3 sources
+  ASSERT_GE(rows[0].size(), 12u);
   EXPECT_EQ(rows[0][0], "source");
+  EXPECT_EQ(rows[0][1], "ranks");
+  EXPECT_EQ(rows[0][2], "threads");
+  EXPECT_EQ(rows[0][10], "identical");
   EXPECT_EQ(rows[1][0], "measured");
-  EXPECT_EQ(rows[2][1], "2");
-  EXPECT_EQ(rows[2][9], "yes");
+  EXPECT_EQ(rows[2][1], "1");  // one process
+  EXPECT_EQ(rows[2][2], "2");
+  EXPECT_EQ(rows[2][10], "yes");
   const auto lrows = read_csv(layouts);
   ASSERT_EQ(lrows.size(), 5u);
   for (size_t i = 1; i < lrows.size(); ++i) EXPECT_EQ(lrows[i][5], "yes");
