@@ -79,7 +79,7 @@ void JobSender::quit() {
 }
 
 std::optional<std::string> receive_job() {
-  const MPI_Status st = wait_for_message(0);
+  const MPI_Status st = wait_for_message(0, PollBackoff::kIdleSleepUs);
   const std::vector<std::byte> msg = receive_bytes(st);
   if (st.MPI_TAG == kQuit) return std::nullopt;
   if (st.MPI_TAG != kJob)

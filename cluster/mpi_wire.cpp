@@ -14,12 +14,12 @@ bool message_waiting(int source, MPI_Status& status) {
 
 void PollBackoff::sleep() {
   std::this_thread::sleep_for(std::chrono::microseconds(us_));
-  us_ = us_ * 2 > kMaxUs ? kMaxUs : us_ * 2;
+  us_ = us_ * 2 > max_us_ ? max_us_ : us_ * 2;
 }
 
-MPI_Status wait_for_message(int source) {
+MPI_Status wait_for_message(int source, int max_sleep_us) {
   MPI_Status status;
-  PollBackoff backoff;
+  PollBackoff backoff(max_sleep_us);
   while (!message_waiting(source, status)) backoff.sleep();
   return status;
 }

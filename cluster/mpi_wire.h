@@ -24,19 +24,24 @@ inline constexpr int kTilesInFlight = 2;
 /// returns its envelope without receiving it. Polls with sleeps (PollBackoff)
 /// rather than blocking in MPI, whose busy wait would take a core from the
 /// render threads of this rank or of a rank sharing the machine.
-[[nodiscard]] MPI_Status wait_for_message(int source);
+/// `max_sleep_us` caps the sleep between polls (PollBackoff).
+[[nodiscard]] MPI_Status wait_for_message(int source, int max_sleep_us = 1000);
 
 /// The sleep between polls: 50 µs after a message, doubling while none
 /// comes, up to 1 ms. Short when messages are frequent; when they are not
 /// (one per tile, tens of ms) the waiting thread wakes rarely, since every
-/// wake-up takes its core from a render thread for a moment.
+/// wake-up takes its core from a render thread for a moment. Between the
+/// service's jobs a rank waits with a longer cap (kIdleSleepUs): a job's
+/// start waits at most that, and an idle rank costs next to no CPU.
 class PollBackoff {
  public:
+  explicit PollBackoff(int max_us = kMaxUs) : max_us_(max_us) {}
   void sleep();
   void reset() { us_ = kFirstUs; }
+  static constexpr int kFirstUs = 50, kMaxUs = 1000, kIdleSleepUs = 20000;
 
  private:
-  static constexpr int kFirstUs = 50, kMaxUs = 1000;
+  int max_us_;
   int us_ = kFirstUs;
 };
 /// The envelope of a message already there, if any.
