@@ -22,6 +22,11 @@ const std::vector<BenchScene>& bench_scenes() {
                    {"--env", "none", "--scene-json", "scene" + suffix + ".json", "--width", "320", "--height",
                     "240"},
                    suffix.empty() ? "scenes/open-bunny/refs/open-bunny-320x240-d5.exr" : "", what});
+    // A real model as a user sends one: textured, no light, no camera.
+    v.push_back({"milk-truck", "scenes/samples/CesiumMilkTruck/CesiumMilkTruck.glb", 320, 240, 4, 4, 5, "", "", {}, "",
+                 "a real textured glTF model (Cesium Milk Truck: JPEG atlas, metal-rough and glass, 3,624 triangles) "
+                 "with no light and no camera, lit by the automatic environment and framed by the automatic camera: "
+                 "no twin (textured metal-rough materials)"});
     v.push_back({"bunny-field", "scenes/bunny-field.gltf", 320, 180, 2, 2, 5, "", "", {}, "",
                  "1,024 bunny instances (71 M triangles) on a floor: no Mitsuba twin (instancing)"});
     return v;

@@ -29,6 +29,7 @@ PathIntegrator::PathIntegrator(const Scene& scene, const Accel& accel, const Are
       cfg_(cfg),
       aspect_(float(cfg.width) / float(cfg.height)),
       camera_(resolve_camera(scene, cfg.camera, aspect_, camera_warnings_)),
+      camera_tan_half_(camera_.tan_half_yfov()),
       alpha_{&scene} {
   features_ = scene_features(scene, lights_, accel);
   const FeatureSet needed = features_.used & feat::kCompiledBits;

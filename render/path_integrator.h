@@ -104,6 +104,7 @@ class PathIntegrator {
   float aspect_;
   std::vector<std::string> camera_warnings_;
   Camera camera_;
+  float camera_tan_half_ = 0.0f;  ///< camera_.tan_half_yfov()
   AlphaTest alpha_;
   SceneFeatures features_;
   size_t variant_ = kFullVariant;

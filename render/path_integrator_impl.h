@@ -397,7 +397,7 @@ void PathIntegrator::render_tile_with(Sampler sampler, const Tile& tile, Film* f
         const vec2 jitter = sampler.get_pixel2d();
         const float fx = (float(x) + (float(stratum % sx) + jitter.x) / float(sx)) * inv_w;
         const float fy = (float(y) + (float(stratum / sx) + jitter.y) / float(sy)) * inv_h;
-        const Ray ray = camera_.generate_ray(fx, fy, aspect_);
+        const Ray ray = camera_.generate_ray(fx, fy, aspect_, camera_tan_half_);
         ++c.camera_rays;
         rec.on_camera(ray);
         FirstHit first;

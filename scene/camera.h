@@ -20,13 +20,21 @@ struct Camera {
   float aspect_ratio = 0.0f;
   int node = -1;  ///< glTF node that placed it, for messages; −1 when not from a file
 
+  /// tan(yfov / 2), the image plane's half height at distance 1: a render
+  /// takes it once, not per camera ray (tanf was 2% of a render).
+  [[nodiscard]] float tan_half_yfov() const { return std::tan(0.5f * yfov); }
+
   /// Ray through film position (fx, fy) in [0,1]^2, y down (row 0 is the top).
   [[nodiscard]] Ray generate_ray(float fx, float fy, float aspect) const {
+    return generate_ray(fx, fy, aspect, tan_half_yfov());
+  }
+  /// The same with tan_half_yfov() given.
+  [[nodiscard]] Ray generate_ray(float fx, float fy, float aspect, float tan_half) const {
     const float sx = 2.0f * fx - 1.0f;
     const float sy = 1.0f - 2.0f * fy;
     const vec3 eye = vec3(to_world[3]);
     if (type == Type::Perspective) {
-      const float th = std::tan(0.5f * yfov);
+      const float th = tan_half;
       const vec3 d_cam(sx * th * aspect, sy * th, -1.0f);
       const vec3 d = glm::normalize(mat3(to_world) * d_cam);
       return Ray(eye, d);
