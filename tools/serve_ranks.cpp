@@ -7,11 +7,13 @@
 #include "core/input_file.h"
 #include "scheduler/pass_runner.h"
 #include "server/memory_budget.h"
+#include "server/content_hash.h"
 #include "server/render_request.h"
 #include "server/scene_source.h"
 
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -19,8 +21,27 @@
 namespace tessera::cli {
 namespace {
 
+/// The SHA-256 of a named scene's file, read once per version of it (path,
+/// size and modification time) rather than once per job.
+std::string named_file_digest(const std::filesystem::path& path) {
+  struct Known {
+    uint64_t size = 0;
+    std::filesystem::file_time_type mtime;
+    std::string digest;
+  };
+  static std::map<std::string, Known> known;  // rank 0's render thread, or a worker's main thread: one caller each
+  std::error_code ec;
+  const uint64_t size = std::filesystem::file_size(path, ec);
+  const std::filesystem::file_time_type mtime = std::filesystem::last_write_time(path, ec);
+  Known& k = known[path.string()];
+  if (ec || k.digest.empty() || k.size != size || k.mtime != mtime) {
+    k = {size, mtime, server::sha256_hex(read_input_file(path.string(), "scene", "scene file", uint64_t(1) << 31))};
+  }
+  return k.digest;
+}
+
 /// What the frame hash takes as the scene's bytes: the request body and,
-/// for a named scene, its file's bytes in this rank's scene folder (its
+/// for a named scene, its file's digest in this rank's scene folder (its
 /// materials, lights and camera, which the loaded arrays do not cover).
 std::string frame_bytes(const server::Json& body, const server::ServerOptions& opt) {
   std::string bytes = body.dump();
@@ -28,10 +49,7 @@ std::string frame_bytes(const server::Json& body, const server::ServerOptions& o
   if (!scene.is_object() || !scene.contains("name") || !scene["name"].is_string()) return bytes;
   const std::string name = scene["name"].get<std::string>();
   for (const server::SceneEntry& e : server::SceneLibrary(opt.scenes_dir).list())
-    if (e.name == name) {
-      const std::string path = (std::filesystem::path(opt.scenes_dir) / e.file).string();
-      bytes += read_input_file(path, "scene", "scene file", uint64_t(1) << 31);
-    }
+    if (e.name == name) bytes += named_file_digest(std::filesystem::path(opt.scenes_dir) / e.file);
   return bytes;
 }
 

@@ -96,8 +96,10 @@ case $case_name in
     grep -q 'tessera_rank_tiles_total{rank="1"} [1-9]' "$tmp/metrics.txt" || fail "/metrics: rank 1 rendered no tile"
     echo "ok  /healthz and /metrics report 2 ranks"
 
-    # Cancel: a long job stops within a tile per rank, and the ranks are ready for the next.
-    id=$("$tessera" submit cornell-bunny --server "$url" --set width=160 --set height=120 --set spp=256 --set threads=1 | tail -1)
+    # Cancel: a long job (tens of seconds on 2 ranks) stops within the small
+    # tiles each rank holds, and the ranks are ready for the next.
+    id=$("$tessera" submit cornell-bunny --server "$url" --set width=160 --set height=120 --set spp=512 --set threads=1 \
+      --set tile_size=8 | tail -1)
     for _ in $(seq 100); do [ "$(job_field "$id" state)" = running ] && break; sleep 0.1; done
     sleep 0.5
     curl -sf -X DELETE "$url/v1/jobs/$id" >/dev/null || fail "DELETE of the running job"
@@ -107,6 +109,8 @@ case $case_name in
     [ "$state" = cancelled ] || fail "the cancelled job is $state"
     ms=$(( ($(date +%s%N) - start) / 1000000 ))
     [ "$ms" -lt 5000 ] || fail "the cancel took $ms ms"
+    progress=$(job_field "$id" progress)
+    python3 -c "import sys; sys.exit(0 if float('$progress') < 0.5 else 1)" || fail "the job was $progress done when cancelled"
     echo "ok  cancel reached every rank ($ms ms)"
     served after-cancel cornell-bunny "${small[@]}" --set tile_size=5 --set tile_order=spiral --set threads=1
 
