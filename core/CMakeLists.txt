@@ -10,7 +10,7 @@ target_link_libraries(tessera_core PUBLIC glm::glm nlohmann_json::nlohmann_json)
 # FMA in one and not necessarily the other (tests/accel/triangle_packet_test.cpp).
 # The float edge functions' exact signs depend on it too.
 target_compile_options(tessera_core PUBLIC -ffp-contract=off)
-# GLM's functions always inlined: g++ left glm::normalize as a call at 126
-# sites of the path loop (2% of a render), and with contraction off inlining
-# cannot change a result.
+# GLM's functions always inlined: otherwise g++ keeps glm::normalize a call
+# at over a hundred sites of the path loop (2% of a render); with
+# contraction off, inlining cannot change a result.
 target_compile_definitions(tessera_core PUBLIC GLM_FORCE_INLINE)

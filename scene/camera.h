@@ -21,7 +21,7 @@ struct Camera {
   int node = -1;  ///< glTF node that placed it, for messages; −1 when not from a file
 
   /// tan(yfov / 2), the image plane's half height at distance 1: a render
-  /// takes it once, not per camera ray (tanf was 2% of a render).
+  /// takes it once, not per camera ray (tanf per ray would be 2% of a render).
   [[nodiscard]] float tan_half_yfov() const { return std::tan(0.5f * yfov); }
 
   /// Ray through film position (fx, fy) in [0,1]^2, y down (row 0 is the top).
