@@ -6,6 +6,7 @@
 
 #include <tbb/parallel_for.h>
 
+#include <atomic>
 #include <chrono>
 #include <type_traits>
 #include <vector>
@@ -54,7 +55,18 @@ InstanceAccel<BlasT, TlasT, Isa, Test>::InstanceAccel(const Scene& scene, TlasMo
       }
   }
   blas_.resize(scene.meshes.size());
-  tbb::parallel_for(size_t(0), used.size(), [&](size_t k) { blas_[used[k]] = BlasT(scene.meshes[used[k]]); });
+  // TBB hands the work out and joins it inside libtbb, where a TSan build
+  // cannot see it: a release before and after each build and the acquires
+  // that pair with them make the scene's hand-off to the workers and the
+  // BLASes' back visible in our code (free on x86), as the tile scheduler does.
+  std::atomic<size_t> handoff{0};
+  handoff.store(1, std::memory_order_release);
+  tbb::parallel_for(size_t(0), used.size(), [&](size_t k) {
+    (void)handoff.load(std::memory_order_acquire);
+    blas_[used[k]] = BlasT(scene.meshes[used[k]]);
+    handoff.fetch_add(1, std::memory_order_release);
+  });
+  (void)handoff.load(std::memory_order_acquire);
   for (uint32_t m : used) {
     const detail::BlasFigures f = detail::blas_figures(blas_[m]);
     info.blas_count++;
