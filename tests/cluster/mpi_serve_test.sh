@@ -62,6 +62,25 @@ job_field() {  # job_field ID KEY: one top-level field of the job's status
   curl -sf "$url/v1/jobs/$1" | python3 -c "import json,sys; print(json.load(sys.stdin)['$2'])"
 }
 
+# wait_state ID STATE TENTHS: polls the job until it is in STATE, at most TENTHS x 0.1 s.
+wait_state() {
+  for _ in $(seq "$3"); do [ "$(job_field "$1" state)" = "$2" ] && return 0; sleep 0.1; done
+  return 1
+}
+
+# done_after_restart ID WHAT RENDER_ARGS...: restarts the server on 2 ranks; job ID, running
+# when the last one ended, must render and equal a one-process render of RENDER_ARGS.
+done_after_restart() {
+  local id=$1 what=$2
+  shift 2
+  start_server -np 2 "$tessera" $(serve_args)
+  wait_state "$id" done 600 || fail "the job $what did not render after the restart"
+  curl -sf "$url/v1/jobs/$id/image.exr" -o "$tmp/restarted.exr" || fail "no image of the job $what"
+  "$tessera" render "$tmp/scenes/cornell-bunny.gltf" -o "$tmp/restarted-one.exr" --quiet "$@"
+  same_pixels "$tmp/restarted-one.exr" "$tmp/restarted.exr" || fail "the job $what differs from one process after the restart"
+  echo "ok  the job $what rendered after the restart, bit for bit"
+}
+
 # served NAME SCENE ARGS...: a job on the server against a one-process render of the same file.
 served() {
   local name=$1 scene=$2
@@ -100,7 +119,7 @@ case $case_name in
     # tiles each rank holds, and the ranks are ready for the next.
     id=$("$tessera" submit cornell-bunny --server "$url" --set width=160 --set height=120 --set spp=512 --set threads=1 \
       --set tile_size=8 | tail -1)
-    for _ in $(seq 100); do [ "$(job_field "$id" state)" = running ] && break; sleep 0.1; done
+    wait_state "$id" running 100
     sleep 0.5
     curl -sf -X DELETE "$url/v1/jobs/$id" >/dev/null || fail "DELETE of the running job"
     start=$(date +%s%N)
@@ -116,17 +135,10 @@ case $case_name in
 
     # A job running at SIGTERM stays queued in the data directory and renders after the restart.
     id=$("$tessera" submit cornell-bunny --server "$url" --set width=96 --set height=72 --set spp=64 --set threads=1 | tail -1)
-    for _ in $(seq 100); do [ "$(job_field "$id" state)" = running ] && break; sleep 0.1; done
+    wait_state "$id" running 100
     stop_server
     echo "ok  SIGTERM ended every rank"
-    start_server -np 2 "$tessera" $(serve_args)
-    for _ in $(seq 600); do [ "$(job_field "$id" state)" = done ] && break; sleep 0.1; done
-    [ "$(job_field "$id" state)" = done ] || fail "the job kept at SIGTERM did not render after the restart"
-    curl -sf "$url/v1/jobs/$id/image.exr" -o "$tmp/restarted.exr" || fail "no image of the restarted job"
-    "$tessera" render "$tmp/scenes/cornell-bunny.gltf" -o "$tmp/restarted-one.exr" --quiet --set width=96 \
-      --set height=72 --set spp=64 --set threads=1
-    same_pixels "$tmp/restarted-one.exr" "$tmp/restarted.exr" || fail "the restarted job differs from one process"
-    echo "ok  a job kept at SIGTERM rendered after the restart, bit for bit"
+    done_after_restart "$id" "kept at SIGTERM" --set width=96 --set height=72 --set spp=64 --set threads=1
     stop_server
     ;;
   answers_np3)
@@ -167,7 +179,7 @@ PY
     start_server -np 2 "$tessera" $(serve_args)
     id=$("$tessera" submit cornell-bunny --server "$url" --set width=160 --set height=120 --set spp=64 --set threads=1 \
       --set tile_size=8 | tail -1)
-    for _ in $(seq 100); do [ "$(job_field "$id" state)" = running ] && break; sleep 0.1; done
+    wait_state "$id" running 100
     sleep 0.5
     rank1=""
     for p in $(pgrep -f "serve --mpi --port 0 --scenes $tmp/scenes"); do
@@ -183,14 +195,8 @@ PY
     [ $(( $(date +%s) - start )) -le 30 ] || fail "the job took more than 30 s to end"
     pgrep -f "serve --mpi --port 0 --scenes $tmp/scenes" >/dev/null && fail "a rank outlived the killed one"
     echo "ok  a killed rank ended every rank (mpirun exit $rc)"
-    start_server -np 2 "$tessera" $(serve_args)
-    for _ in $(seq 600); do [ "$(job_field "$id" state)" = done ] && break; sleep 0.1; done
-    [ "$(job_field "$id" state)" = done ] || fail "the job running when rank 1 died did not render after the restart"
-    curl -sf "$url/v1/jobs/$id/image.exr" -o "$tmp/after.exr" || fail "no image of the job"
-    "$tessera" render "$tmp/scenes/cornell-bunny.gltf" -o "$tmp/after-one.exr" --quiet --set width=160 \
-      --set height=120 --set spp=64 --set threads=1 --set tile_size=8
-    same_pixels "$tmp/after-one.exr" "$tmp/after.exr" || fail "the job after the restart differs from one process"
-    echo "ok  the job came back after the restart and rendered, bit for bit"
+    done_after_restart "$id" "running when rank 1 died" --set width=160 --set height=120 --set spp=64 --set threads=1 \
+      --set tile_size=8
     stop_server
     ;;
   *) fail "unknown case $case_name" ;;
