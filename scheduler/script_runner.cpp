@@ -73,6 +73,12 @@ std::string tools_dir() {
 }
 
 ScriptResult run_tool_script(const std::string& script, const std::vector<std::string>& args, std::string_view input) {
+  std::vector<std::string> argv{python_interpreter(), tools_dir() + "/" + script};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return run_process(std::move(argv), input);
+}
+
+ScriptResult run_process(std::vector<std::string> argv_s, std::string_view input) {
   ScriptResult res;
   // Standard input: an unlinked temporary file holding `input`.
   std::string tmpl = (std::filesystem::temp_directory_path() / "tessera-stdin-XXXXXX").string();
@@ -93,9 +99,7 @@ ScriptResult run_tool_script(const std::string& script, const std::vector<std::s
   }
   Fd out_r{pipe_fds[0]}, out_w{pipe_fds[1]};
 
-  const std::string python = python_interpreter();
-  std::vector<std::string> argv_s{python, tools_dir() + "/" + script};
-  argv_s.insert(argv_s.end(), args.begin(), args.end());
+  const std::string program = argv_s.at(0);
   std::vector<char*> argv;
   for (std::string& a : argv_s) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -106,12 +110,12 @@ ScriptResult run_tool_script(const std::string& script, const std::vector<std::s
   posix_spawn_file_actions_adddup2(&fa, out_w.fd, 1);
   posix_spawn_file_actions_adddup2(&fa, out_w.fd, 2);
   pid_t pid = -1;
-  const int rc = posix_spawnp(&pid, python.c_str(), &fa, nullptr, argv.data(), environ);
+  const int rc = posix_spawnp(&pid, program.c_str(), &fa, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&fa);
   ::close(out_w.fd);
   out_w.fd = -1;
   if (rc != 0) {
-    res.output = "cannot run " + python;
+    res.output = "cannot run " + program;
     return res;
   }
   res.started = true;
@@ -125,7 +129,7 @@ ScriptResult run_tool_script(const std::string& script, const std::vector<std::s
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {}
   res.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  // posix_spawnp reports a missing interpreter as exit status 127 from the child.
+  // posix_spawnp reports a missing program as exit status 127 from the child.
   if (res.exit_code == 127 && res.output.empty()) res.started = false;
   return res;
 }

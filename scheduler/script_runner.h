@@ -28,6 +28,11 @@ struct ScriptResult {
 /// The helper scripts: the data folder's tools/ ($TESSERA_TOOLS_DIR overrides).
 [[nodiscard]] std::string tools_dir();
 
+/// Runs `argv` (argv[0] looked up on PATH) with `input` as its standard input
+/// (through an unlinked temporary file, so a child that exits early cannot
+/// break a pipe) and collects its output. Blocks until it exits.
+[[nodiscard]] ScriptResult run_process(std::vector<std::string> argv, std::string_view input = {});
+
 /// Runs `python tools/<script> args...` with `input` as its standard input
 /// (through an unlinked temporary file, so a child that exits early cannot
 /// break a pipe) and collects its output. Blocks until it exits.

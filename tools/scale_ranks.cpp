@@ -4,10 +4,9 @@
 #include "core/input_error.h"
 #include "io/exr_io.h"
 #include "lab/number_format.h"
+#include "scheduler/script_runner.h"
 #include "scheduler/tile_order.h"
 
-#include <fcntl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -34,43 +33,19 @@ std::vector<std::string> split_words(const std::string& s) {
   return out;
 }
 
-std::string tail_of(const fs::path& file, size_t bytes) {
-  std::ifstream in(file);
-  std::string all((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return all.size() > bytes ? all.substr(all.size() - bytes) : all;
-}
-
-/// Runs `argv` with its output in `log`; throws with the log's end when it fails.
-void run_logged(const std::vector<std::string>& argv, const fs::path& log) {
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  std::fflush(nullptr);
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("cannot fork to run " + argv[0]);
-  if (pid == 0) {
-    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    if (fd >= 0) {
-      dup2(fd, 1);
-      dup2(fd, 2);
-    }
-    execvp(args[0], args.data());
-    std::fprintf(stderr, "cannot run %s\n", args[0]);
-    _exit(127);
+/// Runs `argv`; throws with the end of its output when it fails.
+void run_or_throw(const std::vector<std::string>& argv) {
+  const ScriptResult r = run_process(argv);
+  if (r.ok()) return;
+  std::string cmd;
+  for (const std::string& a : argv) {
+    if (!cmd.empty()) cmd += ' ';
+    cmd += a;
   }
-  int status = 0;
-  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) {
-    std::string cmd;
-    for (const std::string& a : argv) {
-      if (!cmd.empty()) cmd += ' ';
-      cmd += a;
-    }
-    throw std::runtime_error("scale --ranks: '" + cmd + "' failed (exit " +
-                             std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status)) +
-                             "):\n" + tail_of(log, 2000));
-  }
+  const std::string tail = r.output.size() > 2000 ? r.output.substr(r.output.size() - 2000) : r.output;
+  throw std::runtime_error("scale --ranks: '" + cmd + "' failed (" +
+                           (r.started ? "exit " + std::to_string(r.exit_code) : std::string("could not start")) +
+                           "):\n" + tail);
 }
 
 fs::path tessera_executable() {
@@ -101,7 +76,7 @@ RankRun measure(const RankSweep& sweep, int ranks, int threads, const fs::path& 
   if (!sweep.config_path.empty()) argv.insert(argv.end(), {"--config", sweep.config_path});
   for (const std::string& s : sweep.sets) argv.insert(argv.end(), {"--set", s});
   argv.insert(argv.end(), {"--set", "threads=" + std::to_string(threads)});
-  run_logged(argv, dir / ("ranks" + std::to_string(ranks) + ".log"));
+  run_or_throw(argv);
 
   std::ifstream in(stats);
   const nlohmann::json j = nlohmann::json::parse(in);
