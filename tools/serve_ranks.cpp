@@ -40,11 +40,12 @@ std::string named_file_digest(const std::filesystem::path& path) {
   return k.digest;
 }
 
-/// What the frame hash takes as the scene's bytes: the request body and,
+/// What the frame hash takes as the scene's bytes: the request body as sent
+/// (`wire`, rank 0's dump of `body`: the same bytes on every rank) and,
 /// for a named scene, its file's digest in this rank's scene folder (its
 /// materials, lights and camera, which the loaded arrays do not cover).
-std::string frame_bytes(const server::Json& body, const server::ServerOptions& opt) {
-  std::string bytes = body.dump();
+std::string frame_bytes(const std::string& wire, const server::Json& body, const server::ServerOptions& opt) {
+  std::string bytes = wire;
   const server::Json& scene = body.at("scene");
   if (!scene.is_object() || !scene.contains("name") || !scene["name"].is_string()) return bytes;
   const std::string name = scene["name"].get<std::string>();
@@ -53,8 +54,9 @@ std::string frame_bytes(const server::Json& body, const server::ServerOptions& o
   return bytes;
 }
 
-uint64_t request_hash(const server::Json& body, const server::RenderRequest& req, const server::ServerOptions& opt) {
-  return cluster::frame_hash(frame_bytes(body, opt), *req.scene.scene,
+uint64_t request_hash(const std::string& wire, const server::Json& body, const server::RenderRequest& req,
+                      const server::ServerOptions& opt) {
+  return cluster::frame_hash(frame_bytes(wire, body, opt), *req.scene.scene,
                              req.environment ? &req.environment->light : nullptr, req.config.to_json().dump());
 }
 
@@ -75,7 +77,8 @@ server::FrameRenderer render_across_ranks(const cluster::MpiRuntime& mpi, const 
                                              const RenderConfig& cfg, const RenderCallbacks& cb) {
     const server::Json body = job.request_body();
     try {
-      sender->start(body.dump(), request_hash(body, req, opt));  // JobRefused: this job fails, the ranks go on
+      const std::string wire = body.dump();
+      sender->start(wire, request_hash(wire, body, req, opt));  // JobRefused: this job fails, the ranks go on
     } catch (const cluster::RankSilent& e) {
       end_every_rank(mpi, e.what());
     }
@@ -109,7 +112,7 @@ void serve_as_worker(const server::ServerOptions& opt) {
       cb.environment = req->environment;
       cb.prepared = prepared.get(req->scene.scene, req->config.tlas, req->config.accel).prepared;
       session = make_render_session(pool, *req->scene.scene, req->config, cb);
-      hash = request_hash(body, *req, opt);
+      hash = request_hash(*text, body, *req, opt);
     } catch (const std::exception& e) {
       error = e.what();
       if (error.empty()) error = "unknown error";
